@@ -1,0 +1,68 @@
+cmake_minimum_required(VERSION 3.25)
+project(sigel VERSION 0.1.0 LANGUAGES CXX)
+
+# developer targets (tests, benchmarks) only when sigel is the top-level project
+set(SIGEL_TOP_LEVEL ${PROJECT_IS_TOP_LEVEL})
+option(SIGEL_BUILD_TESTS "Build the GoogleTest suite" ${SIGEL_TOP_LEVEL})
+option(SIGEL_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ${SIGEL_TOP_LEVEL})
+option(SIGEL_WARNINGS_AS_ERRORS "Treat compiler warnings in sigel's code as errors" ON)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# warnings and determinism flags for every target of ours
+add_library(sigel_options INTERFACE)
+target_compile_options(sigel_options INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wsign-conversion -Wnon-virtual-dtor
+  -Wold-style-cast -Wcast-align -Woverloaded-virtual
+  # fused multiply-add would make results depend on the compiler's choices
+  -ffp-contract=off
+  $<$<BOOL:${SIGEL_WARNINGS_AS_ERRORS}>:-Werror>)
+
+# --- common: errors, random streams -----------------------------------------
+add_library(sigel_common
+  src/common/error.cc
+  src/common/rng.cc)
+target_include_directories(sigel_common PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(sigel_common PRIVATE sigel_options)
+
+# --- vm: the controller register machine (no physics) -----------------------
+add_library(sigel_vm
+  src/vm/opcode.cc
+  src/vm/language.cc
+  src/vm/controller_def.cc
+  src/vm/decoded_program.cc
+  src/vm/machine.cc
+  src/vm/program_text.cc
+  src/vm/program_binary.cc
+  src/vm/effective_code.cc
+  src/vm/program_generator.cc)
+target_include_directories(sigel_vm PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_include_directories(sigel_vm PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(sigel_vm PUBLIC sigel_common PRIVATE sigel_options fmt::fmt)
+
+# --- bench workloads: shared by `sigel bench` and the Google Benchmark suite ----
+add_library(sigel_bench_workload bench/vm_workload.cc)
+target_include_directories(sigel_bench_workload PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sigel_bench_workload PUBLIC sigel_vm PRIVATE sigel_options)
+
+# --- apps: the sigel command line --------------------------------------------
+add_executable(sigel
+  apps/sigel/main.cc
+  apps/sigel/vm_commands.cc
+  apps/sigel/bench_commands.cc)
+target_include_directories(sigel PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(sigel PRIVATE sigel_vm sigel_bench_workload sigel_options fmt::fmt CLI11::CLI11)
+
+if(SIGEL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SIGEL_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,14 @@
+// The subcommands of the sigel command line; each Add* registers its own options and callback.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace sigel::app {
+
+// sigel vm run | analyse | generate
+void AddVmCommands(CLI::App& app);
+
+// sigel bench vm
+void AddBenchCommands(CLI::App& app);
+
+}  // namespace sigel::app

@@ -1,0 +1,120 @@
+#include "sigel/vm/decoded_program.h"
+
+#include <cassert>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "sigel/common/error.h"
+#include "src/vm/wrap.h"
+
+namespace sigel::vm {
+
+int RegisterIndex(int operand, int registers) {
+  assert(registers > 0);
+  const int r = operand % registers;
+  return r < 0 ? r + registers : r;
+}
+
+std::size_t JumpTarget(std::size_t pc, int k, std::size_t length) {
+  assert(length > 0);
+  const auto n = static_cast<std::int64_t>(length);
+  std::int64_t t = (static_cast<std::int64_t>(pc) + 1 + k) % n;
+  if (t < 0) t += n;
+  return static_cast<std::size_t>(t);
+}
+
+std::size_t DecodedProgram::MaxCommandsPerRun(Ticks budget) const {
+  if (budget <= 0) return 0;
+  return static_cast<std::size_t>((budget - 1) / move_duration) + 1;
+}
+
+namespace {
+
+// the first kept line at or after each line (cyclically) and the time from that line to it
+struct KeptFollower {
+  std::uint32_t line = 0;
+  Ticks ticks = 0;
+};
+
+std::vector<KeptFollower> KeptFollowers(const std::vector<bool>& keep, const std::vector<Ticks>& ticks) {
+  const std::size_t n = keep.size();
+  std::vector<KeptFollower> follower(n);
+  // two backward passes around the cycle: the first finds a kept line for the wrap-around
+  bool seen = false;
+  KeptFollower next;
+  for (std::size_t pass = 0; pass < 2; ++pass) {
+    for (std::size_t j = n; j-- > 0;) {
+      if (keep[j]) {
+        next = {static_cast<std::uint32_t>(j), 0};
+        seen = true;
+      } else if (seen) {
+        next.ticks += ticks[j];
+      }
+      follower[j] = next;
+    }
+  }
+  return follower;
+}
+
+DecodedProgram DecodeImpl(const Program& program, const ControllerDef& def, const std::vector<bool>& keep) {
+  assert(keep.size() == program.size());
+  DecodedProgram out;
+  out.registers = def.registers;
+  out.register_bits = def.register_bits;
+  out.max_delay = static_cast<Ticks>(def.max_delay_ms) * kTicksPerMillisecond;
+  out.move_duration = InstructionTicks(def, Opcode::kMove);
+
+  const std::size_t n = program.size();
+  std::vector<Ticks> ticks(n);
+  std::vector<std::uint32_t> decoded_index(n, 0);
+  std::uint32_t kept = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Instruction& ins = program.code[i];
+    if (!def.language.Allows(ins.op)) {
+      throw InputError(
+          fmt::format("program line {}: {} is not allowed by the experiment's instructions", i + 1, Mnemonic(ins.op)));
+    }
+    ticks[i] = InstructionTicks(def, ins.op);
+    if (keep[i]) decoded_index[i] = kept++;
+  }
+  if (kept == 0) return out;
+
+  const std::vector<KeptFollower> follower = KeptFollowers(keep, ticks);
+  out.entry = decoded_index[follower[0].line];
+  out.entry_delay = follower[0].ticks;
+  out.code.reserve(kept);
+  out.source_line.reserve(kept);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!keep[i]) continue;
+    const Instruction& ins = program.code[i];
+    DecodedInstruction d;
+    d.op = ins.op;
+    d.a = static_cast<std::uint8_t>(RegisterIndex(ins.a, def.registers));
+    d.b = static_cast<std::uint8_t>(RegisterIndex(ins.b, def.registers));
+    d.duration = ticks[i] + follower[(i + 1) % n].ticks;
+    if (ins.op == Opcode::kLoad) d.value = Wrap(ins.b, def.register_bits);
+    if (ins.op == Opcode::kJmp) {
+      const KeptFollower& landing = follower[JumpTarget(i, ins.a, n)];
+      d.target = decoded_index[landing.line];
+      d.taken_duration = ticks[i] + landing.ticks;
+    }
+    out.code.push_back(d);
+    out.source_line.push_back(static_cast<std::uint32_t>(i));
+  }
+  return out;
+}
+
+}  // namespace
+
+DecodedProgram Decode(const Program& program, const ControllerDef& def) {
+  return DecodeImpl(program, def, std::vector<bool>(program.size(), true));
+}
+
+DecodedProgram DecodeKept(const Program& program, const ControllerDef& def, const std::vector<bool>& keep) {
+  return DecodeImpl(program, def, keep);
+}
+
+}  // namespace sigel::vm

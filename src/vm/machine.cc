@@ -1,0 +1,139 @@
+#include "sigel/vm/machine.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <span>
+
+#include "src/vm/wrap.h"
+
+namespace sigel::vm {
+
+namespace {
+
+// index = value mod size for a positive size, the mathematical residue
+std::uint32_t ModIndex(std::int32_t value, std::size_t size) {
+  const auto n = static_cast<std::int64_t>(size);
+  std::int64_t r = value % n;
+  if (r < 0) r += n;
+  return static_cast<std::uint32_t>(r);
+}
+
+}  // namespace
+
+std::int32_t SensorToRegister(double s, int register_bits) {
+  // written so that NaN fails both tests and reads as 0
+  s = s > 0.0 ? (s < 1.0 ? s : 1.0) : 0.0;
+  const auto steps = static_cast<double>((std::int32_t{1} << register_bits) - 1);
+  return static_cast<std::int32_t>(std::floor(s * steps)) + RegisterMin(register_bits);
+}
+
+double RegisterToCommand(std::int32_t r0, int register_bits) {
+  const std::int32_t full = std::max(RegisterMax(register_bits), std::int32_t{1});
+  return std::clamp(static_cast<double>(r0) / static_cast<double>(full), -1.0, 1.0);
+}
+
+void Machine::Reset(const DecodedProgram& program) {
+  registers_.fill(0);
+  flag_ = false;
+  pc_ = program.entry;
+  now_ = 0;
+  next_start_ = program.entry_delay;
+  executed_ = 0;
+}
+
+std::size_t Machine::Run(const DecodedProgram& program, Ticks budget, std::span<const double> sensors, int actuators,
+                         std::span<ActuatorCommand> commands) {
+  assert(budget >= 0);
+  const Ticks end = now_ + budget;
+  now_ = end;
+  const auto n = static_cast<std::uint32_t>(program.code.size());
+  if (n == 0) return 0;
+  assert(pc_ < n);
+
+  const int bits = program.register_bits;
+  const DecodedInstruction* code = program.code.data();
+  std::int32_t* r = registers_.data();
+  std::size_t written = 0;
+  std::uint32_t pc = pc_;
+  Ticks t = next_start_;
+  std::uint64_t executed = 0;
+
+  while (t < end) {
+    const DecodedInstruction& ins = code[pc];
+    std::uint32_t next = pc + 1 == n ? 0 : pc + 1;
+    Ticks duration = ins.duration;
+    std::int32_t& ra = r[ins.a];
+    const std::int32_t rb = r[ins.b];
+    switch (ins.op) {
+      case Opcode::kAdd:
+        ra = Wrap(ra + rb, bits);
+        break;
+      case Opcode::kSub:
+        ra = Wrap(ra - rb, bits);
+        break;
+      case Opcode::kMul:
+        ra = Wrap(ra * rb, bits);
+        break;
+      case Opcode::kDiv:
+        ra = rb == 0 ? 0 : Wrap(ra / rb, bits);
+        break;
+      case Opcode::kMod:
+        if (rb == 0) {
+          ra = 0;
+        } else {
+          const std::int32_t m = std::abs(rb);
+          const std::int32_t residue = ra % m;
+          ra = Wrap(residue < 0 ? residue + m : residue, bits);
+        }
+        break;
+      case Opcode::kMax:
+        ra = std::max(ra, rb);
+        break;
+      case Opcode::kMin:
+        ra = std::min(ra, rb);
+        break;
+      case Opcode::kCopy:
+        ra = rb;
+        break;
+      case Opcode::kLoad:
+        ra = ins.value;
+        break;
+      case Opcode::kCmp:
+        flag_ = ra <= rb;
+        break;
+      case Opcode::kJmp:
+        if (flag_) {
+          next = ins.target;
+          duration = ins.taken_duration;
+        }
+        break;
+      case Opcode::kDelay:
+        duration += std::min(static_cast<Ticks>(std::abs(ra)) * kTicksPerMillisecond, program.max_delay);
+        break;
+      case Opcode::kNop:
+        break;
+      case Opcode::kSense:
+        if (!sensors.empty()) r[0] = SensorToRegister(sensors[ModIndex(ra, sensors.size())], bits);
+        break;
+      case Opcode::kMove:
+        if (actuators > 0) {
+          assert(written < commands.size() && "commands must hold MaxCommandsPerRun(budget)");
+          commands[written++] = {static_cast<std::int32_t>(ModIndex(ra, static_cast<std::size_t>(actuators))),
+                                 RegisterToCommand(r[0], bits), t};
+        }
+        break;
+    }
+    t += duration;
+    pc = next;
+    ++executed;
+  }
+  pc_ = pc;
+  next_start_ = t;
+  executed_ += executed;
+  return written;
+}
+
+}  // namespace sigel::vm

@@ -1,0 +1,18 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(sigel_tests
+  common/rng_test.cc
+  vm/machine_test.cc
+  vm/program_text_test.cc
+  vm/program_binary_test.cc
+  vm/effective_code_test.cc
+  vm/program_generator_test.cc
+  vm/controller_def_test.cc
+  vm/machine_fuzz_test.cc)
+target_include_directories(sigel_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(sigel_tests PRIVATE sigel_vm sigel_options fmt::fmt GTest::gtest GTest::gtest_main)
+gtest_discover_tests(sigel_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+add_test(NAME sigel_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/sigel_cli_test.sh $<TARGET_FILE:sigel>
+                                     ${PROJECT_SOURCE_DIR})

@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# End-to-end checks of the sigel command line: outputs, exit codes (0 ok, 1 bad input, 2 usage)
+# and error messages. Usage: sigel_cli_test.sh PATH/TO/sigel SOURCE_DIR
+set -uo pipefail
+sigel="$1"
+src="$2"
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+failures=0
+passed=0
+
+check() {  # check NAME CONDITION...
+  local name="$1"
+  shift
+  if "$@"; then
+    passed=$((passed + 1))
+  else
+    echo "FAIL: $name" >&2
+    failures=$((failures + 1))
+  fi
+}
+
+# the sample program issues its commands at the times its instructions dictate
+"$sigel" vm run "$src/experiments/programs/oscillator.txt" --duration 1 >"$tmp/run.txt"
+check "vm run exits 0" test $? -eq 0
+check "vm run first command" grep -q "^t=0.0030 s  MOVE actuator 0  value +0.7874$" "$tmp/run.txt"
+check "vm run summary" grep -q "^8 actuator commands, 27 instructions executed" "$tmp/run.txt"
+
+# stripping introns changes no command and no time
+"$sigel" vm run "$src/experiments/programs/oscillator.txt" --duration 5 | grep '^t=' >"$tmp/full.txt"
+"$sigel" vm run "$src/experiments/programs/oscillator.txt" --duration 5 --strip | grep '^t=' >"$tmp/stripped.txt"
+check "strip keeps commands" cmp -s "$tmp/full.txt" "$tmp/stripped.txt"
+check "strip run is not empty" test -s "$tmp/full.txt"
+
+# generate -> analyse -> binary
+"$sigel" vm generate --seed 4 --min-length 50 --max-length 50 >"$tmp/gen.txt"
+check "generate makes 50 lines" test "$(wc -l <"$tmp/gen.txt")" -eq 50
+"$sigel" vm generate --seed 4 --min-length 50 --max-length 50 >"$tmp/gen2.txt"
+check "generate is reproducible" cmp -s "$tmp/gen.txt" "$tmp/gen2.txt"
+"$sigel" vm analyse "$tmp/gen.txt" | tail -n 1 >"$tmp/analyse.txt"
+check "analyse counts effective lines" grep -Eq "^# effective: [0-9]+ of 50 lines$" "$tmp/analyse.txt"
+"$sigel" vm generate --seed 4 --min-length 50 --max-length 50 --binary "$tmp/gen.bin"
+check "binary is written" test -s "$tmp/gen.bin"
+
+# bench prints its headline figure as the last line
+"$sigel" bench vm --seconds 0.2 | tail -n 1 >"$tmp/bench.txt"
+check "bench vm last line" grep -Eq "^instructions_per_second: [0-9]+$" "$tmp/bench.txt"
+
+# bad input: exit 1 with file, line and column
+printf 'ADD 1,2\nMOVE 1,2\n' >"$tmp/bad.txt"
+"$sigel" vm run "$tmp/bad.txt" 2>"$tmp/err.txt"
+check "bad program exits 1" test $? -eq 1
+check "bad program names file:line:column" grep -q "bad.txt:2:7: unexpected text after MOVE" "$tmp/err.txt"
+"$sigel" vm run "$tmp/missing.txt" 2>"$tmp/err.txt"
+check "missing program exits 1" test $? -eq 1
+check "missing program named" grep -q "missing.txt: cannot open program file" "$tmp/err.txt"
+"$sigel" vm run "$src/experiments/programs/oscillator.txt" --register-bits 17 2>"$tmp/err.txt"
+check "bad controller exits 1" test $? -eq 1
+check "bad controller names key" grep -q "controller.register_bits = 17" "$tmp/err.txt"
+
+# usage errors exit 2, --help exits 0
+"$sigel" vm run >/dev/null 2>&1
+check "missing argument exits 2" test $? -eq 2
+"$sigel" frobnicate >/dev/null 2>&1
+check "unknown command exits 2" test $? -eq 2
+"$sigel" --help >/dev/null
+check "help exits 0" test $? -eq 0
+
+echo "sigel_cli: $passed passed, $failures failed"
+test "$failures" -eq 0

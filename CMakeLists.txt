@@ -14,6 +14,11 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(mujoco REQUIRED)
+find_package(tinyxml2 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(toml11 REQUIRED)
+find_package(TBB REQUIRED)
 
 # warnings and determinism flags for every target of ours
 add_library(sigel_options INTERFACE)
@@ -46,18 +51,53 @@ target_include_directories(sigel_vm PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_include_directories(sigel_vm PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(sigel_vm PUBLIC sigel_common PRIVATE sigel_options fmt::fmt)
 
+# --- sim: robots, MuJoCo episodes, fitness ---------------------------------
+add_library(sigel_sim
+  src/sim/mujoco_errors.cc
+  src/sim/model_preparation.cc
+  src/sim/robot.cc
+  src/sim/fitness.cc
+  src/sim/episode.cc
+  src/sim/trajectory.cc)
+target_include_directories(sigel_sim PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_include_directories(sigel_sim PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(sigel_sim PUBLIC sigel_vm mujoco::mujoco PRIVATE sigel_options fmt::fmt tinyxml2::tinyxml2
+                                                             nlohmann_json::nlohmann_json)
+target_compile_definitions(sigel_sim PRIVATE SIGEL_SOURCE_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/robots")
+
+# --- eval: the evaluator interface and the local threads backend ---------------
+add_library(sigel_eval
+  src/eval/evaluator.cc
+  src/eval/thread_evaluator.cc)
+target_include_directories(sigel_eval PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(sigel_eval PUBLIC sigel_sim PRIVATE sigel_options TBB::tbb)
+
+# --- evo: linear GP, tournaments, the dependency schedule -------------------------
+add_library(sigel_evo
+  src/evo/variation.cc
+  src/evo/tournament.cc
+  src/evo/evolution.cc)
+target_include_directories(sigel_evo PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(sigel_evo PUBLIC sigel_eval sigel_vm PRIVATE sigel_options fmt::fmt)
+
+# --- config: experiment files ------------------------------------------------
+add_library(sigel_config src/config/experiment.cc)
+target_include_directories(sigel_config PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(sigel_config PUBLIC sigel_sim sigel_evo PRIVATE sigel_options fmt::fmt toml11::toml11)
+
 # --- bench workloads: shared by `sigel bench` and the Google Benchmark suite ----
-add_library(sigel_bench_workload bench/vm_workload.cc)
+add_library(sigel_bench_workload bench/vm_workload.cc bench/eval_workload.cc)
 target_include_directories(sigel_bench_workload PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sigel_bench_workload PUBLIC sigel_vm PRIVATE sigel_options)
+target_link_libraries(sigel_bench_workload PUBLIC sigel_vm sigel_sim PRIVATE sigel_options)
 
 # --- apps: the sigel command line --------------------------------------------
 add_executable(sigel
   apps/sigel/main.cc
   apps/sigel/vm_commands.cc
+  apps/sigel/sim_commands.cc
   apps/sigel/bench_commands.cc)
 target_include_directories(sigel PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(sigel PRIVATE sigel_vm sigel_bench_workload sigel_options fmt::fmt CLI11::CLI11)
+target_link_libraries(sigel PRIVATE sigel_vm sigel_sim sigel_config nlohmann_json::nlohmann_json sigel_bench_workload sigel_options fmt::fmt CLI11::CLI11)
 
 if(SIGEL_BUILD_TESTS)
   enable_testing()

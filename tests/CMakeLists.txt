@@ -9,10 +9,24 @@ add_executable(sigel_tests
   vm/effective_code_test.cc
   vm/program_generator_test.cc
   vm/controller_def_test.cc
-  vm/machine_fuzz_test.cc)
+  vm/machine_fuzz_test.cc
+  sim/robot_test.cc
+  sim/episode_test.cc
+  sim/fitness_test.cc
+  config/experiment_test.cc)
 target_include_directories(sigel_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(sigel_tests PRIVATE sigel_vm sigel_options fmt::fmt GTest::gtest GTest::gtest_main)
+target_link_libraries(sigel_tests PRIVATE sigel_vm sigel_sim sigel_config sigel_options fmt::fmt GTest::gtest
+                                          GTest::gtest_main)
+target_compile_definitions(sigel_tests PRIVATE SIGEL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+                                               SIGEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(sigel_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# its own binary: it replaces the global operator new to count allocations
+add_executable(sigel_alloc_tests sim/episode_alloc_test.cc)
+target_include_directories(sigel_alloc_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(sigel_alloc_tests PRIVATE sigel_sim sigel_options GTest::gtest GTest::gtest_main)
+target_compile_definitions(sigel_alloc_tests PRIVATE SIGEL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+gtest_discover_tests(sigel_alloc_tests DISCOVERY_TIMEOUT 60)
 
 add_test(NAME sigel_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/sigel_cli_test.sh $<TARGET_FILE:sigel>
                                      ${PROJECT_SOURCE_DIR})

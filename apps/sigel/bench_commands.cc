@@ -1,14 +1,18 @@
 // sigel bench: speed measurements printed as "key: value" lines, the headline figure last.
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <string>
 
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
 #include "apps/sigel/commands.h"
+#include "bench/eval_workload.h"
 #include "bench/vm_workload.h"
 #include "sigel/common/error.h"
+#include "sigel/sim/episode.h"
 #include "sigel/vm/controller_def.h"
 #include "sigel/vm/machine.h"
 
@@ -59,6 +63,45 @@ void BenchVm(const VmBenchOptions& o) {
   fmt::print("instructions_per_second: {:.0f}\n", rate);
 }
 
+struct EvalBenchOptions {
+  std::string robot = "quadruped";
+  double seconds = 4.0;
+  double duration = 10.0;
+  std::uint64_t seed = 1;
+};
+
+// alternates full episodes and bare replays so that both see the same machine load
+void BenchEval(const EvalBenchOptions& o) {
+  using Clock = std::chrono::steady_clock;
+  if (!(o.seconds > 0.0) || !(o.duration > 0.0)) throw InputError("--seconds and --duration must be positive");
+  const bench::EvalWorkload w = bench::EvalWorkload::Make(o.robot, o.seed, 300, o.duration);
+  sim::Episode episode(w.robot);
+  std::unique_ptr<mjData, void (*)(mjData*)> bare(mj_makeData(&w.robot.model()), mj_deleteData);
+  fmt::print("robot: {}, episodes of {} s simulated ({} steps), 300 random lines (seed {})\n", w.robot.name(),
+             o.duration, w.steps, o.seed);
+  double episode_wall = 0.0;
+  double bare_wall = 0.0;
+  std::int64_t episode_steps = 0;
+  std::int64_t bare_steps = 0;
+  while (episode_wall + bare_wall < o.seconds) {
+    auto t0 = Clock::now();
+    episode_steps += w.RunEpisode(episode);
+    auto t1 = Clock::now();
+    bare_steps += w.RunBare(*bare);
+    auto t2 = Clock::now();
+    episode_wall += std::chrono::duration<double>(t1 - t0).count();
+    bare_wall += std::chrono::duration<double>(t2 - t1).count();
+  }
+  // the replay reproduces the episode's physics exactly
+  const bool same = std::equal(bare->qpos, bare->qpos + w.robot.model().nq, episode.data().qpos);
+  const double episode_rate = static_cast<double>(episode_steps) / episode_wall;
+  const double bare_rate = static_cast<double>(bare_steps) / bare_wall;
+  fmt::print("replay_matches_episode: {}\n", same ? "true" : "false");
+  fmt::print("episode_steps_per_second: {:.0f}\n", episode_rate);
+  fmt::print("bare_mj_step_steps_per_second: {:.0f}\n", bare_rate);
+  fmt::print("ratio: {:.4f}\n", episode_rate / bare_rate);
+}
+
 }  // namespace
 
 void AddBenchCommands(CLI::App& app) {
@@ -71,6 +114,15 @@ void AddBenchCommands(CLI::App& app) {
   vm_cmd->add_option("--seed", vm_opts->seed, "seed of the random program")->capture_default_str();
   vm_cmd->add_option("--lines", vm_opts->lines, "program length")->capture_default_str();
   vm_cmd->callback([vm_opts] { BenchVm(*vm_opts); });
+
+  auto eval_opts = std::make_shared<EvalBenchOptions>();
+  CLI::App* eval_cmd = bench_cmd->add_subcommand(
+      "eval", "full episodes against a bare mj_step loop replaying the same controls (last line: ratio)");
+  eval_cmd->add_option("--robot", eval_opts->robot, "built-in robot or model path")->capture_default_str();
+  eval_cmd->add_option("--seconds", eval_opts->seconds, "wall seconds to measure")->capture_default_str();
+  eval_cmd->add_option("--duration", eval_opts->duration, "simulated seconds per episode")->capture_default_str();
+  eval_cmd->add_option("--seed", eval_opts->seed, "seed of the random program")->capture_default_str();
+  eval_cmd->callback([eval_opts] { BenchEval(*eval_opts); });
 }
 
 }  // namespace sigel::app

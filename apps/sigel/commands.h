@@ -8,6 +8,9 @@ namespace sigel::app {
 // sigel vm run | analyse | generate
 void AddVmCommands(CLI::App& app);
 
+// sigel robots, sigel eval
+void AddSimCommands(CLI::App& app);
+
 // sigel bench vm
 void AddBenchCommands(CLI::App& app);
 

@@ -16,6 +16,7 @@ int Main(int argc, char** argv) {
   app.set_version_flag("--version", "sigel 0.1.0");
   app.require_subcommand(1);
   sigel::app::AddVmCommands(app);
+  sigel::app::AddSimCommands(app);
   sigel::app::AddBenchCommands(app);
   try {
     app.parse(argc, argv);

@@ -58,6 +58,35 @@ check "missing program named" grep -q "missing.txt: cannot open program file" "$
 check "bad controller exits 1" test $? -eq 1
 check "bad controller names key" grep -q "controller.register_bits = 17" "$tmp/err.txt"
 
+# robots and evaluation
+"$sigel" robots >"$tmp/robots.txt"
+for r in hopper caterpillar biped tripod quadruped hexapod; do
+  check "robots lists $r" grep -q "^$r$" "$tmp/robots.txt"
+done
+check "robots shows standing height" grep -q "standing torso height: 0.18" "$tmp/robots.txt"
+"$sigel" eval quadruped "$src/experiments/programs/oscillator.txt" --duration 10 --json >"$tmp/eval.json"
+check "eval exits 0" test $? -eq 0
+distance=$(sed -E 's/.*"distance":([0-9.e+-]+).*/\1/' "$tmp/eval.json")
+check "oscillator walks the quadruped over 0.1 m in 10 s" awk -v d="$distance" 'BEGIN { exit !(d > 0.1) }'
+for key in fitness distance end_reason steps wall_seconds; do
+  check "eval json has $key" grep -q "\"$key\":" "$tmp/eval.json"
+done
+"$sigel" eval hexapod "$src/experiments/programs/oscillator.txt" --duration 1 --trajectory "$tmp/traj.json" >/dev/null
+check "trajectory written" grep -q '"frames":' "$tmp/traj.json"
+"$sigel" eval "$src/tests/data/broken/unknown_attribute.xml" "$src/experiments/programs/oscillator.txt" 2>"$tmp/err.txt"
+check "broken model exits 1" test $? -eq 1
+check "broken model quotes MuJoCo" grep -q "unknown_attribute.xml: MuJoCo cannot load the model: .*colour" "$tmp/err.txt"
+"$sigel" eval quadruped "$src/experiments/programs/oscillator.txt" --fitness fastest 2>"$tmp/err.txt"
+check "unknown fitness exits 1" test $? -eq 1
+printf '[robot]\nmodel = "tripod"\n[evolution]\npopulation = 20\n' >"$tmp/exp.toml"
+"$sigel" check "$tmp/exp.toml" >"$tmp/check.txt"
+check "check accepts a valid experiment" grep -q "ok: .*robot tripod" "$tmp/check.txt"
+printf '[robot]\nmodel = "tripod"\nlegs = 3\n' >"$tmp/bad.toml"
+"$sigel" check "$tmp/bad.toml" 2>"$tmp/err.txt"
+check "check rejects an unknown key" grep -q "bad.toml:3: robot.legs: unknown key" "$tmp/err.txt"
+"$sigel" bench eval --seconds 0.5 --duration 1 | tail -n 1 >"$tmp/bench_eval.txt"
+check "bench eval last line" grep -Eq "^ratio: [0-9.]+$" "$tmp/bench_eval.txt"
+
 # usage errors exit 2, --help exits 0
 "$sigel" vm run >/dev/null 2>&1
 check "missing argument exits 2" test $? -eq 2

@@ -1,0 +1,144 @@
+// sigel robots, sigel eval, sigel check: the built-in robots, one program evaluated on a robot,
+// and an experiment file validated.
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "apps/sigel/commands.h"
+#include "sigel/common/error.h"
+#include "sigel/config/experiment.h"
+#include "sigel/sim/episode.h"
+#include "sigel/sim/fitness.h"
+#include "sigel/sim/robot.h"
+#include "sigel/sim/trajectory.h"
+#include "sigel/vm/decoded_program.h"
+#include "sigel/vm/program_text.h"
+
+namespace sigel::app {
+
+namespace {
+
+struct EvalOptions {
+  std::string robot;
+  std::string program;
+  std::string experiment;
+  double duration = 0.0;
+  std::string fitness;
+  bool json = false;
+  std::string trajectory;
+  double frame_rate = 30.0;
+  bool trace = false;
+};
+
+void Eval(const EvalOptions& o) {
+  // without an experiment: every instruction allowed, the experiment defaults otherwise
+  config::Experiment e;
+  if (!o.experiment.empty()) e = config::LoadExperiment(o.experiment);
+  e.robot.model = o.robot;
+  if (o.duration > 0.0) e.simulation.duration = o.duration;
+  if (!o.fitness.empty()) e.fitness.function = sim::ParseFitnessName(o.fitness);
+  config::Validate(e, o.experiment.empty() ? "command line" : o.experiment);
+
+  const sim::Robot robot = sim::Robot::Load(e.robot, e.simulation.timestep);
+  const vm::Program program = vm::LoadProgramFile(o.program);
+  const vm::DecodedProgram decoded = vm::Decode(program, e.controller);
+  sim::Episode episode(robot);
+  std::unique_ptr<sim::Trajectory> trajectory;
+  if (!o.trajectory.empty()) trajectory = std::make_unique<sim::Trajectory>(robot, o.frame_rate, o.trace);
+  const auto start = std::chrono::steady_clock::now();
+  const sim::EpisodeResult r = episode.Run(robot, decoded, e.simulation, e.fitness, trajectory.get());
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (trajectory) trajectory->WriteJson(o.trajectory);
+  if (o.json) {
+    const nlohmann::json j = {{"robot", robot.name()},
+                              {"program", o.program},
+                              {"fitness_function", sim::FitnessName(e.fitness.function)},
+                              {"fitness", r.fitness},
+                              {"distance", r.distance},
+                              {"end_reason", sim::EndReasonName(r.end_reason)},
+                              {"steps", r.steps},
+                              {"simulated_seconds", r.simulated_seconds},
+                              {"wall_seconds", wall}};
+    fmt::print("{}\n", j.dump());
+    return;
+  }
+  fmt::print("robot {}: program {} ({} lines), {} s simulated in steps of {} s\n", robot.name(), o.program,
+             program.size(), e.simulation.duration, e.simulation.timestep);
+  fmt::print("fitness ({}): {:.6f}\n", sim::FitnessName(e.fitness.function), r.fitness);
+  fmt::print("distance: {:.4f} m\n", r.distance);
+  fmt::print("ended: {} after {} steps ({:.3f} s simulated)\n", sim::EndReasonName(r.end_reason), r.steps,
+             r.simulated_seconds);
+  fmt::print("wall: {:.3f} s ({:.0f} steps/s)\n", wall, static_cast<double>(r.steps) / wall);
+  if (trajectory) fmt::print("trajectory: {} ({} frames)\n", o.trajectory, trajectory->frames());
+}
+
+// torso height after 2 s at rest under zero torque
+double StandingHeight(const sim::Robot& robot) {
+  std::unique_ptr<mjData, void (*)(mjData*)> d(mj_makeData(&robot.model()), mj_deleteData);
+  robot.Reset(*d);
+  const auto steps = static_cast<int>(2.0 / robot.model().opt.timestep);
+  for (int i = 0; i < steps; ++i) mj_step(&robot.model(), d.get());
+  return d->xpos[3 * robot.torso() + 2];
+}
+
+void ListRobots() {
+  for (const std::string& name : sim::BuiltinRobotNames()) {
+    sim::RobotDef def;
+    def.model = name;
+    const sim::Robot plain = sim::Robot::Load(def, 0.002);
+    def.sense_orientation = true;
+    def.sense_contacts = true;
+    const sim::Robot full = sim::Robot::Load(def, 0.002);
+    const mjModel& m = plain.model();
+    fmt::print("{}\n", name);
+    fmt::print("  bodies: {} (torso: {})\n", m.nbody - 1, mj_id2name(&m, mjOBJ_BODY, plain.torso()));
+    fmt::print("  joints: {} hinges/slides\n", plain.channels().size());
+    fmt::print("  actuators: {}\n", plain.actuators().size());
+    fmt::print("  sensor channels: {} joint angles, {} with orientation and foot contacts\n", plain.channels().size(),
+               full.channels().size());
+    fmt::print("  mass: {:.3f} kg\n", plain.mass());
+    fmt::print("  standing torso height: {:.4f} m\n", StandingHeight(plain));
+  }
+}
+
+void CheckExperiment(const std::string& path) {
+  const config::Experiment e = config::LoadExperiment(path);
+  const sim::Robot robot = sim::Robot::Load(e.robot, e.simulation.timestep);
+  fmt::print("{}: ok: experiment \"{}\", {} run(s), robot {} ({} actuators, {} sensor channels), fitness {}\n", path,
+             e.name, e.runs, robot.name(), robot.actuators().size(), robot.channels().size(),
+             sim::FitnessName(e.fitness.function));
+}
+
+}  // namespace
+
+void AddSimCommands(CLI::App& app) {
+  CLI::App* robots_cmd = app.add_subcommand("robots", "list the built-in robots");
+  robots_cmd->callback([] { ListRobots(); });
+
+  auto eval = std::make_shared<EvalOptions>();
+  CLI::App* eval_cmd = app.add_subcommand("eval", "evaluate one program on a robot");
+  eval_cmd->add_option("robot", eval->robot, "built-in robot name or MJCF/URDF path")->required();
+  eval_cmd->add_option("program", eval->program, "program text file")->required();
+  eval_cmd->add_option("--experiment", eval->experiment, "experiment file for every other parameter");
+  eval_cmd->add_option("--duration", eval->duration, "simulated seconds (default: the experiment's)");
+  eval_cmd->add_option("--fitness", eval->fitness, "nice_walking, distance, real_speed, force or adaptive");
+  eval_cmd->add_flag("--json", eval->json, "print one JSON object");
+  eval_cmd->add_option("--trajectory", eval->trajectory, "write body poses (JSON) to this file");
+  eval_cmd->add_option("--frame-rate", eval->frame_rate, "trajectory frames per simulated second")
+      ->capture_default_str();
+  eval_cmd->add_flag("--trace", eval->trace, "also write every step's sensor readings and controls");
+  eval_cmd->callback([eval] { Eval(*eval); });
+
+  auto check_path = std::make_shared<std::string>();
+  CLI::App* check_cmd = app.add_subcommand("check", "validate an experiment file (and load its robot)");
+  check_cmd->add_option("experiment", *check_path, "experiment file")->required();
+  check_cmd->callback([check_path] { CheckExperiment(*check_path); });
+}
+
+}  // namespace sigel::app

@@ -1,0 +1,46 @@
+// An experiment file (TOML, DESIGN.md §5): every parameter of a study, validated once at load.
+// Unknown keys and out-of-range values are errors naming the file, line and key.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "sigel/evo/evolution_def.h"
+#include "sigel/sim/episode.h"
+#include "sigel/sim/fitness.h"
+#include "sigel/sim/robot.h"
+#include "sigel/vm/controller_def.h"
+
+namespace sigel::config {
+
+// --- sections without a module of their own yet ------------------------------
+
+struct InitDef {
+  std::string import;  // a program file, a folder of them, or a run's output folder
+  double import_fraction = 0.0;
+};
+
+// --- the experiment -----------------------------------------------------------
+
+struct Experiment {
+  std::string name = "experiment";
+  std::uint64_t seed = 1;
+  int runs = 1;
+  sim::RobotDef robot;
+  sim::SimulationDef simulation;
+  vm::ControllerDef controller;
+  evo::EvolutionDef evolution;
+  sim::FitnessDef fitness;
+  InitDef init;
+};
+
+// parses TOML text; `source` names it in errors ("FILE:LINE: key: message")
+Experiment ParseExperiment(const std::string& text, const std::string& source);
+
+// reads a file; relative robot and import paths are taken relative to the file's folder
+Experiment LoadExperiment(const std::string& path);
+
+// checks every value; throws InputError naming the key. Parse and Load call it.
+void Validate(const Experiment& e, const std::string& source);
+
+}  // namespace sigel::config

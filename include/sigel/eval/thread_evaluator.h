@@ -1,0 +1,38 @@
+// The local backend: evaluations run on a oneTBB arena of worker threads, each with its own
+// Episode (mjData + VM) on the shared read-only robot; results come back as they finish.
+#pragma once
+
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <exception>
+#include <memory>
+#include <mutex>
+
+#include "sigel/eval/evaluator.h"
+
+namespace sigel::eval {
+
+class ThreadEvaluator final : public Evaluator {
+ public:
+  // threads <= 0: every core
+  ThreadEvaluator(const EvalSetup& setup, int threads);
+  ~ThreadEvaluator() override;
+  ThreadEvaluator(const ThreadEvaluator&) = delete;
+  ThreadEvaluator& operator=(const ThreadEvaluator&) = delete;
+
+  void Submit(std::uint64_t id, const vm::Program& program) override;
+  EvalOutcome Receive() override;
+  int workers() const override { return threads_; }
+
+  // the number of cores oneTBB sees
+  static int DefaultThreads();
+
+ private:
+  struct Impl;
+  EvalSetup setup_;
+  int threads_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace sigel::eval

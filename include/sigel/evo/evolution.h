@@ -1,0 +1,69 @@
+// One run of the evolution: a population, its master random stream, and generations of
+// steady-state tournaments played on the dependency schedule of the paper. Talks to the
+// machines only through the Evaluator interface.
+//
+// Determinism: at the start of a generation the master stream draws every tournament in order
+// (tournament.h); all variation inside a tournament uses only its own seed; fitness is a pure
+// function of the program. A tournament plays once every earlier tournament on its slots has
+// played and its slots hold evaluated individuals, so the state after a generation is the same
+// for any number of workers and any order in which results arrive.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sigel/common/rng.h"
+#include "sigel/eval/evaluator.h"
+#include "sigel/evo/evolution_def.h"
+#include "sigel/evo/individual.h"
+#include "sigel/vm/language.h"
+
+namespace sigel::evo {
+
+struct GenerationStats {
+  int generation = 0;
+  double best = 0.0;
+  double mean = 0.0;
+  double worst = 0.0;
+  std::int64_t evaluations = 0;
+  std::int64_t simulated_steps = 0;
+  double wall_seconds = 0.0;
+  double busy_seconds = 0.0;  // of the calling thread outside Receive: scheduling, variation, bookkeeping
+};
+
+class Evolution {
+ public:
+  // a new run: `imported` programs fill the first slots (cycled up to import_count), random
+  // programs the rest, drawn from streams seeded by the master stream
+  Evolution(const EvolutionDef& def, const vm::Language& language, std::uint64_t seed,
+            const std::vector<vm::Program>& imported = {}, int import_count = 0);
+
+  // evaluates every unevaluated slot (generation 0); returns its statistics
+  GenerationStats EvaluatePopulation(eval::Evaluator& evaluator);
+  // plays one generation of tournaments
+  GenerationStats RunGeneration(eval::Evaluator& evaluator);
+
+  const Population& population() const { return population_; }
+  int generation() const { return generation_; }
+  const Rng& master() const { return master_; }
+  std::uint64_t next_id() const { return next_id_; }
+  const Individual& Best() const;
+  // FNV-1a 64 over every slot's binary program and fitness bits, as 16 hex digits
+  std::string Digest() const;
+
+ private:
+  GenerationStats Stats(const GenerationStats& partial) const;
+
+  EvolutionDef def_;
+  vm::Language language_;
+  Rng master_;
+  Population population_;
+  int generation_ = 0;
+  std::uint64_t next_id_ = 1;
+};
+
+// the master stream of run `run` of an experiment with `seed`
+std::uint64_t RunSeed(std::uint64_t seed, int run);
+
+}  // namespace sigel::evo

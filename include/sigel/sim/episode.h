@@ -1,0 +1,57 @@
+// One evaluation: reset -> loop { VM runs one timestep's budget -> mj_step -> fitness observes }
+// until the duration is reached or the fitness is decided. An Episode is one worker's scratch
+// state (mjData, VM, buffers), reused across evaluations; nothing is allocated inside the loop.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "sigel/sim/fitness.h"
+#include "sigel/sim/robot.h"
+#include "sigel/sim/trajectory.h"
+#include "sigel/vm/decoded_program.h"
+#include "sigel/vm/machine.h"
+
+namespace sigel::sim {
+
+struct SimulationDef {
+  double timestep = 0.002;  // s; also the VM's budget per step
+  double duration = 60.0;   // s simulated per evaluation
+};
+
+struct EpisodeResult {
+  double fitness = 0.0;
+  double distance = 0.0;  // horizontal start-to-end distance of the torso, m
+  EndReason end_reason = EndReason::kDuration;
+  std::int64_t steps = 0;
+  double simulated_seconds = 0.0;
+};
+
+class Episode {
+ public:
+  explicit Episode(const Robot& robot);
+
+  // the robot must be the one this episode was made for; `program` decoded for its controller;
+  // `record` (optional) receives the state after the reset and after every step
+  EpisodeResult Run(const Robot& robot, const vm::DecodedProgram& program, const SimulationDef& sim,
+                    const FitnessDef& fitness, Trajectory* record = nullptr);
+
+  const mjData& data() const { return *data_; }
+
+ private:
+  struct DataDeleter {
+    void operator()(mjData* d) const { mj_deleteData(d); }
+  };
+
+  std::unique_ptr<mjData, DataDeleter> data_;
+  vm::Machine machine_;
+  FitnessMeter meter_;
+  std::vector<double> sensors_;
+  std::vector<vm::ActuatorCommand> commands_;
+  std::vector<vm::Ticks> hold_until_;  // force actuators return to rest after move_time
+};
+
+}  // namespace sigel::sim

@@ -1,0 +1,22 @@
+// MuJoCo must never end the process: its error and warning callbacks are routed here.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace sigel::sim {
+
+// thrown (through MuJoCo's C frames) by the error handler
+class MujocoError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// installs mju_user_error (throws MujocoError) and mju_user_warning (records the text for the
+// calling thread); idempotent and thread-safe
+void InstallMujocoHandlers();
+
+// the last MuJoCo warning issued on this thread since the last call, then cleared
+std::string TakeMujocoWarning();
+
+}  // namespace sigel::sim

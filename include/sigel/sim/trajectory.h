@@ -1,0 +1,47 @@
+// What an episode can record for replay and verification: the pose of every body at a fixed
+// frame rate, and optionally the per-step sensor readings and actuator controls.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "sigel/sim/robot.h"
+
+namespace sigel::sim {
+
+class Trajectory {
+ public:
+  // frame_rate in frames per simulated second; trace = also keep every step's sensors and controls
+  Trajectory(const Robot& robot, double frame_rate, bool trace);
+
+  // called by Episode::Run: once after the reset (step 0) and after every step
+  void Record(const mjData& data, std::span<const double> sensors);
+
+  std::size_t frames() const { return frame_time_.size(); }
+  std::size_t traced_steps() const { return step_time_.size(); }
+  // traced rows, one per Record call (the first is after the reset): the sensor readings the
+  // VM saw during that step and the controls applied in it
+  const std::vector<double>& sensors() const { return step_sensors_; }
+  const std::vector<double>& controls() const { return step_controls_; }
+  // per frame and body (world excluded): x y z, then the quaternion w x y z
+  const std::vector<double>& poses() const { return poses_; }
+
+  // JSON: robot, timestep, bodies, frames [{t, pos: [[x,y,z]...], quat: [[w,x,y,z]...]}], trace
+  void WriteJson(const std::string& path) const;
+
+ private:
+  const Robot* robot_;
+  double frame_period_;
+  bool trace_;
+  double next_frame_ = 0.0;
+  std::vector<double> frame_time_;
+  std::vector<double> poses_;  // per frame: nbody - 1 bodies x (3 position + 4 quaternion)
+  std::vector<double> step_time_;
+  std::vector<double> step_sensors_;
+  std::vector<double> step_controls_;
+};
+
+}  // namespace sigel::sim

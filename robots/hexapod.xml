@@ -1,0 +1,119 @@
+<!-- The paper's six-legged robot (section 4): 19 links on 18 hinges. A long torso carried by six
+     identical legs, three on the left and three on the right; each leg has three links: the
+     shoulder joint swings it horizontally (vertical axis), knee and ankle move it in the vertical
+     plane (horizontal axes). Passive joint springs hold the standing pose under zero torque. -->
+<mujoco model="hexapod">
+  <compiler angle="degree"/>
+  <option timestep="0.002" cone="elliptic" impratio="10"/>
+  <default>
+    <joint type="hinge" limited="true" damping="0.1" stiffness="5" armature="0.005"/>
+    <geom condim="3" friction="1.2 0.02 0.001" rgba="0.8 0.55 0.2 1"/>
+    <motor ctrllimited="true" ctrlrange="-1 1" gear="3"/>
+  </default>
+  <worldbody>
+    <light pos="0 0 4" dir="0 0 -1" directional="true"/>
+    <geom name="floor" type="plane" size="50 50 0.1" rgba="0.85 0.85 0.85 1"/>
+    <body name="torso" pos="0 0 0.139">
+      <freejoint name="root"/>
+      <geom name="torso" type="box" size="0.2 0.06 0.025" mass="1.5" rgba="0.3 0.4 0.7 1"/>
+      <body name="leg1_hip" pos="0.1500 0.0600 0" euler="0 0 90">
+        <joint name="leg1_shoulder" axis="0 0 1" range="-35 35"/>
+        <geom name="leg1_hip" type="capsule" fromto="0 0 0 0.04 0 0" size="0.018" mass="0.08"/>
+        <body name="leg1_thigh" pos="0.04 0 0">
+          <joint name="leg1_knee" axis="0 -1 0" range="-50 70"/>
+          <geom name="leg1_thigh" type="capsule" fromto="0 0 0 0.09 0 0" size="0.018" mass="0.12"/>
+          <body name="leg1_shin" pos="0.09 0 0">
+            <joint name="leg1_ankle" axis="0 -1 0" range="-60 60"/>
+            <geom name="leg1_shin" type="capsule" fromto="0 0 0 0 0 -0.10" size="0.018" mass="0.12"/>
+            <geom name="leg1_foot" type="sphere" pos="0 0 -0.12" size="0.02" mass="0.03"/>
+          </body>
+        </body>
+      </body>
+      <body name="leg2_hip" pos="0.0000 0.0600 0" euler="0 0 90">
+        <joint name="leg2_shoulder" axis="0 0 1" range="-35 35"/>
+        <geom name="leg2_hip" type="capsule" fromto="0 0 0 0.04 0 0" size="0.018" mass="0.08"/>
+        <body name="leg2_thigh" pos="0.04 0 0">
+          <joint name="leg2_knee" axis="0 -1 0" range="-50 70"/>
+          <geom name="leg2_thigh" type="capsule" fromto="0 0 0 0.09 0 0" size="0.018" mass="0.12"/>
+          <body name="leg2_shin" pos="0.09 0 0">
+            <joint name="leg2_ankle" axis="0 -1 0" range="-60 60"/>
+            <geom name="leg2_shin" type="capsule" fromto="0 0 0 0 0 -0.10" size="0.018" mass="0.12"/>
+            <geom name="leg2_foot" type="sphere" pos="0 0 -0.12" size="0.02" mass="0.03"/>
+          </body>
+        </body>
+      </body>
+      <body name="leg3_hip" pos="-0.1500 0.0600 0" euler="0 0 90">
+        <joint name="leg3_shoulder" axis="0 0 1" range="-35 35"/>
+        <geom name="leg3_hip" type="capsule" fromto="0 0 0 0.04 0 0" size="0.018" mass="0.08"/>
+        <body name="leg3_thigh" pos="0.04 0 0">
+          <joint name="leg3_knee" axis="0 -1 0" range="-50 70"/>
+          <geom name="leg3_thigh" type="capsule" fromto="0 0 0 0.09 0 0" size="0.018" mass="0.12"/>
+          <body name="leg3_shin" pos="0.09 0 0">
+            <joint name="leg3_ankle" axis="0 -1 0" range="-60 60"/>
+            <geom name="leg3_shin" type="capsule" fromto="0 0 0 0 0 -0.10" size="0.018" mass="0.12"/>
+            <geom name="leg3_foot" type="sphere" pos="0 0 -0.12" size="0.02" mass="0.03"/>
+          </body>
+        </body>
+      </body>
+      <body name="leg4_hip" pos="0.1500 -0.0600 0" euler="0 0 -90">
+        <joint name="leg4_shoulder" axis="0 0 1" range="-35 35"/>
+        <geom name="leg4_hip" type="capsule" fromto="0 0 0 0.04 0 0" size="0.018" mass="0.08"/>
+        <body name="leg4_thigh" pos="0.04 0 0">
+          <joint name="leg4_knee" axis="0 -1 0" range="-50 70"/>
+          <geom name="leg4_thigh" type="capsule" fromto="0 0 0 0.09 0 0" size="0.018" mass="0.12"/>
+          <body name="leg4_shin" pos="0.09 0 0">
+            <joint name="leg4_ankle" axis="0 -1 0" range="-60 60"/>
+            <geom name="leg4_shin" type="capsule" fromto="0 0 0 0 0 -0.10" size="0.018" mass="0.12"/>
+            <geom name="leg4_foot" type="sphere" pos="0 0 -0.12" size="0.02" mass="0.03"/>
+          </body>
+        </body>
+      </body>
+      <body name="leg5_hip" pos="0.0000 -0.0600 0" euler="0 0 -90">
+        <joint name="leg5_shoulder" axis="0 0 1" range="-35 35"/>
+        <geom name="leg5_hip" type="capsule" fromto="0 0 0 0.04 0 0" size="0.018" mass="0.08"/>
+        <body name="leg5_thigh" pos="0.04 0 0">
+          <joint name="leg5_knee" axis="0 -1 0" range="-50 70"/>
+          <geom name="leg5_thigh" type="capsule" fromto="0 0 0 0.09 0 0" size="0.018" mass="0.12"/>
+          <body name="leg5_shin" pos="0.09 0 0">
+            <joint name="leg5_ankle" axis="0 -1 0" range="-60 60"/>
+            <geom name="leg5_shin" type="capsule" fromto="0 0 0 0 0 -0.10" size="0.018" mass="0.12"/>
+            <geom name="leg5_foot" type="sphere" pos="0 0 -0.12" size="0.02" mass="0.03"/>
+          </body>
+        </body>
+      </body>
+      <body name="leg6_hip" pos="-0.1500 -0.0600 0" euler="0 0 -90">
+        <joint name="leg6_shoulder" axis="0 0 1" range="-35 35"/>
+        <geom name="leg6_hip" type="capsule" fromto="0 0 0 0.04 0 0" size="0.018" mass="0.08"/>
+        <body name="leg6_thigh" pos="0.04 0 0">
+          <joint name="leg6_knee" axis="0 -1 0" range="-50 70"/>
+          <geom name="leg6_thigh" type="capsule" fromto="0 0 0 0.09 0 0" size="0.018" mass="0.12"/>
+          <body name="leg6_shin" pos="0.09 0 0">
+            <joint name="leg6_ankle" axis="0 -1 0" range="-60 60"/>
+            <geom name="leg6_shin" type="capsule" fromto="0 0 0 0 0 -0.10" size="0.018" mass="0.12"/>
+            <geom name="leg6_foot" type="sphere" pos="0 0 -0.12" size="0.02" mass="0.03"/>
+          </body>
+        </body>
+      </body>
+    </body>
+  </worldbody>
+  <actuator>
+    <motor name="leg1_shoulder" joint="leg1_shoulder"/>
+    <motor name="leg1_knee" joint="leg1_knee"/>
+    <motor name="leg1_ankle" joint="leg1_ankle"/>
+    <motor name="leg2_shoulder" joint="leg2_shoulder"/>
+    <motor name="leg2_knee" joint="leg2_knee"/>
+    <motor name="leg2_ankle" joint="leg2_ankle"/>
+    <motor name="leg3_shoulder" joint="leg3_shoulder"/>
+    <motor name="leg3_knee" joint="leg3_knee"/>
+    <motor name="leg3_ankle" joint="leg3_ankle"/>
+    <motor name="leg4_shoulder" joint="leg4_shoulder"/>
+    <motor name="leg4_knee" joint="leg4_knee"/>
+    <motor name="leg4_ankle" joint="leg4_ankle"/>
+    <motor name="leg5_shoulder" joint="leg5_shoulder"/>
+    <motor name="leg5_knee" joint="leg5_knee"/>
+    <motor name="leg5_ankle" joint="leg5_ankle"/>
+    <motor name="leg6_shoulder" joint="leg6_shoulder"/>
+    <motor name="leg6_knee" joint="leg6_knee"/>
+    <motor name="leg6_ankle" joint="leg6_ankle"/>
+  </actuator>
+</mujoco>

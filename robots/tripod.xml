@@ -1,0 +1,70 @@
+<!-- The paper's three-legged robot (section 4): a round torso with three symmetrical legs at
+     120 degrees, the legs of the two-legged robot: shoulder (vertical axis), knee and ankle
+     (horizontal axes), disc feet. Passive joint springs hold the standing pose under zero torque. -->
+<mujoco model="tripod">
+  <compiler angle="degree"/>
+  <option timestep="0.002" cone="elliptic" impratio="10"/>
+  <default>
+    <joint type="hinge" limited="true" damping="0.1" stiffness="8" armature="0.005"/>
+    <geom condim="3" friction="1.2 0.02 0.001" rgba="0.8 0.55 0.2 1"/>
+    <motor ctrllimited="true" ctrlrange="-1 1" gear="4"/>
+  </default>
+  <worldbody>
+    <light pos="0 0 4" dir="0 0 -1" directional="true"/>
+    <geom name="floor" type="plane" size="50 50 0.1" rgba="0.85 0.85 0.85 1"/>
+    <body name="torso" pos="0 0 0.185">
+      <freejoint name="root"/>
+      <geom name="torso" type="cylinder" size="0.12 0.03" mass="1.6" rgba="0.3 0.4 0.7 1"/>
+      <body name="leg1_hip" pos="0.1200 0.0000 0" euler="0 0 0.0">
+        <joint name="leg1_shoulder" axis="0 0 1" range="-40 40"/>
+        <geom name="leg1_hip" type="capsule" fromto="0 0 0 0.05 0 0" size="0.018" mass="0.08"/>
+        <body name="leg1_thigh" pos="0.05 0 0">
+          <joint name="leg1_knee" axis="0 -1 0" range="-50 70"/>
+          <geom name="leg1_thigh" type="capsule" fromto="0 0 0 0.12 0 0" size="0.018" mass="0.12"/>
+          <body name="leg1_shin" pos="0.12 0 0">
+            <joint name="leg1_ankle" axis="0 -1 0" range="-60 60"/>
+            <geom name="leg1_shin" type="capsule" fromto="0 0 0 0 0 -0.16" size="0.018" mass="0.12"/>
+            <geom name="leg1_foot" type="cylinder" pos="0 0 -0.18" size="0.05 0.008" mass="0.05"/>
+          </body>
+        </body>
+      </body>
+      <body name="leg2_hip" pos="-0.0600 0.1039 0" euler="0 0 120.0">
+        <joint name="leg2_shoulder" axis="0 0 1" range="-40 40"/>
+        <geom name="leg2_hip" type="capsule" fromto="0 0 0 0.05 0 0" size="0.018" mass="0.08"/>
+        <body name="leg2_thigh" pos="0.05 0 0">
+          <joint name="leg2_knee" axis="0 -1 0" range="-50 70"/>
+          <geom name="leg2_thigh" type="capsule" fromto="0 0 0 0.12 0 0" size="0.018" mass="0.12"/>
+          <body name="leg2_shin" pos="0.12 0 0">
+            <joint name="leg2_ankle" axis="0 -1 0" range="-60 60"/>
+            <geom name="leg2_shin" type="capsule" fromto="0 0 0 0 0 -0.16" size="0.018" mass="0.12"/>
+            <geom name="leg2_foot" type="cylinder" pos="0 0 -0.18" size="0.05 0.008" mass="0.05"/>
+          </body>
+        </body>
+      </body>
+      <body name="leg3_hip" pos="-0.0600 -0.1039 0" euler="0 0 240.0">
+        <joint name="leg3_shoulder" axis="0 0 1" range="-40 40"/>
+        <geom name="leg3_hip" type="capsule" fromto="0 0 0 0.05 0 0" size="0.018" mass="0.08"/>
+        <body name="leg3_thigh" pos="0.05 0 0">
+          <joint name="leg3_knee" axis="0 -1 0" range="-50 70"/>
+          <geom name="leg3_thigh" type="capsule" fromto="0 0 0 0.12 0 0" size="0.018" mass="0.12"/>
+          <body name="leg3_shin" pos="0.12 0 0">
+            <joint name="leg3_ankle" axis="0 -1 0" range="-60 60"/>
+            <geom name="leg3_shin" type="capsule" fromto="0 0 0 0 0 -0.16" size="0.018" mass="0.12"/>
+            <geom name="leg3_foot" type="cylinder" pos="0 0 -0.18" size="0.05 0.008" mass="0.05"/>
+          </body>
+        </body>
+      </body>
+    </body>
+  </worldbody>
+  <actuator>
+    <motor name="leg1_shoulder" joint="leg1_shoulder"/>
+    <motor name="leg1_knee" joint="leg1_knee"/>
+    <motor name="leg1_ankle" joint="leg1_ankle"/>
+    <motor name="leg2_shoulder" joint="leg2_shoulder"/>
+    <motor name="leg2_knee" joint="leg2_knee"/>
+    <motor name="leg2_ankle" joint="leg2_ankle"/>
+    <motor name="leg3_shoulder" joint="leg3_shoulder"/>
+    <motor name="leg3_knee" joint="leg3_knee"/>
+    <motor name="leg3_ankle" joint="leg3_ankle"/>
+  </actuator>
+</mujoco>

@@ -1,0 +1,267 @@
+#include "sigel/config/experiment.h"
+
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <toml.hpp>
+
+#include "sigel/common/error.h"
+#include "sigel/vm/opcode.h"
+
+namespace sigel::config {
+
+namespace {
+
+// one TOML table: typed reads that name the key and line on error, and a check for unknown keys
+class Table {
+ public:
+  Table(const toml::value* value, std::string prefix, const std::string& source)
+      : value_(value), prefix_(std::move(prefix)), source_(source) {}
+
+  bool Has(const std::string& key) const { return value_ != nullptr && value_->contains(key); }
+
+  [[noreturn]] void Fail(const std::string& key, const std::string& message) const {
+    int line = 0;
+    if (Has(key)) line = static_cast<int>(value_->at(key).location().line());
+    const std::string where = line > 0 ? fmt::format("{}:{}", source_, line) : source_;
+    throw InputError(fmt::format("{}: {}{}: {}", where, prefix_, key, message));
+  }
+
+  void Read(const std::string& key, std::string& out) {
+    if (!Take(key)) return;
+    const toml::value& v = value_->at(key);
+    if (!v.is_string()) Fail(key, "expected a string");
+    out = v.as_string().str;
+  }
+  void Read(const std::string& key, bool& out) {
+    if (!Take(key)) return;
+    const toml::value& v = value_->at(key);
+    if (!v.is_boolean()) Fail(key, "expected true or false");
+    out = v.as_boolean();
+  }
+  void Read(const std::string& key, double& out) {
+    if (!Take(key)) return;
+    const toml::value& v = value_->at(key);
+    if (v.is_floating()) {
+      out = v.as_floating();
+    } else if (v.is_integer()) {
+      out = static_cast<double>(v.as_integer());
+    } else {
+      Fail(key, "expected a number");
+    }
+    if (!std::isfinite(out)) Fail(key, "must be finite");
+  }
+  void Read(const std::string& key, std::int64_t& out, std::int64_t lo, std::int64_t hi) {
+    if (!Take(key)) return;
+    const toml::value& v = value_->at(key);
+    if (!v.is_integer()) Fail(key, "expected an integer");
+    out = v.as_integer();
+    if (out < lo || out > hi) Fail(key, fmt::format("= {}: must be in {}..{}", out, lo, hi));
+  }
+  void Read(const std::string& key, int& out, int lo, int hi) {
+    std::int64_t wide = out;
+    Read(key, wide, lo, hi);
+    out = static_cast<int>(wide);
+  }
+  void Read(const std::string& key, std::vector<std::string>& out) {
+    if (!Take(key)) return;
+    const toml::value& v = value_->at(key);
+    if (!v.is_array()) Fail(key, "expected an array of strings");
+    out.clear();
+    for (const toml::value& item : v.as_array()) {
+      if (!item.is_string()) Fail(key, "expected an array of strings");
+      out.push_back(item.as_string().str);
+    }
+  }
+  Table Sub(const std::string& key) {
+    if (!Take(key)) return {nullptr, prefix_ + key + ".", source_};
+    const toml::value& v = value_->at(key);
+    if (!v.is_table()) Fail(key, "expected a table");
+    return {&v, prefix_ + key + ".", source_};
+  }
+  // every key of the table, for tables whose keys are data (instruction weights)
+  std::vector<std::string> Keys() {
+    std::vector<std::string> keys;
+    if (value_ == nullptr) return keys;
+    for (const auto& [k, v] : value_->as_table()) keys.push_back(k);
+    return keys;
+  }
+  void RejectUnknown() const {
+    if (value_ == nullptr) return;
+    for (const auto& [k, v] : value_->as_table()) {
+      if (taken_.count(k) == 0) Fail(k, "unknown key");
+    }
+  }
+
+ private:
+  bool Take(const std::string& key) {
+    taken_.insert(key);
+    return Has(key);
+  }
+
+  const toml::value* value_;
+  std::string prefix_;
+  const std::string& source_;
+  std::set<std::string> taken_;
+};
+
+void ReadController(Table t, vm::ControllerDef& c) {
+  t.Read("registers", c.registers, 1, vm::kMaxRegisters);
+  t.Read("register_bits", c.register_bits, 1, vm::kMaxRegisterBits);
+  t.Read("max_delay_ms", c.max_delay_ms, 0, 3'600'000);
+  t.Read("instruction_time", c.instruction_time);
+  t.Read("move_time", c.move_time);
+  if (t.Has("instructions")) {
+    Table weights = t.Sub("instructions");
+    c.language = vm::Language::Empty();
+    for (const std::string& key : weights.Keys()) {
+      const auto op = vm::ParseMnemonic(key);
+      if (!op)
+        weights.Fail(key, "unknown instruction (ADD SUB MUL DIV MOD COPY LOAD CMP JMP DELAY NOP SENSE MOVE MAX MIN)");
+      int w = 0;
+      weights.Read(key, w, 0, 1'000'000);
+      c.language.SetWeight(*op, static_cast<std::uint32_t>(w));
+    }
+  }
+  t.RejectUnknown();
+}
+
+[[noreturn]] void Bad(const std::string& source, const std::string& key, const std::string& message) {
+  throw InputError(fmt::format("{}: {}: {}", source, key, message));
+}
+
+}  // namespace
+
+Experiment ParseExperiment(const std::string& text, const std::string& source) {
+  toml::value root;
+  try {
+    std::istringstream in(text);
+    root = toml::parse(in, source);
+  } catch (const toml::syntax_error& e) {
+    throw InputError(fmt::format("{}: TOML syntax error: {}", source, e.what()));
+  }
+  Experiment e;
+  Table top(&root, "", source);
+  top.Read("name", e.name);
+  std::int64_t seed = 1;
+  top.Read("seed", seed, 0, std::numeric_limits<std::int64_t>::max());
+  e.seed = static_cast<std::uint64_t>(seed);
+  top.Read("runs", e.runs, 1, 10000);
+
+  Table robot = top.Sub("robot");
+  robot.Read("model", e.robot.model);
+  robot.Read("lock_joints", e.robot.lock_joints);
+  robot.Read("torso", e.robot.torso);
+  robot.Read("sense_orientation", e.robot.sense_orientation);
+  robot.Read("sense_contacts", e.robot.sense_contacts);
+  robot.Read("motor_torque", e.robot.motor_torque);
+  robot.RejectUnknown();
+
+  Table simulation = top.Sub("simulation");
+  simulation.Read("timestep", e.simulation.timestep);
+  simulation.Read("duration", e.simulation.duration);
+  simulation.RejectUnknown();
+
+  ReadController(top.Sub("controller"), e.controller);
+
+  Table evolution = top.Sub("evolution");
+  evolution.Read("population", e.evolution.population, 2, 1'000'000);
+  evolution.Read("generations", e.evolution.generations, 0, 10'000'000);
+  evolution.Read("tournaments_per_generation", e.evolution.tournaments_per_generation);
+  evolution.Read("min_length", e.evolution.min_length, 1, 100'000);
+  evolution.Read("max_length", e.evolution.max_length, 1, 100'000);
+  evolution.Read("reproduction", e.evolution.reproduction, 0, 1'000'000);
+  evolution.Read("mutation", e.evolution.mutation, 0, 1'000'000);
+  evolution.Read("crossover", e.evolution.crossover, 0, 1'000'000);
+  evolution.Read("segment_swap", e.evolution.segment_swap);
+  evolution.RejectUnknown();
+
+  Table fitness = top.Sub("fitness");
+  std::string function{sim::FitnessName(e.fitness.function)};
+  fitness.Read("function", function);
+  try {
+    e.fitness.function = sim::ParseFitnessName(function);
+  } catch (const InputError&) {
+    fitness.Fail(
+        "function",
+        fmt::format("\"{}\" is unknown; one of nice_walking, distance, real_speed, force, adaptive", function));
+  }
+  fitness.Read("height_band", e.fitness.height_band);
+  fitness.RejectUnknown();
+
+  Table init = top.Sub("init");
+  init.Read("import", e.init.import);
+  init.Read("import_fraction", e.init.import_fraction);
+  init.RejectUnknown();
+  top.RejectUnknown();
+
+  Validate(e, source);
+  return e;
+}
+
+void Validate(const Experiment& e, const std::string& source) {
+  if (e.name.empty()) Bad(source, "name", "must not be empty");
+  if (e.robot.model.empty()) Bad(source, "robot.model", "must name a built-in robot or a model file");
+  if (e.robot.motor_torque < 0.0) Bad(source, "robot.motor_torque", "must be 0 (automatic) or positive");
+  if (!(e.simulation.timestep > 0.0 && e.simulation.timestep <= 0.1)) {
+    Bad(source, "simulation.timestep", fmt::format("= {}: must be in (0, 0.1] s", e.simulation.timestep));
+  }
+  if (!(e.simulation.duration > 0.0 && e.simulation.duration <= 1e5)) {
+    Bad(source, "simulation.duration", fmt::format("= {}: must be in (0, 100000] s", e.simulation.duration));
+  }
+  try {
+    vm::Validate(e.controller);
+  } catch (const InputError& error) {
+    throw InputError(fmt::format("{}: {}", source, error.what()));
+  }
+  const evo::EvolutionDef& v = e.evolution;
+  if (!(v.tournaments_per_generation > 0.0 && v.tournaments_per_generation <= 1000.0)) {
+    Bad(source, "evolution.tournaments_per_generation", "must be in (0, 1000]");
+  }
+  if (v.min_length > v.max_length) {
+    Bad(source, "evolution.min_length",
+        fmt::format("= {} exceeds evolution.max_length = {}", v.min_length, v.max_length));
+  }
+  if (v.reproduction + v.mutation + v.crossover == 0) {
+    Bad(source, "evolution.reproduction", "reproduction, mutation and crossover weights are all 0");
+  }
+  if (v.crossover > 0 && v.population < 4) Bad(source, "evolution.population", "crossover needs at least 4");
+  if (!(v.segment_swap >= 0.0 && v.segment_swap <= 1.0)) Bad(source, "evolution.segment_swap", "must be in [0, 1]");
+  if (evo::TournamentsPerGeneration(v) < 1) {
+    Bad(source, "evolution.tournaments_per_generation", "gives no tournament at this population size");
+  }
+  if (!(e.fitness.height_band > 0.0)) Bad(source, "fitness.height_band", "must be positive");
+  if (!(e.init.import_fraction >= 0.0 && e.init.import_fraction <= 1.0)) {
+    Bad(source, "init.import_fraction", "must be in [0, 1]");
+  }
+  if (e.init.import_fraction > 0.0 && e.init.import.empty()) {
+    Bad(source, "init.import", "import_fraction is above 0 but nothing is imported");
+  }
+}
+
+Experiment LoadExperiment(const std::string& path) {
+  std::ifstream file(path);
+  if (!file) throw InputError(fmt::format("{}: cannot open experiment file", path));
+  std::stringstream text;
+  text << file.rdbuf();
+  Experiment e = ParseExperiment(text.str(), path);
+  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  auto relative = [&](std::string& p) {
+    if (!p.empty() && std::filesystem::path(p).is_relative()) p = (dir / p).lexically_normal().string();
+  };
+  if (e.robot.model.find('/') != std::string::npos || e.robot.model.find('.') != std::string::npos) {
+    relative(e.robot.model);
+  }
+  relative(e.init.import);
+  return e;
+}
+
+}  // namespace sigel::config

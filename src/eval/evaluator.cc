@@ -1,0 +1,29 @@
+#include "sigel/eval/evaluator.h"
+
+#include <cassert>
+
+#include "sigel/vm/decoded_program.h"
+
+namespace sigel::eval {
+
+sim::EpisodeResult Evaluate(const EvalSetup& setup, sim::Episode& episode, const vm::Program& program) {
+  const vm::DecodedProgram decoded = vm::Decode(program, setup.controller);
+  return episode.Run(*setup.robot, decoded, setup.simulation, setup.fitness);
+}
+
+SerialEvaluator::SerialEvaluator(const EvalSetup& setup) : setup_(setup), episode_(*setup.robot) {}
+
+void SerialEvaluator::Submit(std::uint64_t id, const vm::Program& program) { queue_.emplace_back(id, program); }
+
+EvalOutcome SerialEvaluator::Receive() {
+  assert(next_ < queue_.size() && "Receive without an outstanding job");
+  const auto& [id, program] = queue_[next_++];
+  EvalOutcome out{id, Evaluate(setup_, episode_, program)};
+  if (next_ == queue_.size()) {
+    queue_.clear();
+    next_ = 0;
+  }
+  return out;
+}
+
+}  // namespace sigel::eval

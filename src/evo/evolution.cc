@@ -1,0 +1,292 @@
+#include "sigel/evo/evolution.h"
+
+#include <algorithm>
+#include <cassert>
+#include <chrono>
+#include <cstdint>
+#include <cstring>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "sigel/evo/tournament.h"
+#include "sigel/evo/variation.h"
+#include "sigel/vm/program_binary.h"
+#include "sigel/vm/program_generator.h"
+
+namespace sigel::evo {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+// the part of a generation that waits for results, kept apart from the calling thread's busy time
+class Waiting {
+ public:
+  eval::EvalOutcome Receive(eval::Evaluator& evaluator) {
+    const auto start = Clock::now();
+    eval::EvalOutcome out = evaluator.Receive();
+    waited_ += Clock::now() - start;
+    return out;
+  }
+  double seconds() const { return Seconds(waited_); }
+
+ private:
+  Clock::duration waited_{};
+};
+
+// one generation's tournaments on the dependency schedule
+class Schedule {
+ public:
+  Schedule(Population& population, std::vector<TournamentPlan> plans, const EvolutionDef& def,
+           const vm::Language& language, int generation, eval::Evaluator& evaluator)
+      : population_(population),
+        plans_(std::move(plans)),
+        def_(def),
+        language_(language),
+        generation_(generation),
+        evaluator_(evaluator),
+        queue_(population.size()),
+        cursor_(population.size(), 0),
+        played_(plans_.size(), false) {
+    for (std::size_t t = 0; t < plans_.size(); ++t) {
+      for (int i = 0; i < plans_[t].player_count(); ++i) queue_[Slot(t, i)].push_back(t);
+    }
+  }
+
+  void Run(GenerationStats& stats, Waiting& waiting) {
+    for (std::size_t t = 0; t < plans_.size(); ++t) TryPlay(t);
+    while (played_count_ < plans_.size() || !pending_.empty()) {
+      assert(!pending_.empty() && "tournaments left but nothing to wait for");
+      const eval::EvalOutcome outcome = waiting.Receive(evaluator_);
+      const auto it = pending_.find(outcome.id);
+      assert(it != pending_.end());
+      const std::size_t slot = it->second;
+      pending_.erase(it);
+      population_[slot].fitness = outcome.result.fitness;
+      population_[slot].evaluated = true;
+      ++stats.evaluations;
+      stats.simulated_steps += outcome.result.steps;
+      TryNext(slot);
+    }
+  }
+
+ private:
+  std::size_t Slot(std::size_t t, int i) const { return static_cast<std::size_t>(plans_[t].players[static_cast<std::size_t>(i)]); }
+
+  bool Ready(std::size_t t) const {
+    if (played_[t]) return false;
+    for (int i = 0; i < plans_[t].player_count(); ++i) {
+      const std::size_t s = Slot(t, i);
+      if (queue_[s][cursor_[s]] != t || !population_[s].evaluated) return false;
+    }
+    return true;
+  }
+
+  void TryNext(std::size_t slot) {
+    if (cursor_[slot] < queue_[slot].size()) TryPlay(queue_[slot][cursor_[slot]]);
+  }
+
+  void TryPlay(std::size_t first) {
+    std::vector<std::size_t> work{first};
+    while (!work.empty()) {
+      const std::size_t t = work.back();
+      work.pop_back();
+      if (!Ready(t)) continue;
+      Play(t);
+      for (int i = 0; i < plans_[t].player_count(); ++i) {
+        const std::size_t s = Slot(t, i);
+        ++cursor_[s];
+        if (cursor_[s] < queue_[s].size()) work.push_back(queue_[s][cursor_[s]]);
+      }
+    }
+  }
+
+  // the better of two slots; a tie goes to the one drawn first
+  std::pair<std::size_t, std::size_t> Contest(std::size_t first, std::size_t second) const {
+    return population_[first].fitness >= population_[second].fitness ? std::pair{first, second}
+                                                                     : std::pair{second, first};
+  }
+
+  void Place(std::size_t slot, vm::Program program, std::uint64_t id, Origin origin, std::uint64_t p1,
+             std::uint64_t p2) {
+    Individual& child = population_[slot];
+    child.program = std::move(program);
+    child.id = id;
+    child.parent1 = p1;
+    child.parent2 = p2;
+    child.origin = origin;
+    child.generation = generation_;
+    child.evaluated = false;
+    child.fitness = 0.0;
+    pending_[id] = slot;
+    evaluator_.Submit(id, child.program);
+  }
+
+  void Play(std::size_t t) {
+    const TournamentPlan& plan = plans_[t];
+    played_[t] = true;
+    ++played_count_;
+    Rng rng(plan.seed);
+    const LengthLimits limits{static_cast<std::size_t>(def_.min_length), static_cast<std::size_t>(def_.max_length)};
+    const auto [w1, l1] = Contest(Slot(t, 0), Slot(t, 1));
+    if (plan.op == Operator::kCrossover) {
+      const auto [w2, l2] = Contest(Slot(t, 2), Slot(t, 3));
+      const bool swap = rng.Unit() < def_.segment_swap;
+      auto children = swap ? SegmentSwap(population_[w1].program, population_[w2].program, limits, language_, rng)
+                           : OnePointCrossover(population_[w1].program, population_[w2].program, limits, language_, rng);
+      const std::uint64_t a = population_[w1].id;
+      const std::uint64_t b = population_[w2].id;
+      Place(l1, std::move(children.first), plan.first_id, Origin::kCrossover, a, b);
+      Place(l2, std::move(children.second), plan.first_id + 1, Origin::kCrossover, a, b);
+      return;
+    }
+    if (plan.op == Operator::kMutation) {
+      Place(l1, Mutate(population_[w1].program, limits, language_, rng), plan.first_id, Origin::kMutation,
+            population_[w1].id, kNoParent);
+      return;
+    }
+    // reproduction: a copy, fitness and all
+    Individual copy = population_[w1];
+    copy.parent1 = copy.id;
+    copy.parent2 = kNoParent;
+    copy.id = plan.first_id;
+    copy.origin = Origin::kReproduction;
+    copy.generation = generation_;
+    population_[l1] = std::move(copy);
+  }
+
+  Population& population_;
+  std::vector<TournamentPlan> plans_;
+  const EvolutionDef& def_;
+  const vm::Language& language_;
+  int generation_;
+  eval::Evaluator& evaluator_;
+  std::vector<std::vector<std::size_t>> queue_;  // per slot: the tournaments on it, in order
+  std::vector<std::size_t> cursor_;               // per slot: the next of them to play
+  std::vector<bool> played_;
+  std::size_t played_count_ = 0;
+  std::unordered_map<std::uint64_t, std::size_t> pending_;  // evaluation id -> slot
+};
+
+}  // namespace
+
+std::string_view OriginName(Origin origin) {
+  switch (origin) {
+    case Origin::kRandom:
+      return "random";
+    case Origin::kImport:
+      return "import";
+    case Origin::kReproduction:
+      return "reproduction";
+    case Origin::kMutation:
+      return "mutation";
+    case Origin::kCrossover:
+      return "crossover";
+  }
+  return "?";
+}
+
+std::uint64_t RunSeed(std::uint64_t seed, int run) {
+  std::uint64_t state = seed;
+  std::uint64_t out = 0;
+  for (int i = 0; i <= run; ++i) out = SplitMix64(state);
+  return out;
+}
+
+Evolution::Evolution(const EvolutionDef& def, const vm::Language& language, std::uint64_t seed,
+                     const std::vector<vm::Program>& imported, int import_count)
+    : def_(def), language_(language), master_(seed) {
+  population_.resize(static_cast<std::size_t>(def.population));
+  for (std::size_t i = 0; i < population_.size(); ++i) {
+    Individual& ind = population_[i];
+    Rng stream(master_.Next());
+    ind.id = next_id_++;
+    if (static_cast<int>(i) < import_count && !imported.empty()) {
+      ind.program = imported[i % imported.size()];
+      ind.origin = Origin::kImport;
+    } else {
+      ind.program = vm::RandomProgram(language, static_cast<std::size_t>(def.min_length),
+                                      static_cast<std::size_t>(def.max_length), stream);
+    }
+  }
+}
+
+GenerationStats Evolution::EvaluatePopulation(eval::Evaluator& evaluator) {
+  const auto start = Clock::now();
+  GenerationStats stats;
+  stats.generation = generation_;
+  Waiting waiting;
+  std::unordered_map<std::uint64_t, std::size_t> pending;
+  for (std::size_t i = 0; i < population_.size(); ++i) {
+    if (population_[i].evaluated) continue;
+    pending[population_[i].id] = i;
+    evaluator.Submit(population_[i].id, population_[i].program);
+  }
+  while (!pending.empty()) {
+    const eval::EvalOutcome outcome = waiting.Receive(evaluator);
+    const auto it = pending.find(outcome.id);
+    assert(it != pending.end());
+    population_[it->second].fitness = outcome.result.fitness;
+    population_[it->second].evaluated = true;
+    pending.erase(it);
+    ++stats.evaluations;
+    stats.simulated_steps += outcome.result.steps;
+  }
+  stats.wall_seconds = Seconds(Clock::now() - start);
+  stats.busy_seconds = stats.wall_seconds - waiting.seconds();
+  return Stats(stats);
+}
+
+GenerationStats Evolution::RunGeneration(eval::Evaluator& evaluator) {
+  const auto start = Clock::now();
+  ++generation_;
+  GenerationStats stats;
+  stats.generation = generation_;
+  Waiting waiting;
+  Schedule schedule(population_, DrawGeneration(def_, master_, next_id_), def_, language_, generation_, evaluator);
+  schedule.Run(stats, waiting);
+  stats.wall_seconds = Seconds(Clock::now() - start);
+  stats.busy_seconds = stats.wall_seconds - waiting.seconds();
+  return Stats(stats);
+}
+
+GenerationStats Evolution::Stats(const GenerationStats& partial) const {
+  GenerationStats s = partial;
+  if (population_.empty()) return s;
+  s.best = s.worst = population_.front().fitness;
+  double sum = 0.0;
+  for (const Individual& ind : population_) {
+    s.best = std::max(s.best, ind.fitness);
+    s.worst = std::min(s.worst, ind.fitness);
+    sum += ind.fitness;
+  }
+  s.mean = sum / static_cast<double>(population_.size());
+  return s;
+}
+
+const Individual& Evolution::Best() const {
+  assert(!population_.empty());
+  // the first of the best, so that ties resolve the same way everywhere
+  return *std::max_element(population_.begin(), population_.end(),
+                           [](const Individual& a, const Individual& b) { return a.fitness < b.fitness; });
+}
+
+std::string Evolution::Digest() const {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  auto mix = [&h](std::uint8_t byte) { h = (h ^ byte) * 0x100000001b3ULL; };
+  for (const Individual& ind : population_) {
+    for (std::uint8_t b : vm::EncodeProgram(ind.program)) mix(b);
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, &ind.fitness, sizeof bits);
+    for (int k = 0; k < 8; ++k) mix(static_cast<std::uint8_t>(bits >> (8 * k)));
+    mix(ind.evaluated ? 1 : 0);
+  }
+  return fmt::format("{:016x}", h);
+}
+
+}  // namespace sigel::evo

@@ -1,0 +1,98 @@
+#include "sigel/sim/episode.h"
+
+#include <mujoco/mujoco.h>
+
+#include <cmath>
+#include <cstdint>
+
+#include "sigel/common/error.h"
+#include "sigel/sim/mujoco_errors.h"
+
+namespace sigel::sim {
+
+namespace {
+
+bool AnyWarning(const mjData& d) {
+  for (const mjWarningStat& w : d.warning) {
+    if (w.number > 0) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+Episode::Episode(const Robot& robot)
+    : data_(mj_makeData(&robot.model())), sensors_(robot.channels().size()), hold_until_(robot.actuators().size(), 0) {
+  if (!data_) throw InputError(robot.path() + ": MuJoCo could not allocate simulation data");
+}
+
+EpisodeResult Episode::Run(const Robot& robot, const vm::DecodedProgram& program, const SimulationDef& sim,
+                           const FitnessDef& fitness, Trajectory* record) {
+  const mjModel& m = robot.model();
+  mjData& d = *data_;
+  const vm::Ticks step = vm::SecondsToTicks(m.opt.timestep);
+  const auto steps = static_cast<std::int64_t>(std::llround(sim.duration / m.opt.timestep));
+  commands_.resize(program.MaxCommandsPerRun(step));  // allocates only when a longer MOVE table is needed
+  const int nu = static_cast<int>(robot.actuators().size());
+
+  robot.Reset(d);
+  machine_.Reset(program);
+  std::fill(hold_until_.begin(), hold_until_.end(), 0);
+  meter_.Start(fitness, m, d, robot.torso(), steps);
+
+  EpisodeResult result;
+  bool valid = true;
+  if (record != nullptr) {
+    robot.ReadSensors(d, sensors_);
+    record->Record(d, sensors_);
+  }
+  try {
+    for (std::int64_t k = 0; k < steps; ++k) {
+      const vm::Ticks now = machine_.now();
+      for (int a = 0; a < nu; ++a) {
+        const auto ua = static_cast<std::size_t>(a);
+        if (hold_until_[ua] != 0 && hold_until_[ua] <= now) {
+          d.ctrl[a] = robot.actuators()[ua].rest;
+          hold_until_[ua] = 0;
+        }
+      }
+      robot.ReadSensors(d, sensors_);
+      const std::size_t n = machine_.Run(program, step, sensors_, nu, commands_);
+      for (std::size_t i = 0; i < n; ++i) {
+        const vm::ActuatorCommand& c = commands_[i];
+        d.ctrl[c.actuator] = robot.Control(c.actuator, c.value);
+        if (robot.actuators()[static_cast<std::size_t>(c.actuator)].kind == ActuatorKind::kForce) {
+          hold_until_[static_cast<std::size_t>(c.actuator)] = c.time + program.move_duration;
+        }
+      }
+      mj_step(&m, &d);
+      ++result.steps;
+      if (record != nullptr) record->Record(d, sensors_);
+      if (AnyWarning(d)) {
+        result.end_reason = EndReason::kMujocoWarning;
+        valid = false;
+        break;
+      }
+      const mjtNum* p = d.xpos + 3 * robot.torso();
+      if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
+        result.end_reason = EndReason::kNonFinite;
+        valid = false;
+        break;
+      }
+      if (!meter_.Observe(m, d)) {
+        result.end_reason = meter_.stop_reason();
+        break;
+      }
+    }
+  } catch (const MujocoError&) {
+    result.end_reason = EndReason::kMujocoError;
+    valid = false;
+  }
+  TakeMujocoWarning();
+  result.simulated_seconds = static_cast<double>(result.steps) * m.opt.timestep;
+  result.fitness = meter_.Finish(d, sim.duration, valid);
+  result.distance = valid ? meter_.Distance(d) : 0.0;
+  return result;
+}
+
+}  // namespace sigel::sim

@@ -1,0 +1,11 @@
+<mujoco>
+  <worldbody>
+    <body pos="0 0 1">
+      <freejoint/>
+      <geom type="box" size=".1 .1 .1"/>
+    </body>
+  </worldbody>
+  <actuator>
+    <motor joint="knee"/>
+  </actuator>
+</mujoco>

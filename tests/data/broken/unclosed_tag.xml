@@ -1,0 +1,4 @@
+<mujoco>
+  <worldbody>
+    <body>
+</mujoco>

@@ -1,0 +1,5 @@
+<mujoco>
+  <worldbody>
+    <thing name="x"/>
+  </worldbody>
+</mujoco>

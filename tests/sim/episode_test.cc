@@ -1,0 +1,152 @@
+#include "sigel/sim/episode.h"
+
+#include <mujoco/mujoco.h>
+
+#include <cstring>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "sigel/common/rng.h"
+#include "sigel/sim/trajectory.h"
+#include "sigel/vm/program_generator.h"
+#include "tests/sim/sim_test_util.h"
+
+namespace sigel::sim {
+namespace {
+
+using testing::DataPath;
+using testing::DecodeText;
+using testing::LoadBuiltin;
+using testing::SimTest;
+
+bool SameBits(const EpisodeResult& a, const EpisodeResult& b) {
+  return std::memcmp(&a.fitness, &b.fitness, sizeof(double)) == 0 &&
+         std::memcmp(&a.distance, &b.distance, sizeof(double)) == 0 && a.steps == b.steps &&
+         a.end_reason == b.end_reason;
+}
+
+TEST_F(SimTest, OscillatingProgramWalksTheQuadrupedAMeasurableDistance) {
+  const Robot robot = LoadBuiltin("quadruped");
+  Episode episode(robot);
+  SimulationDef sim;
+  sim.duration = 10.0;
+  const EpisodeResult r = episode.Run(
+      robot,
+      vm::Decode(vm::LoadProgramFile(std::string(SIGEL_SOURCE_DIR) + "/experiments/programs/oscillator.txt"), {}), sim,
+      FitnessDef{});
+  EXPECT_EQ(r.end_reason, EndReason::kDuration);
+  EXPECT_EQ(r.steps, 5000);
+  EXPECT_GT(r.distance, 0.1);
+  EXPECT_DOUBLE_EQ(r.fitness, r.distance / 10.0);
+}
+
+TEST_F(SimTest, EpisodesAreBitIdenticalAcrossCallsAndThreads) {
+  const Robot robot = LoadBuiltin("quadruped");
+  vm::ControllerDef controller;
+  controller.language = vm::Language::SigelWalking();
+  SimulationDef sim;
+  sim.duration = 3.0;
+  std::vector<vm::DecodedProgram> programs;
+  Rng rng(99);
+  for (int i = 0; i < 4; ++i)
+    programs.push_back(vm::Decode(vm::RandomProgram(controller.language, 100, 300, rng), controller));
+
+  std::vector<EpisodeResult> serial;
+  Episode episode(robot);
+  for (const auto& p : programs) serial.push_back(episode.Run(robot, p, sim, FitnessDef{}));
+  // the same episode object again, in reverse order: no state leaks from one run to the next
+  for (std::size_t i = programs.size(); i-- > 0;) {
+    EXPECT_TRUE(SameBits(episode.Run(robot, programs[i], sim, FitnessDef{}), serial[i])) << i;
+  }
+  // two threads share the read-only robot, each with its own episode
+  std::vector<EpisodeResult> threaded(programs.size());
+  auto work = [&](std::size_t first) {
+    Episode own(robot);
+    for (std::size_t i = first; i < programs.size(); i += 2)
+      threaded[i] = own.Run(robot, programs[i], sim, FitnessDef{});
+  };
+  std::thread a(work, 0);
+  std::thread b(work, 1);
+  a.join();
+  b.join();
+  for (std::size_t i = 0; i < programs.size(); ++i) EXPECT_TRUE(SameBits(threaded[i], serial[i])) << i;
+  double moved = 0.0;
+  for (const auto& r : serial) moved += r.distance;
+  EXPECT_GT(moved, 0.0);
+}
+
+TEST_F(SimTest, TorqueLastsMoveTimeThenReturnsToRest) {
+  const Robot robot = LoadBuiltin("quadruped");
+  Episode episode(robot);
+  Trajectory trace(robot, 0.0, true);
+  SimulationDef sim;
+  sim.duration = 0.5;
+  vm::ControllerDef controller;
+  controller.move_time = 0.1;
+  // one MOVE at t = 2 ms (after LOAD, LOAD), then a long wait
+  episode.Run(robot, DecodeText("CMP 0,0\nLOAD 0,127\nMOVE 1\nLOAD 2,127\nDELAY 2\nJMP -2\n", controller), sim,
+              FitnessDef{}, &trace);
+  const std::size_t nu = robot.actuators().size();
+  auto ctrl0 = [&](std::size_t row) { return trace.controls()[row * nu]; };
+  // row k + 1 is step k, covering [2k, 2k + 2) ms; the MOVE starts at 2 ms: steps 1..50 hold it
+  EXPECT_EQ(ctrl0(1), 0.0);
+  EXPECT_EQ(ctrl0(2), 1.0);
+  EXPECT_EQ(ctrl0(51), 1.0);
+  EXPECT_EQ(ctrl0(52), 0.0);
+  EXPECT_EQ(ctrl0(200), 0.0);
+}
+
+TEST_F(SimTest, LeavingTheHeightBandEndsTheEpisodeWithFitnessZero) {
+  const Robot robot = LoadBuiltin("quadruped");
+  Episode episode(robot);
+  SimulationDef sim;
+  sim.duration = 10.0;
+  FitnessDef fitness;
+  fitness.height_band = 0.005;
+  const EpisodeResult r = episode.Run(robot, DecodeText(testing::kCycleActuators), sim, fitness);
+  EXPECT_EQ(r.end_reason, EndReason::kHeightBand);
+  EXPECT_EQ(r.fitness, 0.0);
+  EXPECT_LT(r.steps, 5000);
+  fitness.function = FitnessFunction::kDistance;  // no height rule
+  EXPECT_EQ(episode.Run(robot, DecodeText(testing::kCycleActuators), sim, fitness).end_reason, EndReason::kDuration);
+}
+
+TEST(Episode, BlowUpsEndWithAFlagNeverACrash) {
+  InstallMujocoHandlers();
+  SimulationDef sim;
+  sim.duration = 2.0;
+  RobotDef def;
+  def.model = DataPath("unstable.xml");
+  const Robot unstable = Robot::Load(def, 0.01);
+  Episode e1(unstable);
+  const EpisodeResult r1 = e1.Run(unstable, DecodeText("LOAD 0,127\nMOVE 1\n"), sim, FitnessDef{});
+  EXPECT_EQ(r1.end_reason, EndReason::kMujocoWarning);
+  EXPECT_EQ(r1.fitness, 0.0);
+  EXPECT_LT(r1.steps, 200);
+  def.model = DataPath("tiny_stack.xml");
+  const Robot tiny = Robot::Load(def, 0.002);
+  Episode e2(tiny);
+  const EpisodeResult r2 = e2.Run(tiny, DecodeText("LOAD 0,127\nMOVE 1\n"), sim, FitnessDef{});
+  EXPECT_EQ(r2.end_reason, EndReason::kMujocoError);
+  EXPECT_EQ(r2.fitness, 0.0);
+  TakeMujocoWarning();
+}
+
+TEST_F(SimTest, TrajectoryRecordsPosesAtItsFrameRate) {
+  const Robot robot = LoadBuiltin("hopper");
+  Episode episode(robot);
+  Trajectory frames(robot, 25.0, false);
+  SimulationDef sim;
+  sim.duration = 2.0;
+  episode.Run(robot, DecodeText(testing::kCycleActuators), sim, FitnessDef{}, &frames);
+  EXPECT_EQ(frames.frames(), 51u);  // t = 0, 0.04, ..., 2.0
+  EXPECT_EQ(frames.traced_steps(), 0u);
+  EXPECT_EQ(frames.poses().size(), 51u * 2 * 7);
+  EXPECT_NEAR(frames.poses()[2], 0.026, 1e-9);  // torso z at the start pose
+  EXPECT_NEAR(frames.poses()[3], 1.0, 1e-9);    // quaternion w
+}
+
+}  // namespace
+}  // namespace sigel::sim

@@ -1,0 +1,320 @@
+#include "sigel/sim/robot.h"
+
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "sigel/common/error.h"
+#include "sigel/sim/episode.h"
+#include "sigel/sim/trajectory.h"
+#include "tests/sim/sim_test_util.h"
+
+namespace sigel::sim {
+namespace {
+
+using testing::DataPath;
+using testing::DataPtr;
+using testing::DecodeText;
+using testing::kCycleActuators;
+using testing::LoadBuiltin;
+using testing::SimTest;
+
+const std::vector<std::string> kPaperRobots = {"hopper", "caterpillar", "biped", "tripod", "quadruped", "hexapod"};
+
+class BuiltinRobot : public SimTest, public ::testing::WithParamInterface<std::string> {};
+
+TEST_P(BuiltinRobot, StandsStillForFiveSecondsUnderZeroTorque) {
+  const Robot robot = LoadBuiltin(GetParam());
+  const mjModel& m = robot.model();
+  DataPtr d(mj_makeData(&m));
+  robot.Reset(*d);
+  const auto settle = static_cast<int>(0.5 / m.opt.timestep);
+  const auto steps = static_cast<int>(5.0 / m.opt.timestep);
+  for (int i = 0; i < settle; ++i) mj_step(&m, d.get());
+  const double x0 = d->xpos[3 * robot.torso()];
+  const double y0 = d->xpos[3 * robot.torso() + 1];
+  const double z0 = d->xpos[3 * robot.torso() + 2];
+  double worst_z = 0.0;
+  double worst_xy = 0.0;
+  for (int i = 0; i < steps; ++i) {
+    for (int a = 0; a < m.nu; ++a) d->ctrl[a] = 0.0;
+    mj_step(&m, d.get());
+    const mjtNum* p = d->xpos + 3 * robot.torso();
+    worst_z = std::max(worst_z, std::abs(p[2] - z0));
+    worst_xy = std::max(worst_xy, std::hypot(p[0] - x0, p[1] - y0));
+  }
+  EXPECT_GT(z0, 0.02);
+  EXPECT_LT(worst_z, 2e-3) << "torso height not steady";
+  EXPECT_LT(worst_xy, 2e-3) << "torso drifts";
+  for (int w = 0; w < mjNWARNING; ++w) EXPECT_EQ(d->warning[w].number, 0) << "warning " << w;
+}
+
+TEST_P(BuiltinRobot, EveryJointIsMovedByAScriptedProgram) {
+  const Robot robot = LoadBuiltin(GetParam());
+  Episode episode(robot);
+  Trajectory trace(robot, 0.0, true);
+  SimulationDef sim;
+  sim.duration = 5.0;
+  const EpisodeResult r = episode.Run(robot, DecodeText(kCycleActuators), sim, FitnessDef{}, &trace);
+  EXPECT_EQ(r.end_reason, EndReason::kDuration);
+  ASSERT_EQ(robot.channels().size(), robot.actuators().size());
+  // every joint-angle channel sweeps a visible part of its range
+  const std::size_t n = robot.channels().size();
+  for (std::size_t c = 0; c < n; ++c) {
+    double lo = 1.0;
+    double hi = 0.0;
+    for (std::size_t s = 0; s < trace.traced_steps(); ++s) {
+      lo = std::min(lo, trace.sensors()[s * n + c]);
+      hi = std::max(hi, trace.sensors()[s * n + c]);
+    }
+    EXPECT_GT(hi - lo, 0.05) << robot.channels()[c].name;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Paper, BuiltinRobot, ::testing::ValuesIn(kPaperRobots));
+
+TEST_F(SimTest, BuiltinsHaveThePapersLinksAndJoints) {
+  const std::vector<std::pair<std::string, int>> links_and_hinges = {
+      {"hopper", 1}, {"caterpillar", 3}, {"biped", 6}, {"tripod", 9}, {"quadruped", 12}, {"hexapod", 18}};
+  for (const auto& [name, hinges] : links_and_hinges) {
+    const Robot robot = LoadBuiltin(name);
+    EXPECT_EQ(robot.model().nbody - 1, hinges + 1) << name;  // a tree: one more link than hinges
+    EXPECT_EQ(static_cast<int>(robot.actuators().size()), hinges) << name;
+    EXPECT_EQ(robot.model().njnt, hinges + 1) << name;  // plus the free root
+  }
+  const std::vector<std::string> names = BuiltinRobotNames();
+  for (const std::string& name : kPaperRobots) EXPECT_NE(std::find(names.begin(), names.end(), name), names.end());
+}
+
+class LeggedRobot : public SimTest, public ::testing::WithParamInterface<std::string> {};
+
+TEST_P(LeggedRobot, CanLiftALeg) {
+  const Robot robot = LoadBuiltin(GetParam());
+  const int shin = mj_name2id(&robot.model(), mjOBJ_BODY, "leg1_shin");
+  ASSERT_GE(shin, 0);
+  Episode episode(robot);
+  Trajectory frames(robot, 50.0, false);
+  SimulationDef sim;
+  sim.duration = 1.0;
+  // full torque on actuator 1, the knee of leg 1, over and over
+  episode.Run(robot, DecodeText("LOAD 0,127\nLOAD 1,1\nMOVE 1\n"), sim, FitnessDef{}, &frames);
+  // the lift relative to the torso: a biped lifting a leg also tips over
+  const auto bodies = static_cast<std::size_t>(robot.model().nbody - 1);
+  const auto z = [&](std::size_t f, int body) {
+    return frames.poses()[(f * bodies + static_cast<std::size_t>(body - 1)) * 7 + 2];
+  };
+  double highest = 0.0;
+  for (std::size_t f = 0; f < frames.frames(); ++f) {
+    highest = std::max(highest, (z(f, shin) - z(f, robot.torso())) - (z(0, shin) - z(0, robot.torso())));
+  }
+  EXPECT_GT(highest, 0.02);
+}
+
+INSTANTIATE_TEST_SUITE_P(Paper, LeggedRobot, ::testing::Values("biped", "tripod", "quadruped", "hexapod"));
+
+// the largest deviation of each joint from its start angle during a scripted run
+std::vector<double> JointExcursions(const Robot& robot) {
+  Episode episode(robot);
+  Trajectory trace(robot, 0.0, true);
+  SimulationDef sim;
+  sim.duration = 3.0;
+  episode.Run(robot, DecodeText(kCycleActuators), sim, FitnessDef{}, &trace);
+  const std::size_t n = robot.channels().size();
+  std::vector<double> out(n, 0.0);
+  for (std::size_t c = 0; c < n; ++c) {
+    const SensorChannel& ch = robot.channels()[c];
+    for (std::size_t s = 0; s < trace.traced_steps(); ++s) {
+      out[c] = std::max(out[c], std::abs(trace.sensors()[s * n + c] - trace.sensors()[c]) * (ch.hi - ch.lo));
+    }
+  }
+  return out;
+}
+
+TEST_F(SimTest, LockJointsFreezesTheStiffLeg) {
+  RobotDef def;
+  def.model = "quadruped";
+  def.lock_joints = {"leg1_shoulder", "leg1_knee", "leg1_ankle"};
+  const Robot stiff = Robot::Load(def, 0.002);
+  const std::vector<double> free_moves = JointExcursions(LoadBuiltin("quadruped"));
+  const std::vector<double> stiff_moves = JointExcursions(stiff);
+  ASSERT_EQ(stiff.locked_joints().size(), 3u);
+  // the same numbering: programs of the four-legged robot drive the stiff-leg one unchanged
+  ASSERT_EQ(stiff.actuators().size(), 12u);
+  for (std::size_t c = 0; c < 3; ++c) {
+    EXPECT_GT(free_moves[c], 0.2) << c;
+    EXPECT_LT(stiff_moves[c], 0.01) << c;  // radians
+  }
+  for (std::size_t c = 3; c < 12; ++c) EXPECT_GT(stiff_moves[c], 0.2) << c;
+}
+
+TEST_F(SimTest, UrdfGetsAFreeBaseAFloorAndMotors) {
+  RobotDef def;
+  def.model = DataPath("arm.urdf");
+  const Robot robot = Robot::Load(def, 0.002);
+  ASSERT_EQ(robot.actuators().size(), 2u);
+  EXPECT_EQ(robot.actuators()[0].name, "sigel_motor_shoulder");
+  EXPECT_EQ(robot.actuators()[1].name, "sigel_motor_elbow");
+  EXPECT_EQ(std::string(mj_id2name(&robot.model(), mjOBJ_BODY, robot.torso())), "base");
+  EXPECT_NEAR(robot.mass(), 2.5, 1e-9);  // the base keeps its own mass
+  // the continuous elbow reads over [-pi, pi]
+  EXPECT_NEAR(robot.channels()[1].hi - robot.channels()[1].lo, 2 * std::numbers::pi, 1e-12);
+  // it rests on the floor and the motors move it
+  const std::vector<double> moves = JointExcursions(robot);
+  EXPECT_GT(moves[0], 0.1);
+  EXPECT_GT(moves[1], 0.1);
+  DataPtr d(mj_makeData(&robot.model()));
+  robot.Reset(*d);
+  for (int i = 0; i < 1000; ++i) mj_step(&robot.model(), d.get());
+  EXPECT_NEAR(d->xpos[3 * robot.torso() + 2], 0.05, 0.01);
+}
+
+TEST_F(SimTest, MjcfWithoutActuatorsGetsAMotorPerHinge) {
+  RobotDef def;
+  def.model = DataPath("no_actuators.xml");
+  def.motor_torque = 0.7;
+  const Robot robot = Robot::Load(def, 0.002);
+  ASSERT_EQ(robot.actuators().size(), 2u);
+  EXPECT_EQ(robot.model().actuator_gear[0], 0.7);
+  const std::vector<double> moves = JointExcursions(robot);
+  EXPECT_GT(moves[0], 0.1);
+  EXPECT_GT(moves[1], 0.1);
+}
+
+TEST_F(SimTest, PositionAndMotorActuatorsBothFollowMove) {
+  RobotDef def;
+  def.model = DataPath("position_servo.xml");
+  const Robot robot = Robot::Load(def, 0.002);
+  ASSERT_EQ(robot.actuators().size(), 2u);
+  EXPECT_EQ(robot.actuators()[0].kind, ActuatorKind::kPosition);
+  EXPECT_EQ(robot.actuators()[1].kind, ActuatorKind::kForce);
+  EXPECT_DOUBLE_EQ(robot.Control(0, 1.0), 0.8);
+  EXPECT_DOUBLE_EQ(robot.Control(0, -1.0), -0.8);
+  EXPECT_DOUBLE_EQ(robot.Control(0, 0.0), 0.0);
+  Episode episode(robot);
+  Trajectory trace(robot, 0.0, true);
+  SimulationDef sim;
+  sim.duration = 3.0;
+  // one MOVE of +1 to the servo, one to the motor, then nothing but time
+  episode.Run(robot,
+              DecodeText("CMP 0,0\nLOAD 0,127\nLOAD 1,0\nMOVE 1\nLOAD 1,1\nMOVE 1\nLOAD 3,127\nDELAY 3\nJMP -2\n"), sim,
+              FitnessDef{}, &trace);
+  const std::vector<double>& ctrl = trace.controls();
+  const std::size_t last = trace.traced_steps() - 1;
+  EXPECT_DOUBLE_EQ(ctrl[last * 2], 0.8);      // the position target holds
+  EXPECT_DOUBLE_EQ(ctrl[last * 2 + 1], 0.0);  // the torque has returned to 0 after move_time
+  // the servo reached its target: reading (q - lo) / (hi - lo) for q = 0.8 on [-1, 1]
+  EXPECT_NEAR(trace.sensors()[last * 2], 0.9, 0.02);
+}
+
+TEST_F(SimTest, StartPoseIsTheHomeKeyframe) {
+  RobotDef def;
+  def.model = DataPath("keyframe_home.xml");
+  const Robot robot = Robot::Load(def, 0.002);
+  DataPtr d(mj_makeData(&robot.model()));
+  robot.Reset(*d);
+  EXPECT_DOUBLE_EQ(d->xpos[3 * robot.torso() + 2], 0.3);
+  EXPECT_DOUBLE_EQ(d->qpos[7], 0.5);
+  std::vector<double> s(robot.channels().size());
+  robot.ReadSensors(*d, s);
+  EXPECT_DOUBLE_EQ(s[0], 0.75);  // (0.5 + 1) / 2
+  // without the keyframe, qpos0
+  def.model = DataPath("no_actuators.xml");
+  const Robot plain = Robot::Load(def, 0.002);
+  DataPtr d2(mj_makeData(&plain.model()));
+  plain.Reset(*d2);
+  EXPECT_DOUBLE_EQ(d2->xpos[3 * plain.torso() + 2], 0.1);
+}
+
+TEST_F(SimTest, OptionalChannelsReadOrientationAndContacts) {
+  RobotDef def;
+  def.model = "quadruped";
+  def.sense_orientation = true;
+  def.sense_contacts = true;
+  const Robot robot = Robot::Load(def, 0.002);
+  ASSERT_EQ(robot.channels().size(), 12u + 2u + 4u);
+  DataPtr d(mj_makeData(&robot.model()));
+  robot.Reset(*d);
+  for (int i = 0; i < 500; ++i) mj_step(&robot.model(), d.get());
+  std::vector<double> s(robot.channels().size());
+  robot.ReadSensors(*d, s);
+  EXPECT_NEAR(s[12], 0.5, 0.01);                                                           // level: pitch 0
+  EXPECT_NEAR(s[13], 0.5, 0.01);                                                           // roll 0
+  for (std::size_t c = 14; c < 18; ++c) EXPECT_EQ(s[c], 1.0) << robot.channels()[c].name;  // feet down
+  for (std::size_t c = 0; c < 12; ++c) EXPECT_TRUE(s[c] > 0.0 && s[c] < 1.0);
+}
+
+struct BrokenModel {
+  const char* file;
+  const char* message;
+};
+
+void PrintTo(const BrokenModel& b, std::ostream* os) { *os << b.file; }
+
+class BrokenModels : public SimTest, public ::testing::WithParamInterface<BrokenModel> {};
+
+TEST_P(BrokenModels, GiveAClearErrorNamingTheFile) {
+  RobotDef def;
+  def.model = DataPath(std::string("broken/") + GetParam().file);
+  try {
+    Robot::Load(def, 0.002);
+    FAIL() << "loaded";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind(def.model + ": ", 0), 0u) << what;
+    EXPECT_NE(what.find(GetParam().message), std::string::npos) << what;
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Files, BrokenModels,
+    ::testing::Values(
+        BrokenModel{"missing.xml", "robot model file not found"}, BrokenModel{"empty.xml", "XML_ERROR_EMPTY_DOCUMENT"},
+        BrokenModel{"not_xml.xml", "XML_ERROR_PARSING_TEXT"},
+        BrokenModel{"unclosed_tag.xml", "XML_ERROR_MISMATCHED_ELEMENT"},
+        BrokenModel{"wrong_root.xml", "Unrecognized XML model type"},
+        BrokenModel{"unknown_element.xml", "unrecognized element"},
+        BrokenModel{"unknown_attribute.xml", "unrecognized attribute: 'colour'"},
+        BrokenModel{"bad_geom_type.xml", "invalid keyword: 'pyramid'"}, BrokenModel{"negative_mass.xml", "negative"},
+        BrokenModel{"massless_body.xml", "mass and inertia of moving bodies"},
+        BrokenModel{"actuator_missing_joint.xml", "unknown transmission target 'knee'"},
+        BrokenModel{"duplicate_names.xml", "repeated name"}, BrokenModel{"missing_mesh.xml", "no_such_leg.stl"},
+        BrokenModel{"missing_include.xml", "no_such_part.xml"},
+        BrokenModel{"no_joints.xml", "no hinge or slide joints"}, BrokenModel{"world_only.xml", "no movable body"},
+        BrokenModel{"nested_free_joint.xml", "free joint can only be used on top level"},
+        BrokenModel{"two_fixed_roots.xml", "2 root bodies"}, BrokenModel{"bad_number_count.xml", "too much data"},
+        BrokenModel{"urdf_missing_link.urdf", "URDF joint parent or child missing"},
+        BrokenModel{"urdf_massless_link.urdf", "mass and inertia of moving bodies"}));
+
+TEST_F(SimTest, BadRobotSettingsNameTheirKey) {
+  RobotDef def;
+  def.model = "octopus";
+  EXPECT_THROW(
+      {
+        try {
+          Robot::Load(def, 0.002);
+        } catch (const InputError& e) {
+          EXPECT_NE(std::string(e.what()).find("no such built-in robot (built-in: biped, caterpillar"),
+                    std::string::npos)
+              << e.what();
+          throw;
+        }
+      },
+      InputError);
+  def.model = "quadruped";
+  def.lock_joints = {"leg9_knee"};
+  EXPECT_THROW(Robot::Load(def, 0.002), InputError);
+  def.lock_joints = {};
+  def.torso = "head";
+  EXPECT_THROW(Robot::Load(def, 0.002), InputError);
+}
+
+}  // namespace
+}  // namespace sigel::sim

@@ -95,9 +95,11 @@ add_executable(sigel
   apps/sigel/main.cc
   apps/sigel/vm_commands.cc
   apps/sigel/sim_commands.cc
+  apps/sigel/run_commands.cc
+  apps/sigel/run_files.cc
   apps/sigel/bench_commands.cc)
 target_include_directories(sigel PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(sigel PRIVATE sigel_vm sigel_sim sigel_config nlohmann_json::nlohmann_json sigel_bench_workload sigel_options fmt::fmt CLI11::CLI11)
+target_link_libraries(sigel PRIVATE sigel_vm sigel_sim sigel_eval sigel_evo sigel_config nlohmann_json::nlohmann_json sigel_bench_workload sigel_options fmt::fmt CLI11::CLI11)
 
 if(SIGEL_BUILD_TESTS)
   enable_testing()

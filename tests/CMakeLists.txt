@@ -13,9 +13,12 @@ add_executable(sigel_tests
   sim/robot_test.cc
   sim/episode_test.cc
   sim/fitness_test.cc
-  config/experiment_test.cc)
+  config/experiment_test.cc
+  evo/variation_test.cc
+  evo/tournament_test.cc
+  evo/evolution_test.cc)
 target_include_directories(sigel_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(sigel_tests PRIVATE sigel_vm sigel_sim sigel_config sigel_options fmt::fmt GTest::gtest
+target_link_libraries(sigel_tests PRIVATE sigel_vm sigel_sim sigel_eval sigel_evo sigel_config sigel_options fmt::fmt GTest::gtest
                                           GTest::gtest_main)
 target_compile_definitions(sigel_tests PRIVATE SIGEL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                                SIGEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
@@ -12,6 +13,8 @@
 #include "bench/eval_workload.h"
 #include "bench/vm_workload.h"
 #include "sigel/common/error.h"
+#include "sigel/eval/thread_evaluator.h"
+#include "sigel/evo/evolution.h"
 #include "sigel/sim/episode.h"
 #include "sigel/vm/controller_def.h"
 #include "sigel/vm/machine.h"
@@ -102,6 +105,78 @@ void BenchEval(const EvalBenchOptions& o) {
   fmt::print("ratio: {:.4f}\n", episode_rate / bare_rate);
 }
 
+struct EvolveBenchOptions {
+  std::string robot = "quadruped";
+  int population = 100;
+  int generations = 4;
+  double duration = 2.0;
+  int threads = 2;
+  int repeats = 1;
+};
+
+struct EvolveMeasurement {
+  double wall = 0.0;
+  double busy = 0.0;
+  std::int64_t evaluations = 0;
+  std::string digest;
+};
+
+// one run of the paper's settings (lengths 100..1000, SIGEL's instruction weights)
+EvolveMeasurement MeasureEvolution(const EvolveBenchOptions& o, const eval::EvalSetup& setup, int threads) {
+  evo::EvolutionDef def;
+  def.population = o.population;
+  def.generations = o.generations;
+  eval::ThreadEvaluator evaluator(setup, threads);
+  evo::Evolution evolution(def, setup.controller.language, 1);
+  EvolveMeasurement m;
+  auto add = [&m](const evo::GenerationStats& s) {
+    m.wall += s.wall_seconds;
+    m.busy += s.busy_seconds;
+    m.evaluations += s.evaluations;
+  };
+  add(evolution.EvaluatePopulation(evaluator));
+  for (int g = 1; g <= o.generations; ++g) add(evolution.RunGeneration(evaluator));
+  m.digest = evolution.Digest();
+  return m;
+}
+
+// the same evolution on 1 thread and on N threads, alternating; identical work by construction
+void BenchEvolve(const EvolveBenchOptions& o) {
+  if (o.population < 4 || o.generations < 0 || !(o.duration > 0.0) || o.threads < 1 || o.repeats < 1) {
+    throw InputError("bench evolve: --population >= 4, --generations >= 0, --duration > 0, --threads >= 1");
+  }
+  sim::RobotDef robot_def;
+  robot_def.model = o.robot;
+  const sim::Robot robot = sim::Robot::Load(robot_def, 0.002);
+  eval::EvalSetup setup;
+  setup.robot = &robot;
+  setup.controller.language = vm::Language::SigelWalking();
+  setup.simulation.duration = o.duration;
+  fmt::print(
+      "workload: {}, population {}, generation 0 + {} generations of {} tournaments, {} s episodes, "
+      "programs of 100..1000 lines\n",
+      robot.name(), o.population, o.generations, o.population / 2, o.duration);
+  EvolveMeasurement one;
+  EvolveMeasurement many;
+  for (int r = 0; r < o.repeats; ++r) {
+    for (auto [threads, total] : {std::pair{1, &one}, std::pair{o.threads, &many}}) {
+      const EvolveMeasurement m = MeasureEvolution(o, setup, threads);
+      total->wall += m.wall;
+      total->busy += m.busy;
+      total->evaluations += m.evaluations;
+      total->digest = m.digest;
+    }
+  }
+  const double rate_one = static_cast<double>(one.evaluations) / one.wall;
+  const double rate_many = static_cast<double>(many.evaluations) / many.wall;
+  fmt::print("digests_equal: {}\n", one.digest == many.digest ? "true" : "false");
+  fmt::print("evaluations: {}\n", many.evaluations);
+  fmt::print("threads_1_evaluations_per_second: {:.2f}\n", rate_one);
+  fmt::print("threads_{}_evaluations_per_second: {:.2f}\n", o.threads, rate_many);
+  fmt::print("outside_evaluation_share_threads_{}: {:.3f}%\n", o.threads, 100.0 * many.busy / many.wall);
+  fmt::print("speedup: {:.3f}\n", rate_many / rate_one);
+}
+
 }  // namespace
 
 void AddBenchCommands(CLI::App& app) {
@@ -123,6 +198,18 @@ void AddBenchCommands(CLI::App& app) {
   eval_cmd->add_option("--duration", eval_opts->duration, "simulated seconds per episode")->capture_default_str();
   eval_cmd->add_option("--seed", eval_opts->seed, "seed of the random program")->capture_default_str();
   eval_cmd->callback([eval_opts] { BenchEval(*eval_opts); });
+
+  auto evolve_opts = std::make_shared<EvolveBenchOptions>();
+  CLI::App* evolve_cmd = bench_cmd->add_subcommand(
+      "evolve", "evaluation throughput of an evolution on 1 thread and on N (last line: speedup)");
+  evolve_cmd->add_option("--robot", evolve_opts->robot, "built-in robot or model path")->capture_default_str();
+  evolve_cmd->add_option("--population", evolve_opts->population, "population size")->capture_default_str();
+  evolve_cmd->add_option("--generations", evolve_opts->generations, "generations after the first")
+      ->capture_default_str();
+  evolve_cmd->add_option("--duration", evolve_opts->duration, "simulated seconds per episode")->capture_default_str();
+  evolve_cmd->add_option("--threads", evolve_opts->threads, "threads to compare with 1")->capture_default_str();
+  evolve_cmd->add_option("--repeats", evolve_opts->repeats, "alternating repetitions")->capture_default_str();
+  evolve_cmd->callback([evolve_opts] { BenchEvolve(*evolve_opts); });
 }
 
 }  // namespace sigel::app

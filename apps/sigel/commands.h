@@ -11,6 +11,9 @@ void AddVmCommands(CLI::App& app);
 // sigel robots, sigel eval
 void AddSimCommands(CLI::App& app);
 
+// sigel run, status, export
+void AddRunCommands(CLI::App& app);
+
 // sigel bench vm
 void AddBenchCommands(CLI::App& app);
 

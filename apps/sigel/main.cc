@@ -17,6 +17,7 @@ int Main(int argc, char** argv) {
   app.require_subcommand(1);
   sigel::app::AddVmCommands(app);
   sigel::app::AddSimCommands(app);
+  sigel::app::AddRunCommands(app);
   sigel::app::AddBenchCommands(app);
   try {
     app.parse(argc, argv);

@@ -76,7 +76,9 @@ class Schedule {
   }
 
  private:
-  std::size_t Slot(std::size_t t, int i) const { return static_cast<std::size_t>(plans_[t].players[static_cast<std::size_t>(i)]); }
+  std::size_t Slot(std::size_t t, int i) const {
+    return static_cast<std::size_t>(plans_[t].players[static_cast<std::size_t>(i)]);
+  }
 
   bool Ready(std::size_t t) const {
     if (played_[t]) return false;
@@ -137,8 +139,9 @@ class Schedule {
     if (plan.op == Operator::kCrossover) {
       const auto [w2, l2] = Contest(Slot(t, 2), Slot(t, 3));
       const bool swap = rng.Unit() < def_.segment_swap;
-      auto children = swap ? SegmentSwap(population_[w1].program, population_[w2].program, limits, language_, rng)
-                           : OnePointCrossover(population_[w1].program, population_[w2].program, limits, language_, rng);
+      auto children = swap
+                          ? SegmentSwap(population_[w1].program, population_[w2].program, limits, language_, rng)
+                          : OnePointCrossover(population_[w1].program, population_[w2].program, limits, language_, rng);
       const std::uint64_t a = population_[w1].id;
       const std::uint64_t b = population_[w2].id;
       Place(l1, std::move(children.first), plan.first_id, Origin::kCrossover, a, b);
@@ -167,7 +170,7 @@ class Schedule {
   int generation_;
   eval::Evaluator& evaluator_;
   std::vector<std::vector<std::size_t>> queue_;  // per slot: the tournaments on it, in order
-  std::vector<std::size_t> cursor_;               // per slot: the next of them to play
+  std::vector<std::size_t> cursor_;              // per slot: the next of them to play
   std::vector<bool> played_;
   std::size_t played_count_ = 0;
   std::unordered_map<std::uint64_t, std::size_t> pending_;  // evaluation id -> slot

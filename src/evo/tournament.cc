@@ -13,14 +13,16 @@ int TournamentsPerGeneration(const EvolutionDef& def) {
 
 std::vector<TournamentPlan> DrawGeneration(const EvolutionDef& def, Rng& master, std::uint64_t& next_id) {
   const int count = TournamentsPerGeneration(def);
-  const auto total = static_cast<std::uint64_t>(def.reproduction + def.mutation + def.crossover);
+  const auto reproduction = static_cast<std::uint64_t>(def.reproduction);
+  const auto mutation = static_cast<std::uint64_t>(def.mutation);
+  const std::uint64_t total = reproduction + mutation + static_cast<std::uint64_t>(def.crossover);
   assert(total > 0);
   std::vector<TournamentPlan> plans(static_cast<std::size_t>(count));
   for (TournamentPlan& t : plans) {
     const std::uint64_t r = master.Below(total);
-    if (r < static_cast<std::uint64_t>(def.reproduction)) {
+    if (r < reproduction) {
       t.op = Operator::kReproduction;
-    } else if (r < static_cast<std::uint64_t>(def.reproduction + def.mutation)) {
+    } else if (r < reproduction + mutation) {
       t.op = Operator::kMutation;
     } else {
       t.op = Operator::kCrossover;

@@ -87,6 +87,44 @@ check "check rejects an unknown key" grep -q "bad.toml:3: robot.legs: unknown ke
 "$sigel" bench eval --seconds 0.5 --duration 1 | tail -n 1 >"$tmp/bench_eval.txt"
 check "bench eval last line" grep -Eq "^ratio: [0-9.]+$" "$tmp/bench_eval.txt"
 
+# a small evolution: same digest on 1 and 2 threads, status, export, refusal to overwrite
+cat >"$tmp/tiny.toml" <<'TOML'
+name = "tiny"
+seed = 7
+runs = 2
+[robot]
+model = "hopper"
+[simulation]
+duration = 0.3
+[evolution]
+population = 8
+generations = 2
+min_length = 5
+max_length = 30
+TOML
+"$sigel" run "$tmp/tiny.toml" --out "$tmp/t1" --threads 1 >"$tmp/run1.txt"
+check "run exits 0" test $? -eq 0
+check "run prints the best per run" grep -q "^run 1: best nice_walking" "$tmp/run1.txt"
+check "run says how to look at the result" grep -q "look at the result: sigel status" "$tmp/run1.txt"
+"$sigel" run "$tmp/tiny.toml" --out "$tmp/t2" --threads 2 --quiet >/dev/null
+"$sigel" status "$tmp/t1" --json >"$tmp/s1.json"
+"$sigel" status "$tmp/t2" --json >"$tmp/s2.json"
+check "status json lists both runs" grep -q '"run":1' "$tmp/s1.json"
+check "1 and 2 threads give the same digests" cmp -s "$tmp/s1.json" "$tmp/s2.json"
+check "the two runs differ" test "$(grep -o '"digest":"[0-9a-f]*"' "$tmp/s1.json" | sort -u | wc -l)" -eq 2
+"$sigel" status "$tmp/t1" >"$tmp/status.txt"
+check "status text" grep -q "^run 0: generation 2/2 (finished), best fitness" "$tmp/status.txt"
+"$sigel" export "$tmp/t1" --best >"$tmp/best.txt"
+check "export names the best" grep -q "^# sigel best program of" "$tmp/best.txt"
+"$sigel" vm analyse "$tmp/best.txt" >/dev/null
+check "the exported program parses" test $? -eq 0
+"$sigel" run "$tmp/tiny.toml" --out "$tmp/t1" --quiet 2>"$tmp/err.txt"
+check "an used output folder is refused" grep -q "already holds an experiment's results" "$tmp/err.txt"
+"$sigel" run "$tmp/tiny.toml" --out "$tmp/t1" --quiet --force --generations 1 >/dev/null
+check "--force replaces" grep -q '"generation": 1' "$tmp/t1/run-000/status.json"
+"$sigel" status "$tmp" 2>"$tmp/err.txt"
+check "status of a non-output folder is an error" grep -q "no runs here" "$tmp/err.txt"
+
 # usage errors exit 2, --help exits 0
 "$sigel" vm run >/dev/null 2>&1
 check "missing argument exits 2" test $? -eq 2

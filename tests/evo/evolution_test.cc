@@ -1,0 +1,159 @@
+// The determinism contract (DESIGN.md §4): the population after every generation, and the next
+// draw of the master stream, are the same for any number of threads and any arrival order.
+#include "sigel/evo/evolution.h"
+
+#include <chrono>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "sigel/common/rng.h"
+#include "sigel/eval/evaluator.h"
+#include "sigel/eval/thread_evaluator.h"
+#include "sigel/sim/robot.h"
+
+namespace sigel::evo {
+namespace {
+
+// evaluates a random one of the outstanding jobs after a random short delay: results arrive in
+// an order that has nothing to do with submission
+class ShuffledEvaluator final : public eval::Evaluator {
+ public:
+  ShuffledEvaluator(const eval::EvalSetup& setup, std::uint64_t seed)
+      : setup_(setup), episode_(*setup.robot), rng_(seed) {}
+  void Submit(std::uint64_t id, const vm::Program& program) override { pending_.emplace_back(id, program); }
+  eval::EvalOutcome Receive() override {
+    const std::size_t pick = rng_.Below(pending_.size());
+    std::swap(pending_[pick], pending_.back());
+    auto [id, program] = std::move(pending_.back());
+    pending_.pop_back();
+    std::this_thread::sleep_for(std::chrono::microseconds(rng_.Below(300)));
+    return {id, eval::Evaluate(setup_, episode_, program)};
+  }
+  int workers() const override { return 1; }
+
+ private:
+  eval::EvalSetup setup_;
+  sim::Episode episode_;
+  Rng rng_;
+  std::vector<std::pair<std::uint64_t, vm::Program>> pending_;
+};
+
+struct Outcome {
+  std::vector<std::string> digests;  // after each generation
+  std::uint64_t next_master_draw = 0;
+  std::vector<GenerationStats> stats;
+};
+
+class EvolutionTest : public ::testing::Test {
+ protected:
+  EvolutionTest() : robot_(LoadRobot()) {
+    setup_.robot = &robot_;
+    setup_.controller.language = vm::Language::SigelWalking();
+    setup_.simulation.duration = 0.4;
+    def_.population = 16;
+    def_.generations = 4;
+    def_.tournaments_per_generation = 0.75;
+    def_.min_length = 10;
+    def_.max_length = 60;
+    def_.reproduction = 20;
+    def_.mutation = 40;
+    def_.crossover = 40;
+    def_.segment_swap = 0.3;
+  }
+
+  static sim::Robot LoadRobot() {
+    sim::RobotDef def;
+    def.model = "quadruped";
+    return sim::Robot::Load(def, 0.002);
+  }
+
+  Outcome Run(eval::Evaluator& evaluator) {
+    Evolution evolution(def_, setup_.controller.language, RunSeed(1234, 0));
+    Outcome out;
+    out.stats.push_back(evolution.EvaluatePopulation(evaluator));
+    out.digests.push_back(evolution.Digest());
+    for (int g = 1; g <= def_.generations; ++g) {
+      out.stats.push_back(evolution.RunGeneration(evaluator));
+      out.digests.push_back(evolution.Digest());
+    }
+    Rng master = evolution.master();
+    out.next_master_draw = master.Next();
+    return out;
+  }
+
+  sim::Robot robot_;
+  eval::EvalSetup setup_;
+  EvolutionDef def_;
+};
+
+TEST_F(EvolutionTest, SameFinalPopulationForOneTwoAndFourThreadsAndShuffledResults) {
+  eval::SerialEvaluator serial(setup_);
+  const Outcome reference = Run(serial);
+  for (int threads : {1, 2, 4}) {
+    eval::ThreadEvaluator evaluator(setup_, threads);
+    const Outcome o = Run(evaluator);
+    EXPECT_EQ(o.digests, reference.digests) << threads << " threads";
+    EXPECT_EQ(o.next_master_draw, reference.next_master_draw) << threads << " threads";
+  }
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    ShuffledEvaluator shuffled(setup_, seed);
+    const Outcome o = Run(shuffled);
+    EXPECT_EQ(o.digests, reference.digests) << "shuffle " << seed;
+    EXPECT_EQ(o.next_master_draw, reference.next_master_draw) << "shuffle " << seed;
+  }
+  // the run did something: the population changed every generation
+  for (std::size_t g = 1; g < reference.digests.size(); ++g) EXPECT_NE(reference.digests[g], reference.digests[g - 1]);
+}
+
+TEST_F(EvolutionTest, TheBestNeverGetsWorseAndOnlyChildrenAreEvaluated) {
+  eval::SerialEvaluator serial(setup_);
+  Evolution evolution(def_, setup_.controller.language, 99);
+  const GenerationStats first = evolution.EvaluatePopulation(serial);
+  EXPECT_EQ(first.evaluations, def_.population);
+  double best = first.best;
+  std::uint64_t next_id = evolution.next_id();
+  for (int g = 1; g <= 6; ++g) {
+    const GenerationStats s = evolution.RunGeneration(serial);
+    EXPECT_GE(s.best, best);
+    best = s.best;
+    EXPECT_LE(s.worst, s.mean);
+    EXPECT_LE(s.mean, s.best);
+    // every child but a reproduced copy is evaluated once
+    int children_evaluated = 0;
+    for (const Individual& ind : evolution.population()) {
+      EXPECT_TRUE(ind.evaluated);
+      if (ind.generation == g && ind.origin != Origin::kReproduction) ++children_evaluated;
+    }
+    EXPECT_GE(s.evaluations, children_evaluated);  // some children were replaced again in the same generation
+    EXPECT_LE(s.evaluations, static_cast<std::int64_t>(evolution.next_id() - next_id));
+    next_id = evolution.next_id();
+    EXPECT_GT(s.simulated_steps, 0);
+  }
+  EXPECT_EQ(evolution.generation(), 6);
+}
+
+TEST_F(EvolutionTest, ImportedProgramsFillTheFirstSlots) {
+  std::vector<vm::Program> imported(2);
+  imported[0].code = {{vm::Opcode::kLoad, 0, 100}, {vm::Opcode::kMove, 1, 0}};
+  imported[1].code = {{vm::Opcode::kMove, 2, 0}};
+  Evolution evolution(def_, setup_.controller.language, 5, imported, 5);
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_EQ(evolution.population()[static_cast<std::size_t>(i)].program, imported[static_cast<std::size_t>(i % 2)]);
+    EXPECT_EQ(evolution.population()[static_cast<std::size_t>(i)].origin, Origin::kImport);
+  }
+  EXPECT_EQ(evolution.population()[5].origin, Origin::kRandom);
+  EXPECT_GE(evolution.population()[5].program.size(), 10u);
+}
+
+TEST(RunSeed, RunsGetDifferentStreams) {
+  EXPECT_NE(RunSeed(1, 0), RunSeed(1, 1));
+  EXPECT_NE(RunSeed(1, 0), RunSeed(2, 0));
+  EXPECT_EQ(RunSeed(1, 3), RunSeed(1, 3));
+}
+
+}  // namespace
+}  // namespace sigel::evo

@@ -185,7 +185,8 @@ void RunExperiment(const RunOptions& o) {
                e.fitness.function == sim::FitnessFunction::kAdaptive ? "" : " m/s", s.digest);
   }
   fmt::print(
-      "look at the result: sigel status {0}   sigel export {0} --best   sigel eval {1} BEST.txt --experiment {2}\n",
+      "look at the result:\n  sigel status {0}\n  sigel export {0} --best > best.txt\n"
+      "  sigel eval {1} best.txt --experiment {2} --trajectory walk.json\n",
       out, e.robot.model, o.experiment);
 }
 

@@ -105,7 +105,7 @@ TOML
 "$sigel" run "$tmp/tiny.toml" --out "$tmp/t1" --threads 1 >"$tmp/run1.txt"
 check "run exits 0" test $? -eq 0
 check "run prints the best per run" grep -q "^run 1: best nice_walking" "$tmp/run1.txt"
-check "run says how to look at the result" grep -q "look at the result: sigel status" "$tmp/run1.txt"
+check "run says how to look at the result" grep -q "^  sigel export .* --best > best.txt" "$tmp/run1.txt"
 "$sigel" run "$tmp/tiny.toml" --out "$tmp/t2" --threads 2 --quiet >/dev/null
 "$sigel" status "$tmp/t1" --json >"$tmp/s1.json"
 "$sigel" status "$tmp/t2" --json >"$tmp/s2.json"
@@ -122,6 +122,27 @@ check "the exported program parses" test $? -eq 0
 check "an used output folder is refused" grep -q "already holds an experiment's results" "$tmp/err.txt"
 "$sigel" run "$tmp/tiny.toml" --out "$tmp/t1" --quiet --force --generations 1 >/dev/null
 check "--force replaces" grep -q '"generation": 1' "$tmp/t1/run-000/status.json"
+# seeding a new experiment with half its population from a run's output folder
+cat >"$tmp/seeded.toml" <<TOML
+name = "seeded"
+[robot]
+model = "hopper"
+[simulation]
+duration = 0.3
+[evolution]
+population = 8
+generations = 0
+min_length = 5
+max_length = 30
+[init]
+import = "t2"
+import_fraction = 0.5
+TOML
+"$sigel" run "$tmp/seeded.toml" --out "$tmp/seeded" --quiet >/dev/null
+check "imported programs fill half the slots" test "$(grep -c "origin import generation 0" "$tmp/seeded/run-000/population.txt")" -eq 4
+printf '[robot]\nmodel = "hopper"\n[controller.instructions]\nMOVE = 1\n[evolution]\npopulation = 8\n[init]\nimport = "t2"\nimport_fraction = 0.5\n' >"$tmp/badimport.toml"
+"$sigel" run "$tmp/badimport.toml" --out "$tmp/bi" --quiet 2>"$tmp/err.txt"
+check "imports outside the language are refused" grep -q "init.import: .*program 1: program line .* is not allowed" "$tmp/err.txt"
 "$sigel" status "$tmp" 2>"$tmp/err.txt"
 check "status of a non-output folder is an error" grep -q "no runs here" "$tmp/err.txt"
 

@@ -19,6 +19,7 @@ find_package(tinyxml2 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(toml11 REQUIRED)
 find_package(TBB REQUIRED)
+find_package(SQLite3 REQUIRED)
 
 # warnings and determinism flags for every target of ours
 add_library(sigel_options INTERFACE)
@@ -80,6 +81,11 @@ add_library(sigel_evo
 target_include_directories(sigel_evo PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(sigel_evo PUBLIC sigel_eval sigel_vm PRIVATE sigel_options fmt::fmt)
 
+# --- store: the SQLite database of an output folder --------------------------------
+add_library(sigel_store src/store/store.cc)
+target_include_directories(sigel_store PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(sigel_store PUBLIC sigel_evo SQLite::SQLite3 PRIVATE sigel_options fmt::fmt)
+
 # --- config: experiment files ------------------------------------------------
 add_library(sigel_config src/config/experiment.cc)
 target_include_directories(sigel_config PUBLIC ${PROJECT_SOURCE_DIR}/include)
@@ -96,10 +102,10 @@ add_executable(sigel
   apps/sigel/vm_commands.cc
   apps/sigel/sim_commands.cc
   apps/sigel/run_commands.cc
-  apps/sigel/run_files.cc
+  apps/sigel/experiment_runner.cc
   apps/sigel/bench_commands.cc)
 target_include_directories(sigel PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(sigel PRIVATE sigel_vm sigel_sim sigel_eval sigel_evo sigel_config nlohmann_json::nlohmann_json sigel_bench_workload sigel_options fmt::fmt CLI11::CLI11)
+target_link_libraries(sigel PRIVATE sigel_vm sigel_sim sigel_eval sigel_evo sigel_store sigel_config nlohmann_json::nlohmann_json sigel_bench_workload sigel_options fmt::fmt CLI11::CLI11)
 
 if(SIGEL_BUILD_TESTS)
   enable_testing()

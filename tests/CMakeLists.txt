@@ -16,9 +16,10 @@ add_executable(sigel_tests
   config/experiment_test.cc
   evo/variation_test.cc
   evo/tournament_test.cc
-  evo/evolution_test.cc)
+  evo/evolution_test.cc
+  store/store_test.cc)
 target_include_directories(sigel_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(sigel_tests PRIVATE sigel_vm sigel_sim sigel_eval sigel_evo sigel_config sigel_options fmt::fmt GTest::gtest
+target_link_libraries(sigel_tests PRIVATE sigel_vm sigel_sim sigel_eval sigel_evo sigel_store sigel_config sigel_options fmt::fmt GTest::gtest
                                           GTest::gtest_main)
 target_compile_definitions(sigel_tests PRIVATE SIGEL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                                SIGEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -33,3 +34,6 @@ gtest_discover_tests(sigel_alloc_tests DISCOVERY_TIMEOUT 60)
 
 add_test(NAME sigel_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/sigel_cli_test.sh $<TARGET_FILE:sigel>
                                      ${PROJECT_SOURCE_DIR})
+
+add_test(NAME sigel_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/resume_test.sh $<TARGET_FILE:sigel>)
+set_tests_properties(sigel_resume PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)

@@ -43,8 +43,9 @@ class Waiting {
 class Schedule {
  public:
   Schedule(Population& population, std::vector<TournamentPlan> plans, const EvolutionDef& def,
-           const vm::Language& language, int generation, eval::Evaluator& evaluator)
+           const vm::Language& language, int generation, eval::Evaluator& evaluator, std::vector<Individual>& created)
       : population_(population),
+        created_(created),
         plans_(std::move(plans)),
         def_(def),
         language_(language),
@@ -69,6 +70,7 @@ class Schedule {
       pending_.erase(it);
       population_[slot].fitness = outcome.result.fitness;
       population_[slot].evaluated = true;
+      created_.push_back(population_[slot]);
       ++stats.evaluations;
       stats.simulated_steps += outcome.result.steps;
       TryNext(slot);
@@ -160,10 +162,12 @@ class Schedule {
     copy.id = plan.first_id;
     copy.origin = Origin::kReproduction;
     copy.generation = generation_;
+    created_.push_back(copy);
     population_[l1] = std::move(copy);
   }
 
   Population& population_;
+  std::vector<Individual>& created_;
   std::vector<TournamentPlan> plans_;
   const EvolutionDef& def_;
   const vm::Language& language_;
@@ -219,11 +223,22 @@ Evolution::Evolution(const EvolutionDef& def, const vm::Language& language, std:
   }
 }
 
+Evolution::Evolution(const EvolutionDef& def, const vm::Language& language, const EvolutionState& state)
+    : def_(def),
+      language_(language),
+      master_(Rng::FromState(state.master)),
+      population_(state.population),
+      generation_(state.generation),
+      next_id_(state.next_id) {}
+
+EvolutionState Evolution::State() const { return {generation_, master_.state(), next_id_, population_}; }
+
 GenerationStats Evolution::EvaluatePopulation(eval::Evaluator& evaluator) {
   const auto start = Clock::now();
   GenerationStats stats;
   stats.generation = generation_;
   Waiting waiting;
+  created_.clear();
   std::unordered_map<std::uint64_t, std::size_t> pending;
   for (std::size_t i = 0; i < population_.size(); ++i) {
     if (population_[i].evaluated) continue;
@@ -240,6 +255,7 @@ GenerationStats Evolution::EvaluatePopulation(eval::Evaluator& evaluator) {
     ++stats.evaluations;
     stats.simulated_steps += outcome.result.steps;
   }
+  for (const Individual& ind : population_) created_.push_back(ind);
   stats.wall_seconds = Seconds(Clock::now() - start);
   stats.busy_seconds = stats.wall_seconds - waiting.seconds();
   return Stats(stats);
@@ -251,8 +267,11 @@ GenerationStats Evolution::RunGeneration(eval::Evaluator& evaluator) {
   GenerationStats stats;
   stats.generation = generation_;
   Waiting waiting;
-  Schedule schedule(population_, DrawGeneration(def_, master_, next_id_), def_, language_, generation_, evaluator);
+  created_.clear();
+  Schedule schedule(population_, DrawGeneration(def_, master_, next_id_), def_, language_, generation_, evaluator,
+                    created_);
   schedule.Run(stats, waiting);
+  std::sort(created_.begin(), created_.end(), [](const Individual& a, const Individual& b) { return a.id < b.id; });
   stats.wall_seconds = Seconds(Clock::now() - start);
   stats.busy_seconds = stats.wall_seconds - waiting.seconds();
   return Stats(stats);

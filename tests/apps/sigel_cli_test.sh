@@ -121,7 +121,7 @@ check "the exported program parses" test $? -eq 0
 "$sigel" run "$tmp/tiny.toml" --out "$tmp/t1" --quiet 2>"$tmp/err.txt"
 check "an used output folder is refused" grep -q "already holds an experiment's results" "$tmp/err.txt"
 "$sigel" run "$tmp/tiny.toml" --out "$tmp/t1" --quiet --force --generations 1 >/dev/null
-check "--force replaces" grep -q '"generation": 1' "$tmp/t1/run-000/status.json"
+check "--force replaces" test "$("$sigel" status "$tmp/t1" | grep -c "generation 1/1")" -eq 2
 # seeding a new experiment with half its population from a run's output folder
 cat >"$tmp/seeded.toml" <<TOML
 name = "seeded"
@@ -139,12 +139,14 @@ import = "t2"
 import_fraction = 0.5
 TOML
 "$sigel" run "$tmp/seeded.toml" --out "$tmp/seeded" --quiet >/dev/null
-check "imported programs fill half the slots" test "$(grep -c "origin import generation 0" "$tmp/seeded/run-000/population.txt")" -eq 4
+"$sigel" export "$tmp/seeded" --population >"$tmp/seeded.txt"
+check "imported programs fill half the slots" test "$(grep -c "origin import" "$tmp/seeded.txt")" -eq 4
+check "export --population prints every slot" test "$(grep -c "^# individual:" "$tmp/seeded.txt")" -eq 8
 printf '[robot]\nmodel = "hopper"\n[controller.instructions]\nMOVE = 1\n[evolution]\npopulation = 8\n[init]\nimport = "t2"\nimport_fraction = 0.5\n' >"$tmp/badimport.toml"
 "$sigel" run "$tmp/badimport.toml" --out "$tmp/bi" --quiet 2>"$tmp/err.txt"
 check "imports outside the language are refused" grep -q "init.import: .*program 1: program line .* is not allowed" "$tmp/err.txt"
 "$sigel" status "$tmp" 2>"$tmp/err.txt"
-check "status of a non-output folder is an error" grep -q "no runs here" "$tmp/err.txt"
+check "status of a non-output folder is an error" grep -q "no sigel database here" "$tmp/err.txt"
 
 # usage errors exit 2, --help exits 0
 "$sigel" vm run >/dev/null 2>&1

@@ -69,6 +69,24 @@ TEST(Experiment, ParsesTheDesignExample) {
   EXPECT_EQ(e.fitness.function, sim::FitnessFunction::kNiceWalking);
 }
 
+TEST(Experiment, FormattingRoundTripsEveryParameter) {
+  Experiment e = ParseExperiment(kDesignExample, "exp.toml");
+  e.robot.lock_joints = {"leg1_knee", "a \"quoted\" name"};
+  e.robot.sense_contacts = true;
+  e.simulation.timestep = 0.01 + 0.02;  // not a short decimal
+  e.evolution.segment_swap = 0.25;
+  e.fitness.function = sim::FitnessFunction::kAdaptive;
+  e.init.import = "/data/pop";
+  e.init.import_fraction = 0.5;
+  const std::string text = FormatExperiment(e);
+  const Experiment back = ParseExperiment(text, "resolved.toml");
+  EXPECT_EQ(FormatExperiment(back), text);
+  EXPECT_EQ(back.robot.lock_joints, e.robot.lock_joints);
+  EXPECT_EQ(back.simulation.timestep, e.simulation.timestep);
+  EXPECT_EQ(back.controller.language, e.controller.language);
+  EXPECT_EQ(back.fitness.function, sim::FitnessFunction::kAdaptive);
+}
+
 TEST(Experiment, EmptyFileGivesTheDefaults) {
   const Experiment e = ParseExperiment("", "exp.toml");
   EXPECT_EQ(e.robot.model, "quadruped");

@@ -40,6 +40,9 @@ Experiment ParseExperiment(const std::string& text, const std::string& source);
 // reads a file; relative robot and import paths are taken relative to the file's folder
 Experiment LoadExperiment(const std::string& path);
 
+// every parameter as TOML, paths as resolved: ParseExperiment(FormatExperiment(e)) gives e back
+std::string FormatExperiment(const Experiment& e);
+
 // checks every value; throws InputError naming the key. Parse and Load call it.
 void Validate(const Experiment& e, const std::string& source);
 

@@ -32,12 +32,23 @@ struct GenerationStats {
   double busy_seconds = 0.0;  // of the calling thread outside Receive: scheduling, variation, bookkeeping
 };
 
+// everything a run needs to continue exactly where it stopped (a checkpoint)
+struct EvolutionState {
+  int generation = 0;
+  Rng::State master{};
+  std::uint64_t next_id = 1;
+  Population population;
+};
+
 class Evolution {
  public:
   // a new run: `imported` programs fill the first slots (cycled up to import_count), random
   // programs the rest, drawn from streams seeded by the master stream
   Evolution(const EvolutionDef& def, const vm::Language& language, std::uint64_t seed,
             const std::vector<vm::Program>& imported = {}, int import_count = 0);
+
+  // continues from a checkpoint
+  Evolution(const EvolutionDef& def, const vm::Language& language, const EvolutionState& state);
 
   // evaluates every unevaluated slot (generation 0); returns its statistics
   GenerationStats EvaluatePopulation(eval::Evaluator& evaluator);
@@ -49,6 +60,10 @@ class Evolution {
   const Rng& master() const { return master_; }
   std::uint64_t next_id() const { return next_id_; }
   const Individual& Best() const;
+  EvolutionState State() const;
+  // the individuals made by the last EvaluatePopulation or RunGeneration, with their fitness,
+  // in the order of their ids; includes children replaced again within the generation
+  const std::vector<Individual>& created() const { return created_; }
   // FNV-1a 64 over every slot's binary program and fitness bits, as 16 hex digits
   std::string Digest() const;
 
@@ -61,6 +76,7 @@ class Evolution {
   Population population_;
   int generation_ = 0;
   std::uint64_t next_id_ = 1;
+  std::vector<Individual> created_;
 };
 
 // the master stream of run `run` of an experiment with `seed`

@@ -1,0 +1,77 @@
+// The store: one SQLite database per output folder (DIR/sigel.db, WAL mode). It holds the
+// experiment as given and as resolved, the runs, per-generation statistics, every individual
+// ever made with its parents, and a checkpoint per generation (slots + master stream state).
+// Each generation is one transaction, so a killed process loses at most the generation it was
+// in. A writer holds DIR/sigel.lock, so two processes never write one database. Schema: docs/store.md.
+#pragma once
+
+#include <sqlite3.h>
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sigel/evo/evolution.h"
+#include "sigel/evo/individual.h"
+
+namespace sigel::store {
+
+inline constexpr int kSchemaVersion = 1;
+
+struct RunRecord {
+  int run = 0;
+  std::uint64_t seed = 0;
+  int generations = 0;  // planned
+  int generation = -1;  // last stored; -1 = none yet
+  bool finished = false;
+  double best_fitness = 0.0;
+  std::string digest;
+};
+
+struct ExperimentRecord {
+  std::string name;
+  std::string source_path;  // the file it was read from
+  std::string given;        // its text
+  std::string resolved;     // every parameter after defaults and overrides (TOML)
+};
+
+class Store {
+ public:
+  // a new database in `dir` (created if needed); refuses a folder that already holds one unless
+  // `replace`; takes the lock
+  static Store Create(const std::string& dir, const ExperimentRecord& experiment, const std::vector<RunRecord>& runs,
+                      bool replace);
+  // an existing database; `write` takes the lock. Throws InputError for a missing, corrupt,
+  // truncated or foreign file, or a schema version this sigel does not read.
+  static Store Open(const std::string& dir, bool write);
+
+  Store(Store&&) noexcept;
+  Store& operator=(Store&&) noexcept;
+  ~Store();
+
+  // --- reading --------------------------------------------------------------
+  ExperimentRecord Experiment() const;
+  std::vector<RunRecord> Runs() const;
+  std::vector<evo::GenerationStats> Stats(int run) const;
+  std::optional<evo::EvolutionState> LatestCheckpoint(int run) const;
+  // the population after `generation` (-1: the latest)
+  evo::Population PopulationAt(int run, int generation) const;
+  const std::string& path() const { return path_; }
+
+  // --- writing (one transaction) ----------------------------------------------
+  void SaveGeneration(int run, const evo::GenerationStats& stats, const std::vector<evo::Individual>& created,
+                      const evo::EvolutionState& state, const evo::Individual& best, const std::string& digest,
+                      bool finished);
+
+ private:
+  Store() = default;
+  struct Lock;
+
+  sqlite3* db_ = nullptr;
+  std::string path_;
+  std::unique_ptr<Lock> lock_;
+};
+
+}  // namespace sigel::store

@@ -1,0 +1,393 @@
+#include "sigel/store/store.h"
+
+#include <fcntl.h>
+#include <sqlite3.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "sigel/common/error.h"
+#include "sigel/vm/program_binary.h"
+
+namespace sigel::store {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kSchema = R"SQL(
+CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE experiment (
+  id INTEGER PRIMARY KEY CHECK (id = 1),
+  name TEXT NOT NULL, source_path TEXT NOT NULL, given TEXT NOT NULL, resolved TEXT NOT NULL);
+CREATE TABLE runs (
+  run INTEGER PRIMARY KEY, seed INTEGER NOT NULL, generations INTEGER NOT NULL,
+  generation INTEGER NOT NULL DEFAULT -1, finished INTEGER NOT NULL DEFAULT 0,
+  best_fitness REAL, digest TEXT);
+CREATE TABLE generations (
+  run INTEGER NOT NULL, generation INTEGER NOT NULL, best REAL, mean REAL, worst REAL,
+  evaluations INTEGER, simulated_steps INTEGER, wall_seconds REAL, busy_seconds REAL,
+  PRIMARY KEY (run, generation));
+CREATE TABLE individuals (
+  run INTEGER NOT NULL, id INTEGER NOT NULL, generation INTEGER NOT NULL, origin TEXT NOT NULL,
+  parent1 INTEGER NOT NULL, parent2 INTEGER NOT NULL, fitness REAL NOT NULL, evaluated INTEGER NOT NULL,
+  program BLOB NOT NULL, PRIMARY KEY (run, id));
+CREATE TABLE checkpoints (
+  run INTEGER NOT NULL, generation INTEGER NOT NULL, master BLOB NOT NULL, next_id INTEGER NOT NULL,
+  slots BLOB NOT NULL, PRIMARY KEY (run, generation));
+)SQL";
+
+// a prepared statement; every failure becomes an InputError naming the database
+class Statement {
+ public:
+  Statement(sqlite3* db, const std::string& path, const char* sql) : db_(db), path_(path) {
+    if (sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr) != SQLITE_OK) Fail();
+  }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+  ~Statement() { sqlite3_finalize(stmt_); }
+
+  Statement& Bind(int i, std::int64_t v) {
+    Check(sqlite3_bind_int64(stmt_, i, v));
+    return *this;
+  }
+  Statement& Bind(int i, int v) { return Bind(i, static_cast<std::int64_t>(v)); }
+  Statement& Bind(int i, double v) {
+    Check(sqlite3_bind_double(stmt_, i, v));
+    return *this;
+  }
+  Statement& Bind(int i, const std::string& v) {
+    Check(sqlite3_bind_text(stmt_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
+    return *this;
+  }
+  Statement& BindBlob(int i, const void* data, std::size_t size) {
+    Check(sqlite3_bind_blob(stmt_, i, data, static_cast<int>(size), SQLITE_TRANSIENT));
+    return *this;
+  }
+  // true while there is a row
+  bool Step() {
+    const int rc = sqlite3_step(stmt_);
+    if (rc == SQLITE_ROW) return true;
+    if (rc != SQLITE_DONE) Fail();
+    return false;
+  }
+  void Run() {
+    Step();
+    sqlite3_reset(stmt_);
+    sqlite3_clear_bindings(stmt_);
+  }
+  std::int64_t Int(int col) const { return sqlite3_column_int64(stmt_, col); }
+  double Real(int col) const { return sqlite3_column_double(stmt_, col); }
+  std::string Text(int col) const {
+    const auto* p = sqlite3_column_text(stmt_, col);
+    return p != nullptr ? reinterpret_cast<const char*>(p) : "";
+  }
+  std::vector<std::uint8_t> Blob(int col) const {
+    const auto* p = static_cast<const std::uint8_t*>(sqlite3_column_blob(stmt_, col));
+    const int n = sqlite3_column_bytes(stmt_, col);
+    return p != nullptr ? std::vector<std::uint8_t>(p, p + n) : std::vector<std::uint8_t>{};
+  }
+
+ private:
+  void Check(int rc) const {
+    if (rc != SQLITE_OK) Fail();
+  }
+  [[noreturn]] void Fail() const {
+    throw InputError(fmt::format("{}: database error: {}", path_, sqlite3_errmsg(db_)));
+  }
+
+  sqlite3* db_;
+  const std::string& path_;
+  sqlite3_stmt* stmt_ = nullptr;
+};
+
+void Exec(sqlite3* db, const std::string& path, const char* sql) {
+  char* message = nullptr;
+  if (sqlite3_exec(db, sql, nullptr, nullptr, &message) != SQLITE_OK) {
+    const std::string text = message != nullptr ? message : sqlite3_errmsg(db);
+    sqlite3_free(message);
+    throw InputError(fmt::format("{}: database error: {}", path, text));
+  }
+}
+
+std::string DbPath(const std::string& dir) { return (fs::path(dir) / "sigel.db").string(); }
+
+std::vector<std::uint8_t> EncodeIds(const evo::Population& population) {
+  std::vector<std::uint8_t> out(population.size() * 8);
+  for (std::size_t i = 0; i < population.size(); ++i) {
+    for (int k = 0; k < 8; ++k)
+      out[i * 8 + static_cast<std::size_t>(k)] = static_cast<std::uint8_t>(population[i].id >> (8 * k));
+  }
+  return out;
+}
+
+evo::Origin OriginFromName(const std::string& name, const std::string& path) {
+  for (evo::Origin o : {evo::Origin::kRandom, evo::Origin::kImport, evo::Origin::kReproduction, evo::Origin::kMutation,
+                        evo::Origin::kCrossover}) {
+    if (evo::OriginName(o) == name) return o;
+  }
+  throw InputError(fmt::format("{}: corrupt individual: unknown origin '{}'", path, name));
+}
+
+}  // namespace
+
+// --- the folder lock ----------------------------------------------------------
+
+struct Store::Lock {
+  explicit Lock(const std::string& dir) {
+    const std::string file = (fs::path(dir) / "sigel.lock").string();
+    fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd < 0) throw InputError(fmt::format("{}: cannot create the lock file", file));
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd);
+      throw InputError(fmt::format("{}: in use by another sigel process (it holds {})", dir, file));
+    }
+  }
+  Lock(const Lock&) = delete;
+  Lock& operator=(const Lock&) = delete;
+  ~Lock() { ::close(fd); }  // closing releases the lock; so does the process's death
+  int fd = -1;
+};
+
+Store::Store(Store&& other) noexcept
+    : db_(std::exchange(other.db_, nullptr)), path_(std::move(other.path_)), lock_(std::move(other.lock_)) {}
+
+Store& Store::operator=(Store&& other) noexcept {
+  if (this != &other) {
+    sqlite3_close(db_);
+    db_ = std::exchange(other.db_, nullptr);
+    path_ = std::move(other.path_);
+    lock_ = std::move(other.lock_);
+  }
+  return *this;
+}
+
+Store::~Store() { sqlite3_close(db_); }
+
+Store Store::Create(const std::string& dir, const ExperimentRecord& experiment, const std::vector<RunRecord>& runs,
+                    bool replace) {
+  fs::create_directories(dir);
+  Store s;
+  s.path_ = DbPath(dir);
+  s.lock_ = std::make_unique<Lock>(dir);
+  if (fs::exists(s.path_)) {
+    if (!replace) {
+      throw InputError(
+          fmt::format("{}: already holds an experiment's results; choose another --out or add --force", dir));
+    }
+    for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(s.path_ + suffix);
+  }
+  // built under a temporary name and renamed: the folder holds a complete database or none
+  const std::string tmp = s.path_ + ".new";
+  for (const char* suffix : {"", "-wal", "-shm", "-journal"}) fs::remove(tmp + suffix);
+  {
+    sqlite3* db = nullptr;
+    if (sqlite3_open_v2(tmp.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) != SQLITE_OK) {
+      sqlite3_close(db);
+      throw InputError(fmt::format("{}: cannot create the database", tmp));
+    }
+    Store builder;
+    builder.db_ = db;
+    builder.path_ = tmp;
+    Exec(db, tmp, "BEGIN");
+    Exec(db, tmp, kSchema);
+    Statement meta(db, tmp, "INSERT INTO meta (key, value) VALUES (?, ?)");
+    meta.Bind(1, std::string("schema_version")).Bind(2, std::to_string(kSchemaVersion)).Run();
+    meta.Bind(1, std::string("written_by")).Bind(2, std::string("sigel 0.1.0")).Run();
+    Statement e(db, tmp, "INSERT INTO experiment (id, name, source_path, given, resolved) VALUES (1, ?, ?, ?, ?)");
+    e.Bind(1, experiment.name)
+        .Bind(2, experiment.source_path)
+        .Bind(3, experiment.given)
+        .Bind(4, experiment.resolved)
+        .Run();
+    Statement r(db, tmp, "INSERT INTO runs (run, seed, generations) VALUES (?, ?, ?)");
+    for (const RunRecord& run : runs) {
+      r.Bind(1, run.run).Bind(2, static_cast<std::int64_t>(run.seed)).Bind(3, run.generations).Run();
+    }
+    Exec(db, tmp, "COMMIT");
+  }
+  fs::rename(tmp, s.path_);
+  if (sqlite3_open_v2(s.path_.c_str(), &s.db_, SQLITE_OPEN_READWRITE, nullptr) != SQLITE_OK) {
+    throw InputError(fmt::format("{}: cannot open the database", s.path_));
+  }
+  Exec(s.db_, s.path_, "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL;");
+  return s;
+}
+
+Store Store::Open(const std::string& dir, bool write) {
+  Store s;
+  s.path_ = DbPath(dir);
+  if (!fs::is_regular_file(s.path_)) {
+    throw InputError(fmt::format("{}: no sigel database here (not an output folder of sigel run)", dir));
+  }
+  if (write) s.lock_ = std::make_unique<Lock>(dir);
+  const int flags = write ? SQLITE_OPEN_READWRITE : SQLITE_OPEN_READONLY;
+  if (sqlite3_open_v2(s.path_.c_str(), &s.db_, flags, nullptr) != SQLITE_OK) {
+    throw InputError(fmt::format("{}: cannot open the database: {}", s.path_, sqlite3_errmsg(s.db_)));
+  }
+  sqlite3_busy_timeout(s.db_, 5000);
+  // the first read tells a database from any other file
+  std::string version;
+  try {
+    Statement q(s.db_, s.path_, "SELECT value FROM meta WHERE key = 'schema_version'");
+    if (q.Step()) version = q.Text(0);
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{}: not a readable sigel database ({})", s.path_,
+                                 std::string(e.what()).substr(s.path_.size() + 2)));
+  }
+  if (version.empty()) throw InputError(fmt::format("{}: not a sigel database (no schema version)", s.path_));
+  const int v = std::atoi(version.c_str());
+  if (v > kSchemaVersion) {
+    throw InputError(fmt::format("{}: schema version {} is newer than this sigel reads ({}); use a newer sigel",
+                                 s.path_, version, kSchemaVersion));
+  }
+  if (v < kSchemaVersion) {
+    throw InputError(
+        fmt::format("{}: schema version {} is older than this sigel reads ({})", s.path_, version, kSchemaVersion));
+  }
+  if (write) Exec(s.db_, s.path_, "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL;");
+  Exec(s.db_, s.path_, "PRAGMA quick_check");
+  return s;
+}
+
+ExperimentRecord Store::Experiment() const {
+  Statement q(db_, path_, "SELECT name, source_path, given, resolved FROM experiment WHERE id = 1");
+  if (!q.Step()) throw InputError(fmt::format("{}: the database holds no experiment", path_));
+  return {q.Text(0), q.Text(1), q.Text(2), q.Text(3)};
+}
+
+std::vector<RunRecord> Store::Runs() const {
+  std::vector<RunRecord> runs;
+  Statement q(db_, path_,
+              "SELECT run, seed, generations, generation, finished, best_fitness, digest FROM runs ORDER BY run");
+  while (q.Step()) {
+    runs.push_back({static_cast<int>(q.Int(0)), static_cast<std::uint64_t>(q.Int(1)), static_cast<int>(q.Int(2)),
+                    static_cast<int>(q.Int(3)), q.Int(4) != 0, q.Real(5), q.Text(6)});
+  }
+  return runs;
+}
+
+std::vector<evo::GenerationStats> Store::Stats(int run) const {
+  std::vector<evo::GenerationStats> out;
+  Statement q(db_, path_,
+              "SELECT generation, best, mean, worst, evaluations, simulated_steps, wall_seconds, busy_seconds "
+              "FROM generations WHERE run = ? ORDER BY generation");
+  q.Bind(1, run);
+  while (q.Step()) {
+    out.push_back(
+        {static_cast<int>(q.Int(0)), q.Real(1), q.Real(2), q.Real(3), q.Int(4), q.Int(5), q.Real(6), q.Real(7)});
+  }
+  return out;
+}
+
+namespace {
+
+// the individuals a checkpoint's slot list names, in slot order
+evo::Population ReadSlots(sqlite3* db, const std::string& path, int run, int generation,
+                          const std::vector<std::uint8_t>& slots) {
+  if (slots.size() % 8 != 0) {
+    throw InputError(fmt::format("{}: corrupt checkpoint of run {} generation {}", path, run, generation));
+  }
+  evo::Population population;
+  Statement ind(db, path,
+                "SELECT generation, origin, parent1, parent2, fitness, evaluated, program FROM individuals "
+                "WHERE run = ? AND id = ?");
+  for (std::size_t i = 0; i < slots.size(); i += 8) {
+    std::uint64_t id = 0;
+    for (std::size_t k = 0; k < 8; ++k) id |= static_cast<std::uint64_t>(slots[i + k]) << (8 * k);
+    ind.Bind(1, run).Bind(2, static_cast<std::int64_t>(id));
+    if (!ind.Step()) {
+      throw InputError(
+          fmt::format("{}: generation {} of run {} names missing individual {}", path, generation, run, id));
+    }
+    evo::Individual x;
+    x.id = id;
+    x.generation = static_cast<int>(ind.Int(0));
+    x.origin = OriginFromName(ind.Text(1), path);
+    x.parent1 = static_cast<std::uint64_t>(ind.Int(2));
+    x.parent2 = static_cast<std::uint64_t>(ind.Int(3));
+    x.fitness = ind.Real(4);
+    x.evaluated = ind.Int(5) != 0;
+    x.program = vm::DecodeProgramBytes(ind.Blob(6), fmt::format("{}: individual {}", path, id));
+    population.push_back(std::move(x));
+    ind.Run();
+  }
+  return population;
+}
+
+}  // namespace
+
+std::optional<evo::EvolutionState> Store::LatestCheckpoint(int run) const {
+  Statement q(db_, path_,
+              "SELECT generation, master, next_id, slots FROM checkpoints WHERE run = ? "
+              "ORDER BY generation DESC LIMIT 1");
+  q.Bind(1, run);
+  if (!q.Step()) return std::nullopt;
+  evo::EvolutionState state;
+  state.generation = static_cast<int>(q.Int(0));
+  const std::vector<std::uint8_t> master = q.Blob(1);
+  if (master.size() != sizeof(state.master)) {
+    throw InputError(fmt::format("{}: corrupt checkpoint of run {} generation {}", path_, run, state.generation));
+  }
+  std::memcpy(state.master.data(), master.data(), master.size());
+  state.next_id = static_cast<std::uint64_t>(q.Int(2));
+  state.population = ReadSlots(db_, path_, run, state.generation, q.Blob(3));
+  return state;
+}
+
+evo::Population Store::PopulationAt(int run, int generation) const {
+  if (generation < 0) {
+    std::optional<evo::EvolutionState> state = LatestCheckpoint(run);
+    if (!state) throw InputError(fmt::format("{}: run {} has no stored generation yet", path_, run));
+    return state->population;
+  }
+  Statement c(db_, path_, "SELECT slots FROM checkpoints WHERE run = ? AND generation = ?");
+  c.Bind(1, run).Bind(2, generation);
+  if (!c.Step()) throw InputError(fmt::format("{}: run {} has no generation {}", path_, run, generation));
+  return ReadSlots(db_, path_, run, generation, c.Blob(0));
+}
+
+void Store::SaveGeneration(int run, const evo::GenerationStats& s, const std::vector<evo::Individual>& created,
+                           const evo::EvolutionState& state, const evo::Individual& best, const std::string& digest,
+                           bool finished) {
+  Exec(db_, path_, "BEGIN IMMEDIATE");
+  try {
+    Statement g(db_, path_,
+                "INSERT INTO generations (run, generation, best, mean, worst, evaluations, simulated_steps, "
+                "wall_seconds, busy_seconds) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    g.Bind(1, run).Bind(2, s.generation).Bind(3, s.best).Bind(4, s.mean).Bind(5, s.worst);
+    g.Bind(6, s.evaluations).Bind(7, s.simulated_steps).Bind(8, s.wall_seconds).Bind(9, s.busy_seconds).Run();
+    Statement ind(
+        db_, path_,
+        "INSERT INTO individuals (run, id, generation, origin, parent1, parent2, fitness, evaluated, program) "
+        "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    for (const evo::Individual& x : created) {
+      const std::vector<std::uint8_t> bytes = vm::EncodeProgram(x.program);
+      ind.Bind(1, run).Bind(2, static_cast<std::int64_t>(x.id)).Bind(3, x.generation);
+      ind.Bind(4, std::string(evo::OriginName(x.origin)));
+      ind.Bind(5, static_cast<std::int64_t>(x.parent1)).Bind(6, static_cast<std::int64_t>(x.parent2));
+      ind.Bind(7, x.fitness).Bind(8, x.evaluated ? 1 : 0).BindBlob(9, bytes.data(), bytes.size()).Run();
+    }
+    const std::vector<std::uint8_t> slots = EncodeIds(state.population);
+    Statement c(db_, path_, "INSERT INTO checkpoints (run, generation, master, next_id, slots) VALUES (?, ?, ?, ?, ?)");
+    c.Bind(1, run).Bind(2, state.generation).BindBlob(3, state.master.data(), sizeof(state.master));
+    c.Bind(4, static_cast<std::int64_t>(state.next_id)).BindBlob(5, slots.data(), slots.size()).Run();
+    Statement r(db_, path_, "UPDATE runs SET generation = ?, finished = ?, best_fitness = ?, digest = ? WHERE run = ?");
+    r.Bind(1, state.generation).Bind(2, finished ? 1 : 0).Bind(3, best.fitness).Bind(4, digest).Bind(5, run).Run();
+    Exec(db_, path_, "COMMIT");
+  } catch (...) {
+    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+}
+
+}  // namespace sigel::store

@@ -103,6 +103,7 @@ add_executable(sigel
   apps/sigel/sim_commands.cc
   apps/sigel/run_commands.cc
   apps/sigel/experiment_runner.cc
+  apps/sigel/report_command.cc
   apps/sigel/bench_commands.cc)
 target_include_directories(sigel PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(sigel PRIVATE sigel_vm sigel_sim sigel_eval sigel_evo sigel_store sigel_config nlohmann_json::nlohmann_json sigel_bench_workload sigel_options fmt::fmt CLI11::CLI11)

@@ -14,6 +14,9 @@ void AddSimCommands(CLI::App& app);
 // sigel run, status, export
 void AddRunCommands(CLI::App& app);
 
+// sigel report
+void AddReportCommand(CLI::App& app);
+
 // sigel bench vm
 void AddBenchCommands(CLI::App& app);
 

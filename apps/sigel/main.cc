@@ -18,6 +18,7 @@ int Main(int argc, char** argv) {
   sigel::app::AddVmCommands(app);
   sigel::app::AddSimCommands(app);
   sigel::app::AddRunCommands(app);
+  sigel::app::AddReportCommand(app);
   sigel::app::AddBenchCommands(app);
   try {
     app.parse(argc, argv);

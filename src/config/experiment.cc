@@ -255,28 +255,28 @@ std::string FormatExperiment(const Experiment& e) {
   out += fmt::format("name = {}\nseed = {}\nruns = {}\n", str(e.name), e.seed, e.runs);
   out += fmt::format(
       "\n[robot]\nmodel = {}\nlock_joints = [{}]\ntorso = {}\nsense_orientation = {}\nsense_contacts = {}\n"
-      "motor_torque = {:.17g}\n",
+      "motor_torque = {}\n",
       str(e.robot.model), locks, str(e.robot.torso), e.robot.sense_orientation, e.robot.sense_contacts,
       e.robot.motor_torque);
-  out += fmt::format("\n[simulation]\ntimestep = {:.17g}\nduration = {:.17g}\n", e.simulation.timestep,
+  out += fmt::format("\n[simulation]\ntimestep = {}\nduration = {}\n", e.simulation.timestep,
                      e.simulation.duration);
   const vm::ControllerDef& c = e.controller;
   out += fmt::format(
-      "\n[controller]\nregisters = {}\nregister_bits = {}\nmax_delay_ms = {}\ninstruction_time = {:.17g}\n"
-      "move_time = {:.17g}\n\n[controller.instructions]\n",
+      "\n[controller]\nregisters = {}\nregister_bits = {}\nmax_delay_ms = {}\ninstruction_time = {}\n"
+      "move_time = {}\n\n[controller.instructions]\n",
       c.registers, c.register_bits, c.max_delay_ms, c.instruction_time, c.move_time);
   for (vm::Opcode op : vm::kAllOpcodes) {
     if (c.language.Allows(op)) out += fmt::format("{} = {}\n", vm::Mnemonic(op), c.language.Weight(op));
   }
   const evo::EvolutionDef& v = e.evolution;
   out += fmt::format(
-      "\n[evolution]\npopulation = {}\ngenerations = {}\ntournaments_per_generation = {:.17g}\nmin_length = {}\n"
-      "max_length = {}\nreproduction = {}\nmutation = {}\ncrossover = {}\nsegment_swap = {:.17g}\n",
+      "\n[evolution]\npopulation = {}\ngenerations = {}\ntournaments_per_generation = {}\nmin_length = {}\n"
+      "max_length = {}\nreproduction = {}\nmutation = {}\ncrossover = {}\nsegment_swap = {}\n",
       v.population, v.generations, v.tournaments_per_generation, v.min_length, v.max_length, v.reproduction, v.mutation,
       v.crossover, v.segment_swap);
-  out += fmt::format("\n[fitness]\nfunction = {}\nheight_band = {:.17g}\n",
+  out += fmt::format("\n[fitness]\nfunction = {}\nheight_band = {}\n",
                      str(std::string(sim::FitnessName(e.fitness.function))), e.fitness.height_band);
-  out += fmt::format("\n[init]\nimport = {}\nimport_fraction = {:.17g}\n", str(e.init.import), e.init.import_fraction);
+  out += fmt::format("\n[init]\nimport = {}\nimport_fraction = {}\n", str(e.init.import), e.init.import_fraction);
   return out;
 }
 

@@ -148,6 +148,27 @@ check "imports outside the language are refused" grep -q "init.import: .*program
 "$sigel" status "$tmp" 2>"$tmp/err.txt"
 check "status of a non-output folder is an error" grep -q "no sigel database here" "$tmp/err.txt"
 
+# report: HTML with the curves, SVG and CSV beside it
+mkdir -p "$tmp/rep"
+"$sigel" report "$tmp/t1" "$tmp/seeded" --out "$tmp/rep/report.html" >/dev/null
+check "report exits 0" test $? -eq 0
+check "report has a chart per experiment" test "$(grep -c "<svg" "$tmp/rep/report.html")" -eq 2
+check "report shows both experiments' parameters" grep -q "<th>tiny</th><th>seeded</th>" "$tmp/rep/report.html"
+check "report marks introns of the best program" grep -q "Best program" "$tmp/rep/report.html"
+check "report writes the charts as SVG files" test -s "$tmp/rep/report-1.svg"
+check "report writes the across-runs statistics (t1: generations 0-1, seeded: 0)" test "$(wc -l <"$tmp/rep/report-across-runs.csv")" -eq 4
+check "across-runs CSV has mean and standard error columns" grep -q "^experiment,generation,runs,best_mean,best_se,mean_mean,mean_se$" "$tmp/rep/report-across-runs.csv"
+
+# the paper's experiment 5 end to end, seeded with half its population from a small experiment 1 run
+sed 's|^import = .*|import = "'"$tmp"'/exp1"|' "$src/experiments/paper/exp5.toml" >"$tmp/exp5.toml"
+"$sigel" run "$src/experiments/paper/exp1.toml" --out "$tmp/exp1" --runs 1 --population 8 --generations 1 --duration 0.2 --quiet >/dev/null
+check "experiment 1 (small) runs" test $? -eq 0
+"$sigel" run "$tmp/exp5.toml" --out "$tmp/exp5" --runs 1 --population 8 --generations 1 --duration 0.2 --quiet >"$tmp/exp5.txt"
+check "experiment 5 (small) runs, seeded from experiment 1" grep -q "^run 0: best nice_walking" "$tmp/exp5.txt"
+check "experiment 5 locks the stiff leg" grep -q 'lock_joints = \["leg1_shoulder", "leg1_knee", "leg1_ankle"\]' "$tmp/exp5/experiment.toml"
+"$sigel" export "$tmp/exp5" --population --generation 0 >"$tmp/exp5pop.txt"
+check "half of experiment 5's first population comes from experiment 1" test "$(grep -c "origin import" "$tmp/exp5pop.txt")" -eq 4
+
 # usage errors exit 2, --help exits 0
 "$sigel" vm run >/dev/null 2>&1
 check "missing argument exits 2" test $? -eq 2

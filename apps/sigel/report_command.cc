@@ -1,0 +1,290 @@
+// sigel report: one self-contained HTML page (and SVG and CSV files beside it) comparing one or
+// several experiments: parameters side by side, fitness curves with the standard error across
+// runs, the best fitness per run and when it was reached, and the best program, introns marked.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "apps/sigel/commands.h"
+#include "sigel/common/error.h"
+#include "sigel/config/experiment.h"
+#include "sigel/store/store.h"
+#include "sigel/vm/effective_code.h"
+#include "sigel/vm/program_text.h"
+
+namespace sigel::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// mean and standard error over runs of one value per generation
+struct Band {
+  std::vector<double> mean;
+  std::vector<double> se;
+};
+
+struct Loaded {
+  std::string dir;
+  store::ExperimentRecord record;
+  config::Experiment experiment;
+  std::vector<store::RunRecord> runs;
+  std::vector<std::vector<evo::GenerationStats>> stats;  // per run
+  Band best;
+  Band mean;
+  evo::Individual best_individual;
+  int best_run = 0;
+};
+
+Band Across(const std::vector<std::vector<evo::GenerationStats>>& stats, double evo::GenerationStats::*field) {
+  Band band;
+  std::size_t generations = 0;
+  for (const auto& run : stats) generations = std::max(generations, run.size());
+  for (std::size_t g = 0; g < generations; ++g) {
+    std::vector<double> values;
+    for (const auto& run : stats) {
+      if (g < run.size()) values.push_back(run[g].*field);
+    }
+    double m = 0.0;
+    for (double v : values) m += v;
+    m /= static_cast<double>(values.size());
+    double var = 0.0;
+    for (double v : values) var += (v - m) * (v - m);
+    const double n = static_cast<double>(values.size());
+    band.mean.push_back(m);
+    band.se.push_back(values.size() > 1 ? std::sqrt(var / (n - 1)) / std::sqrt(n) : 0.0);
+  }
+  return band;
+}
+
+Loaded Load(const std::string& dir) {
+  Loaded l;
+  l.dir = dir;
+  const store::Store s = store::Store::Open(dir, false);
+  l.record = s.Experiment();
+  l.experiment = config::ParseExperiment(l.record.resolved, s.path() + " (stored experiment)");
+  l.runs = s.Runs();
+  bool have_best = false;
+  for (const store::RunRecord& r : l.runs) {
+    l.stats.push_back(s.Stats(r.run));
+    if (r.generation < 0) continue;
+    for (const evo::Individual& ind : s.PopulationAt(r.run, -1)) {
+      if (!have_best || ind.fitness > l.best_individual.fitness) {
+        l.best_individual = ind;
+        l.best_run = r.run;
+        have_best = true;
+      }
+    }
+  }
+  if (!have_best) throw InputError(fmt::format("{}: no stored generation to report on", dir));
+  l.best = Across(l.stats, &evo::GenerationStats::best);
+  l.mean = Across(l.stats, &evo::GenerationStats::mean);
+  return l;
+}
+
+std::string Escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '&': out += "&amp;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+// fitness curves: mean of the best and of the mean fitness across runs, each with a ±1 SE band
+std::string Chart(const Loaded& l) {
+  constexpr double kW = 640, kH = 320, kLeft = 60, kRight = 20, kTop = 30, kBottom = 40;
+  const std::size_t n = l.best.mean.size();
+  double top = 0.0;
+  for (std::size_t g = 0; g < n; ++g) top = std::max(top, l.best.mean[g] + l.best.se[g]);
+  if (top <= 0.0) top = 1.0;
+  const double span = static_cast<double>(std::max<std::size_t>(n - 1, 1));
+  auto x = [&](std::size_t g) { return kLeft + (kW - kLeft - kRight) * static_cast<double>(g) / span; };
+  auto y = [&](double v) { return kTop + (kH - kTop - kBottom) * (1.0 - v / top); };
+  auto line = [&](const Band& b) {
+    std::string d;
+    for (std::size_t g = 0; g < n; ++g) d += fmt::format("{}{:.1f},{:.1f} ", g == 0 ? "M" : "L", x(g), y(b.mean[g]));
+    return d;
+  };
+  auto area = [&](const Band& b) {
+    std::string d;
+    for (std::size_t g = 0; g < n; ++g) d += fmt::format("{}{:.1f},{:.1f} ", g == 0 ? "M" : "L", x(g), y(b.mean[g] + b.se[g]));
+    for (std::size_t g = n; g-- > 0;) d += fmt::format("L{:.1f},{:.1f} ", x(g), y(b.mean[g] - b.se[g]));
+    return d + "Z";
+  };
+  std::string svg = fmt::format(
+      "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} {1}\" "
+      "font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"{0}\" height=\"{1}\" fill=\"white\"/>\n"
+      "<text x=\"{2}\" y=\"18\" font-size=\"14\">{3}: fitness over generations ({4} runs, mean ± standard error)</text>\n",
+      kW, kH, kLeft, Escape(l.experiment.name), l.runs.size());
+  for (int t = 0; t <= 4; ++t) {
+    const double v = top * t / 4.0;
+    svg += fmt::format("<line x1=\"{0}\" x2=\"{1}\" y1=\"{2:.1f}\" y2=\"{2:.1f}\" stroke=\"#ddd\"/>"
+                       "<text x=\"{3}\" y=\"{4:.1f}\" text-anchor=\"end\">{5:.3g}</text>\n",
+                       kLeft, kW - kRight, y(v), kLeft - 6, y(v) + 4, v);
+  }
+  svg += fmt::format("<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">generation (0..{})</text>\n",
+                     (kLeft + kW - kRight) / 2, kH - 8, n - 1);
+  svg += fmt::format("<path d=\"{}\" fill=\"#1f77b4\" fill-opacity=\"0.2\"/>\n", area(l.best));
+  svg += fmt::format("<path d=\"{}\" fill=\"none\" stroke=\"#1f77b4\" stroke-width=\"2\"/>\n", line(l.best));
+  svg += fmt::format("<path d=\"{}\" fill=\"#ff7f0e\" fill-opacity=\"0.2\"/>\n", area(l.mean));
+  svg += fmt::format("<path d=\"{}\" fill=\"none\" stroke=\"#ff7f0e\" stroke-width=\"2\"/>\n", line(l.mean));
+  svg += fmt::format("<text x=\"{0}\" y=\"{1}\" fill=\"#1f77b4\">best fitness</text>"
+                     "<text x=\"{0}\" y=\"{2}\" fill=\"#ff7f0e\">mean fitness</text>\n",
+                     kLeft + 10, kTop + 14, kTop + 30);
+  return svg + "</svg>\n";
+}
+
+// "section.key" -> value, from the resolved TOML
+std::vector<std::pair<std::string, std::string>> Parameters(const std::string& toml) {
+  std::vector<std::pair<std::string, std::string>> out;
+  std::istringstream in(toml);
+  std::string section;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    if (line[0] == '[') {
+      section = line.substr(1, line.find(']') - 1) + ".";
+      continue;
+    }
+    const auto eq = line.find(" = ");
+    if (eq != std::string::npos) out.emplace_back(section + line.substr(0, eq), line.substr(eq + 3));
+  }
+  return out;
+}
+
+struct ReportOptions {
+  std::vector<std::string> dirs;
+  std::string out = "report.html";
+};
+
+void Report(const ReportOptions& o) {
+  std::vector<Loaded> all;
+  for (const std::string& d : o.dirs) all.push_back(Load(d));
+  const fs::path html_path(o.out);
+  const std::string stem = (html_path.parent_path() / html_path.stem()).string();
+
+  std::string html = "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>sigel report</title><style>"
+                     "body{font-family:sans-serif;margin:2em;max-width:1100px}table{border-collapse:collapse;margin:1em 0}"
+                     "td,th{border:1px solid #ccc;padding:3px 8px;text-align:left}th{background:#f3f3f3}"
+                     "pre{background:#f8f8f8;padding:1em;overflow:auto}.intron{color:#aaa}</style></head><body>\n";
+  html += "<h1>sigel report</h1>\n";
+
+  // parameters side by side
+  html += "<h2>Parameters</h2>\n<table><tr><th>key</th>";
+  for (const Loaded& l : all) html += fmt::format("<th>{}</th>", Escape(l.experiment.name));
+  html += "</tr>\n";
+  std::vector<std::vector<std::pair<std::string, std::string>>> params;
+  for (const Loaded& l : all) params.push_back(Parameters(l.record.resolved));
+  std::vector<std::string> keys;
+  for (const auto& p : params) {
+    for (const auto& [k, v] : p) {
+      if (std::find(keys.begin(), keys.end(), k) == keys.end()) keys.push_back(k);
+    }
+  }
+  for (const std::string& k : keys) {
+    html += fmt::format("<tr><td>{}</td>", Escape(k));
+    std::string first;
+    bool differ = false;
+    std::vector<std::string> values;
+    for (const auto& p : params) {
+      std::string v = "";
+      for (const auto& [pk, pv] : p) {
+        if (pk == k) v = pv;
+      }
+      values.push_back(v);
+      if (values.size() == 1) first = v;
+      differ = differ || v != first;
+    }
+    // values that differ between the experiments stand out
+    for (const std::string& v : values) html += differ ? "<td><b>" + Escape(v) + "</b></td>" : "<td>" + Escape(v) + "</td>";
+    html += "</tr>\n";
+  }
+  html += "</table>\n";
+
+  std::string csv_runs = "experiment,run,generation,best,mean,worst,evaluations,simulated_steps,wall_seconds\n";
+  std::string csv_across = "experiment,generation,runs,best_mean,best_se,mean_mean,mean_se\n";
+  for (std::size_t e = 0; e < all.size(); ++e) {
+    const Loaded& l = all[e];
+    html += fmt::format("<h2>{}</h2>\n<p>{}: {} run(s), robot {}, fitness {}</p>\n", Escape(l.experiment.name),
+                        Escape(l.dir), l.runs.size(), Escape(l.experiment.robot.model),
+                        sim::FitnessName(l.experiment.fitness.function));
+    const std::string svg = Chart(l);
+    html += svg;
+    const std::string svg_file = fmt::format("{}-{}.svg", stem, e + 1);
+    std::ofstream(svg_file) << svg;
+    html += fmt::format("<p>Chart also in <code>{}</code>.</p>\n", Escape(svg_file));
+
+    // best per run and when it was first reached
+    html += "<table><tr><th>run</th><th>generations</th><th>best fitness</th><th>reached in generation</th></tr>\n";
+    double sum = 0.0;
+    int counted = 0;
+    for (std::size_t r = 0; r < l.stats.size(); ++r) {
+      if (l.stats[r].empty()) continue;
+      double best = l.stats[r].front().best;
+      int when = l.stats[r].front().generation;
+      for (const evo::GenerationStats& s : l.stats[r]) {
+        if (s.best > best) {
+          best = s.best;
+          when = s.generation;
+        }
+        csv_runs += fmt::format("{},{},{},{:.17g},{:.17g},{:.17g},{},{},{:.6f}\n", l.experiment.name, r, s.generation,
+                                s.best, s.mean, s.worst, s.evaluations, s.simulated_steps, s.wall_seconds);
+      }
+      html += fmt::format("<tr><td>{}</td><td>{}</td><td>{:.6f}</td><td>{}</td></tr>\n", r,
+                          l.stats[r].back().generation, best, when);
+      sum += best;
+      ++counted;
+    }
+    html += fmt::format("<tr><th>mean</th><th></th><th>{:.6f}</th><th></th></tr></table>\n",
+                        counted > 0 ? sum / counted : 0.0);
+    for (std::size_t g = 0; g < l.best.mean.size(); ++g) {
+      csv_across += fmt::format("{},{},{},{:.17g},{:.17g},{:.17g},{:.17g}\n", l.experiment.name, g, l.runs.size(),
+                                l.best.mean[g], l.best.se[g], l.mean.mean[g], l.mean.se[g]);
+    }
+
+    // the best program, introns greyed
+    const vm::EffectiveCode code = vm::AnalyseEffectiveCode(l.best_individual.program, l.experiment.controller.registers);
+    html += fmt::format(
+        "<h3>Best program</h3><p>run {}, individual {}, fitness {:.6f}, {} lines of which {} effective "
+        "(introns in grey)</p>\n<pre>",
+        l.best_run, l.best_individual.id, l.best_individual.fitness, l.best_individual.program.size(), code.count);
+    for (std::size_t i = 0; i < l.best_individual.program.size(); ++i) {
+      const std::string line = Escape(vm::FormatInstruction(l.best_individual.program.code[i]));
+      html += code.effective[i] ? line + "\n" : "<span class=\"intron\">" + line + "</span>\n";
+    }
+    html += "</pre>\n";
+  }
+  html += "</body></html>\n";
+  std::ofstream file(o.out);
+  file << html;
+  if (!file) throw InputError(fmt::format("{}: cannot write the report", o.out));
+  std::ofstream(stem + "-runs.csv") << csv_runs;
+  std::ofstream(stem + "-across-runs.csv") << csv_across;
+  fmt::print("report: {} ({} experiment(s)); charts {}-N.svg; statistics {}-runs.csv, {}-across-runs.csv\n", o.out,
+             all.size(), stem, stem, stem);
+}
+
+}  // namespace
+
+void AddReportCommand(CLI::App& app) {
+  auto o = std::make_shared<ReportOptions>();
+  CLI::App* cmd = app.add_subcommand("report", "an HTML report (with SVG charts and CSV statistics) of experiments");
+  cmd->add_option("dirs", o->dirs, "output folders of sigel run")->required();
+  cmd->add_option("--out", o->out, "the HTML file")->capture_default_str();
+  cmd->callback([o] { Report(*o); });
+}
+
+}  // namespace sigel::app

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include "apps/sigel/commands.h"
 #include "sigel/common/error.h"
@@ -94,11 +94,20 @@ std::string Escape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -121,20 +130,23 @@ std::string Chart(const Loaded& l) {
   };
   auto area = [&](const Band& b) {
     std::string d;
-    for (std::size_t g = 0; g < n; ++g) d += fmt::format("{}{:.1f},{:.1f} ", g == 0 ? "M" : "L", x(g), y(b.mean[g] + b.se[g]));
+    for (std::size_t g = 0; g < n; ++g)
+      d += fmt::format("{}{:.1f},{:.1f} ", g == 0 ? "M" : "L", x(g), y(b.mean[g] + b.se[g]));
     for (std::size_t g = n; g-- > 0;) d += fmt::format("L{:.1f},{:.1f} ", x(g), y(b.mean[g] - b.se[g]));
     return d + "Z";
   };
   std::string svg = fmt::format(
       "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} {1}\" "
       "font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"{0}\" height=\"{1}\" fill=\"white\"/>\n"
-      "<text x=\"{2}\" y=\"18\" font-size=\"14\">{3}: fitness over generations ({4} runs, mean ± standard error)</text>\n",
+      "<text x=\"{2}\" y=\"18\" font-size=\"14\">{3}: fitness over generations ({4} runs, mean ± standard "
+      "error)</text>\n",
       kW, kH, kLeft, Escape(l.experiment.name), l.runs.size());
   for (int t = 0; t <= 4; ++t) {
     const double v = top * t / 4.0;
-    svg += fmt::format("<line x1=\"{0}\" x2=\"{1}\" y1=\"{2:.1f}\" y2=\"{2:.1f}\" stroke=\"#ddd\"/>"
-                       "<text x=\"{3}\" y=\"{4:.1f}\" text-anchor=\"end\">{5:.3g}</text>\n",
-                       kLeft, kW - kRight, y(v), kLeft - 6, y(v) + 4, v);
+    svg += fmt::format(
+        "<line x1=\"{0}\" x2=\"{1}\" y1=\"{2:.1f}\" y2=\"{2:.1f}\" stroke=\"#ddd\"/>"
+        "<text x=\"{3}\" y=\"{4:.1f}\" text-anchor=\"end\">{5:.3g}</text>\n",
+        kLeft, kW - kRight, y(v), kLeft - 6, y(v) + 4, v);
   }
   svg += fmt::format("<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">generation (0..{})</text>\n",
                      (kLeft + kW - kRight) / 2, kH - 8, n - 1);
@@ -142,9 +154,10 @@ std::string Chart(const Loaded& l) {
   svg += fmt::format("<path d=\"{}\" fill=\"none\" stroke=\"#1f77b4\" stroke-width=\"2\"/>\n", line(l.best));
   svg += fmt::format("<path d=\"{}\" fill=\"#ff7f0e\" fill-opacity=\"0.2\"/>\n", area(l.mean));
   svg += fmt::format("<path d=\"{}\" fill=\"none\" stroke=\"#ff7f0e\" stroke-width=\"2\"/>\n", line(l.mean));
-  svg += fmt::format("<text x=\"{0}\" y=\"{1}\" fill=\"#1f77b4\">best fitness</text>"
-                     "<text x=\"{0}\" y=\"{2}\" fill=\"#ff7f0e\">mean fitness</text>\n",
-                     kLeft + 10, kTop + 14, kTop + 30);
+  svg += fmt::format(
+      "<text x=\"{0}\" y=\"{1}\" fill=\"#1f77b4\">best fitness</text>"
+      "<text x=\"{0}\" y=\"{2}\" fill=\"#ff7f0e\">mean fitness</text>\n",
+      kLeft + 10, kTop + 14, kTop + 30);
   return svg + "</svg>\n";
 }
 
@@ -176,10 +189,11 @@ void Report(const ReportOptions& o) {
   const fs::path html_path(o.out);
   const std::string stem = (html_path.parent_path() / html_path.stem()).string();
 
-  std::string html = "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>sigel report</title><style>"
-                     "body{font-family:sans-serif;margin:2em;max-width:1100px}table{border-collapse:collapse;margin:1em 0}"
-                     "td,th{border:1px solid #ccc;padding:3px 8px;text-align:left}th{background:#f3f3f3}"
-                     "pre{background:#f8f8f8;padding:1em;overflow:auto}.intron{color:#aaa}</style></head><body>\n";
+  std::string html =
+      "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>sigel report</title><style>"
+      "body{font-family:sans-serif;margin:2em;max-width:1100px}table{border-collapse:collapse;margin:1em 0}"
+      "td,th{border:1px solid #ccc;padding:3px 8px;text-align:left}th{background:#f3f3f3}"
+      "pre{background:#f8f8f8;padding:1em;overflow:auto}.intron{color:#aaa}</style></head><body>\n";
   html += "<h1>sigel report</h1>\n";
 
   // parameters side by side
@@ -209,7 +223,8 @@ void Report(const ReportOptions& o) {
       differ = differ || v != first;
     }
     // values that differ between the experiments stand out
-    for (const std::string& v : values) html += differ ? "<td><b>" + Escape(v) + "</b></td>" : "<td>" + Escape(v) + "</td>";
+    for (const std::string& v : values)
+      html += differ ? "<td><b>" + Escape(v) + "</b></td>" : "<td>" + Escape(v) + "</td>";
     html += "</tr>\n";
   }
   html += "</table>\n";
@@ -256,7 +271,8 @@ void Report(const ReportOptions& o) {
     }
 
     // the best program, introns greyed
-    const vm::EffectiveCode code = vm::AnalyseEffectiveCode(l.best_individual.program, l.experiment.controller.registers);
+    const vm::EffectiveCode code =
+        vm::AnalyseEffectiveCode(l.best_individual.program, l.experiment.controller.registers);
     html += fmt::format(
         "<h3>Best program</h3><p>run {}, individual {}, fitness {:.6f}, {} lines of which {} effective "
         "(introns in grey)</p>\n<pre>",

@@ -58,7 +58,7 @@ Band Across(const std::vector<std::vector<evo::GenerationStats>>& stats, double 
     m /= static_cast<double>(values.size());
     double var = 0.0;
     for (double v : values) var += (v - m) * (v - m);
-    const double n = static_cast<double>(values.size());
+    const auto n = static_cast<double>(values.size());
     band.mean.push_back(m);
     band.se.push_back(values.size() > 1 ? std::sqrt(var / (n - 1)) / std::sqrt(n) : 0.0);
   }
@@ -201,6 +201,7 @@ void Report(const ReportOptions& o) {
   for (const Loaded& l : all) html += fmt::format("<th>{}</th>", Escape(l.experiment.name));
   html += "</tr>\n";
   std::vector<std::vector<std::pair<std::string, std::string>>> params;
+  params.reserve(all.size());
   for (const Loaded& l : all) params.push_back(Parameters(l.record.resolved));
   std::vector<std::string> keys;
   for (const auto& p : params) {
@@ -214,7 +215,7 @@ void Report(const ReportOptions& o) {
     bool differ = false;
     std::vector<std::string> values;
     for (const auto& p : params) {
-      std::string v = "";
+      std::string v;
       for (const auto& [pk, pv] : p) {
         if (pk == k) v = pv;
       }

@@ -258,8 +258,7 @@ std::string FormatExperiment(const Experiment& e) {
       "motor_torque = {}\n",
       str(e.robot.model), locks, str(e.robot.torso), e.robot.sense_orientation, e.robot.sense_contacts,
       e.robot.motor_torque);
-  out += fmt::format("\n[simulation]\ntimestep = {}\nduration = {}\n", e.simulation.timestep,
-                     e.simulation.duration);
+  out += fmt::format("\n[simulation]\ntimestep = {}\nduration = {}\n", e.simulation.timestep, e.simulation.duration);
   const vm::ControllerDef& c = e.controller;
   out += fmt::format(
       "\n[controller]\nregisters = {}\nregister_bits = {}\nmax_delay_ms = {}\ninstruction_time = {}\n"

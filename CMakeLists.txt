@@ -1,10 +1,11 @@
 cmake_minimum_required(VERSION 3.25)
-project(sigel VERSION 0.1.0 LANGUAGES CXX)
+project(sigel VERSION 0.1.0 LANGUAGES C CXX)
 
 # developer targets (tests, benchmarks) only when sigel is the top-level project
 set(SIGEL_TOP_LEVEL ${PROJECT_IS_TOP_LEVEL})
 option(SIGEL_BUILD_TESTS "Build the GoogleTest suite" ${SIGEL_TOP_LEVEL})
 option(SIGEL_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ${SIGEL_TOP_LEVEL})
+option(SIGEL_WITH_MPI "Build the MPI evaluator (when MPI is found)" ON)
 option(SIGEL_WARNINGS_AS_ERRORS "Treat compiler warnings in sigel's code as errors" ON)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -20,6 +21,9 @@ find_package(nlohmann_json REQUIRED)
 find_package(toml11 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(SQLite3 REQUIRED)
+if(SIGEL_WITH_MPI)
+  find_package(MPI COMPONENTS C)
+endif()
 
 # warnings and determinism flags for every target of ours
 add_library(sigel_options INTERFACE)
@@ -71,7 +75,12 @@ add_library(sigel_eval
   src/eval/evaluator.cc
   src/eval/thread_evaluator.cc)
 target_include_directories(sigel_eval PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(sigel_eval PUBLIC sigel_sim PRIVATE sigel_options TBB::tbb)
+target_link_libraries(sigel_eval PUBLIC sigel_sim PRIVATE sigel_options TBB::tbb fmt::fmt)
+if(SIGEL_WITH_MPI AND MPI_C_FOUND)
+  target_sources(sigel_eval PRIVATE src/eval/mpi_evaluator.cc)
+  target_link_libraries(sigel_eval PUBLIC MPI::MPI_C)
+  target_compile_definitions(sigel_eval PUBLIC SIGEL_HAVE_MPI=1 PRIVATE OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+endif()
 
 # --- evo: linear GP, tournaments, the dependency schedule -------------------------
 add_library(sigel_evo

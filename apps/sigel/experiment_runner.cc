@@ -9,6 +9,8 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -139,17 +141,23 @@ std::vector<vm::Program> ImportPrograms(const std::string& path) {
   return programs;
 }
 
-bool RunExperiment(const config::Experiment& e, store::Store& store, const std::string& out, const RunnerOptions& o) {
-  const sim::Robot robot = sim::Robot::Load(e.robot, e.simulation.timestep);
+bool RunExperiment(const config::Experiment& e, store::Store& store, const std::string& out, const RunnerOptions& o,
+                   eval::Evaluator* external) {
   const std::vector<store::RunRecord> runs = store.Runs();
   int remaining = 0;
   for (const store::RunRecord& r : runs) {
     if (!r.finished) remaining += r.generations - r.generation;
   }
-  const eval::EvalSetup setup{&robot, e.controller, e.simulation, e.fitness};
-  eval::ThreadEvaluator evaluator(setup, o.threads);
-  fmt::print("experiment {}: {} run(s) x {} generations, population {}, robot {}, {} s episodes, {} threads -> {}\n",
-             e.name, e.runs, e.evolution.generations, e.evolution.population, robot.name(), e.simulation.duration,
+  std::optional<sim::Robot> robot;
+  std::unique_ptr<eval::ThreadEvaluator> threads;
+  if (external == nullptr) {
+    robot.emplace(sim::Robot::Load(e.robot, e.simulation.timestep));
+    threads = std::make_unique<eval::ThreadEvaluator>(eval::EvalSetup{&*robot, e.controller, e.simulation, e.fitness},
+                                                      o.threads);
+  }
+  eval::Evaluator& evaluator = external != nullptr ? *external : *threads;
+  fmt::print("experiment {}: {} run(s) x {} generations, population {}, robot {}, {} s episodes, {} workers -> {}\n",
+             e.name, e.runs, e.evolution.generations, e.evolution.population, e.robot.model, e.simulation.duration,
              evaluator.workers(), out);
   std::fflush(stdout);
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "sigel/config/experiment.h"
+#include "sigel/eval/evaluator.h"
 #include "sigel/evo/individual.h"
 #include "sigel/store/store.h"
 #include "sigel/vm/program.h"
@@ -17,8 +18,10 @@ struct RunnerOptions {
   bool quiet = false;
 };
 
-// runs or continues every unfinished run; returns false if Ctrl-C stopped it
-bool RunExperiment(const config::Experiment& e, store::Store& store, const std::string& out, const RunnerOptions& o);
+// runs or continues every unfinished run on `evaluator` (null: the threads backend with
+// o.threads); returns false if Ctrl-C stopped it
+bool RunExperiment(const config::Experiment& e, store::Store& store, const std::string& out, const RunnerOptions& o,
+                   eval::Evaluator* evaluator = nullptr);
 
 // programs to seed a population with: a program file, a folder of program files (by file name),
 // or an output folder of sigel run (every run's latest population, best first)

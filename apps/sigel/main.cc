@@ -8,6 +8,9 @@
 
 #include "apps/sigel/commands.h"
 #include "sigel/common/error.h"
+#ifdef SIGEL_HAVE_MPI
+#include "sigel/eval/mpi_evaluator.h"
+#endif
 
 namespace {
 
@@ -31,17 +34,40 @@ int Main(int argc, char** argv) {
 
 }  // namespace
 
+// under mpirun a failing rank ends the whole job, after saying why
+int Fail() {
+#ifdef SIGEL_HAVE_MPI
+  const sigel::eval::MpiSession* mpi = sigel::eval::MpiSession::current();
+  if (mpi != nullptr && mpi->active() && mpi->size() > 1) {
+    std::fflush(stderr);
+    sigel::eval::MpiSession::Abort(1);
+  }
+#endif
+  return 1;
+}
+
+std::string RankPrefix() {
+#ifdef SIGEL_HAVE_MPI
+  const sigel::eval::MpiSession* mpi = sigel::eval::MpiSession::current();
+  if (mpi != nullptr && mpi->active() && mpi->size() > 1) return fmt::format("rank {}: ", mpi->rank());
+#endif
+  return "";
+}
+
 int main(int argc, char** argv) {
+#ifdef SIGEL_HAVE_MPI
+  const sigel::eval::MpiSession mpi(argc, argv);
+#endif
   try {
     return Main(argc, argv);
   } catch (const sigel::InputError& e) {
-    fmt::print(stderr, "sigel: error: {}\n", e.what());
-    return 1;
+    fmt::print(stderr, "sigel: {}error: {}\n", RankPrefix(), e.what());
+    return Fail();
   } catch (const std::exception& e) {
-    fmt::print(stderr, "sigel: failed: {}\n", e.what());
-    return 1;
+    fmt::print(stderr, "sigel: {}failed: {}\n", RankPrefix(), e.what());
+    return Fail();
   } catch (...) {
     std::fputs("sigel: failed: unknown error\n", stderr);
-    return 1;
+    return Fail();
   }
 }

@@ -15,6 +15,10 @@
 #include "apps/sigel/experiment_runner.h"
 #include "sigel/common/error.h"
 #include "sigel/config/experiment.h"
+#include "sigel/eval/evaluator.h"
+#ifdef SIGEL_HAVE_MPI
+#include "sigel/eval/mpi_evaluator.h"
+#endif
 #include "sigel/evo/evolution.h"
 #include "sigel/store/store.h"
 #include "sigel/vm/program_text.h"
@@ -50,6 +54,37 @@ std::string ReadText(const std::string& path) {
   return text.str();
 }
 
+// under mpirun: ranks other than 0 only evaluate. Returns the evaluator rank 0 hands out work
+// with, or null when this process runs alone; `served` is set on the other ranks.
+std::unique_ptr<eval::Evaluator> Distribute(const config::Experiment& e, int threads, bool& served) {
+  served = false;
+#ifdef SIGEL_HAVE_MPI
+  eval::MpiSession* mpi = eval::MpiSession::current();
+  if (mpi == nullptr || !mpi->active() || mpi->size() < 2) return nullptr;
+  eval::CheckSameExperiment(*mpi, config::FormatExperiment(e));
+  if (mpi->rank() > 0) {
+    const sim::Robot robot = sim::Robot::Load(e.robot, e.simulation.timestep);
+    eval::ServeEvaluations(*mpi, {&robot, e.controller, e.simulation, e.fitness}, threads);
+    served = true;
+    return nullptr;
+  }
+  return std::make_unique<eval::MpiEvaluator>(*mpi);
+#else
+  (void)e;
+  (void)threads;
+  return nullptr;
+#endif
+}
+
+bool IsRankZero() {
+#ifdef SIGEL_HAVE_MPI
+  const eval::MpiSession* mpi = eval::MpiSession::current();
+  return mpi == nullptr || !mpi->active() || mpi->rank() == 0;
+#else
+  return true;
+#endif
+}
+
 void Run(const RunOptions& o) {
   config::Experiment e = config::LoadExperiment(o.experiment);
   if (o.runs) e.runs = *o.runs;
@@ -59,7 +94,13 @@ void Run(const RunOptions& o) {
   if (o.seed) e.seed = *o.seed;
   config::Validate(e, o.experiment + " with the command-line overrides");
   const std::string out = o.out.empty() ? (fs::path("out") / e.name).string() : o.out;
-  CheckedImports(e);  // before anything is written
+  if (IsRankZero()) CheckedImports(e);  // before anything is written
+  bool served = false;
+  std::unique_ptr<eval::Evaluator> distributed;
+  if (!IsRankZero()) {
+    Distribute(e, o.runner.threads, served);
+    return;
+  }
   const std::string resolved = config::FormatExperiment(e);
   std::vector<store::RunRecord> runs;
   for (int r = 0; r < e.runs; ++r) {
@@ -74,20 +115,29 @@ void Run(const RunOptions& o) {
   // the resolved experiment beside the database, for sigel eval --experiment
   std::ofstream(fs::path(out) / "experiment.toml") << "# as resolved by sigel run from " << o.experiment << "\n"
                                                    << resolved;
-  if (!RunExperiment(e, store, out, o.runner)) throw Interrupted();
+  distributed = Distribute(e, o.runner.threads, served);
+  if (!RunExperiment(e, store, out, o.runner, distributed.get())) throw Interrupted();
 }
 
 void Resume(const std::string& out, const RunnerOptions& runner) {
+  bool served = false;
+  if (!IsRankZero()) {
+    const store::Store reader = store::Store::Open(out, false);
+    Distribute(config::ParseExperiment(reader.Experiment().resolved, reader.path() + " (stored experiment)"),
+               runner.threads, served);
+    return;
+  }
   store::Store store = store::Store::Open(out, true);
   const store::ExperimentRecord record = store.Experiment();
   const config::Experiment e = config::ParseExperiment(record.resolved, store.path() + " (stored experiment)");
+  const std::unique_ptr<eval::Evaluator> distributed = Distribute(e, runner.threads, served);
   bool any = false;
   for (const store::RunRecord& r : store.Runs()) any = any || !r.finished;
   if (!any) {
     fmt::print("{}: every run is finished; nothing to resume\n", out);
     return;
   }
-  if (!RunExperiment(e, store, out, runner)) throw Interrupted();
+  if (!RunExperiment(e, store, out, runner, distributed.get())) throw Interrupted();
 }
 
 void Status(const std::string& out, bool json) {

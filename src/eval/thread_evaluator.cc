@@ -80,4 +80,13 @@ EvalOutcome ThreadEvaluator::Receive() {
   return out;
 }
 
+std::optional<EvalOutcome> ThreadEvaluator::TryReceive() {
+  const std::lock_guard<std::mutex> lock(impl_->mutex);
+  if (impl_->failure) std::rethrow_exception(impl_->failure);
+  if (impl_->done.empty()) return std::nullopt;
+  EvalOutcome out = impl_->done.front();
+  impl_->done.pop_front();
+  return out;
+}
+
 }  // namespace sigel::eval

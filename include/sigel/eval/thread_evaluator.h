@@ -8,6 +8,7 @@
 #include <exception>
 #include <memory>
 #include <mutex>
+#include <optional>
 
 #include "sigel/eval/evaluator.h"
 
@@ -23,6 +24,8 @@ class ThreadEvaluator final : public Evaluator {
 
   void Submit(std::uint64_t id, const vm::Program& program) override;
   EvalOutcome Receive() override;
+  // a finished result if there is one, without waiting
+  std::optional<EvalOutcome> TryReceive();
   int workers() const override { return threads_; }
 
   // the number of cores oneTBB sees

@@ -1,0 +1,73 @@
+// The MPI backend of the evaluator interface: rank 0 runs the evolution and hands evaluations
+// out dynamically to the other ranks, each of which evaluates on its own threads. Messages
+// carry only programs and results; every rank loads the robot and the experiment itself.
+// Ranks must be alike (same byte order and double format): results travel as raw bytes.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "sigel/eval/evaluator.h"
+
+namespace sigel::eval {
+
+// --- the MPI session -----------------------------------------------------------
+
+class MpiSession {
+ public:
+  // initialises MPI only when the process was started by mpirun/srun (a plain start needs no MPI)
+  MpiSession(int& argc, char**& argv);
+  ~MpiSession();
+  MpiSession(const MpiSession&) = delete;
+  MpiSession& operator=(const MpiSession&) = delete;
+
+  bool active() const { return active_; }
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  // ends every rank of the job (after a rank has printed why)
+  [[noreturn]] static void Abort(int code);
+  static MpiSession* current();
+
+ private:
+  bool active_ = false;
+  int rank_ = 0;
+  int size_ = 1;
+};
+
+// every rank passes the text of the experiment it loaded; throws InputError on every rank if
+// any differs from rank 0's
+void CheckSameExperiment(const MpiSession& session, const std::string& resolved_experiment);
+
+// --- rank 0 -------------------------------------------------------------------------
+
+class MpiEvaluator final : public Evaluator {
+ public:
+  // waits for every other rank to say how many threads it evaluates on
+  explicit MpiEvaluator(const MpiSession& session);
+  ~MpiEvaluator() override;  // tells the other ranks to stop
+  MpiEvaluator(const MpiEvaluator&) = delete;
+  MpiEvaluator& operator=(const MpiEvaluator&) = delete;
+
+  void Submit(std::uint64_t id, const vm::Program& program) override;
+  EvalOutcome Receive() override;
+  int workers() const override { return total_capacity_; }
+
+ private:
+  void Dispatch();
+
+  const MpiSession& session_;
+  std::vector<int> capacity_;  // per rank: threads
+  std::vector<int> busy_;      // per rank: jobs out
+  int total_capacity_ = 0;
+  std::deque<std::pair<std::uint64_t, std::vector<std::uint8_t>>> waiting_;  // not yet sent
+};
+
+// --- every other rank ------------------------------------------------------------
+
+// evaluates what rank 0 sends, on `threads` threads, until rank 0 says stop
+void ServeEvaluations(const MpiSession& session, const EvalSetup& setup, int threads);
+
+}  // namespace sigel::eval

@@ -1,0 +1,193 @@
+#include "sigel/eval/mpi_evaluator.h"
+
+#include <mpi.h>
+
+#include <chrono>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "sigel/common/error.h"
+#include "sigel/eval/thread_evaluator.h"
+#include "sigel/vm/program_binary.h"
+
+namespace sigel::eval {
+
+namespace {
+
+enum Tag : int { kHello = 1, kJob = 2, kResult = 3, kStop = 4 };
+
+MpiSession* the_session = nullptr;
+
+// a result as it travels: plain data, read back on an alike rank
+struct WireResult {
+  std::uint64_t id;
+  double fitness;
+  double distance;
+  std::int64_t steps;
+  double simulated_seconds;
+  std::int32_t end_reason;
+};
+
+// idle ranks poll instead of spinning inside MPI, so that they leave the cores to the workers
+constexpr auto kPoll = std::chrono::microseconds(100);
+
+std::uint64_t Fnv(const std::string& text) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (char c : text) h = (h ^ static_cast<std::uint8_t>(c)) * 0x100000001b3ULL;
+  return h;
+}
+
+bool LaunchedByMpi() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_SIZE", "PMI_RANK"}) {
+    if (std::getenv(v) != nullptr) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+MpiSession::MpiSession(int& argc, char**& argv) {
+  if (!LaunchedByMpi()) return;
+  int provided = 0;
+  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
+  MPI_Comm_size(MPI_COMM_WORLD, &size_);
+  active_ = true;
+  the_session = this;
+}
+
+MpiSession::~MpiSession() {
+  if (active_) MPI_Finalize();
+  the_session = nullptr;
+}
+
+MpiSession* MpiSession::current() { return the_session; }
+
+void MpiSession::Abort(int code) {
+  MPI_Abort(MPI_COMM_WORLD, code);
+  std::exit(code);
+}
+
+void CheckSameExperiment(const MpiSession& session, const std::string& resolved_experiment) {
+  const std::uint64_t mine = Fnv(resolved_experiment);
+  std::vector<std::uint64_t> all(static_cast<std::size_t>(session.size()));
+  MPI_Allgather(&mine, 1, MPI_UINT64_T, all.data(), 1, MPI_UINT64_T, MPI_COMM_WORLD);
+  for (std::size_t r = 1; r < all.size(); ++r) {
+    if (all[r] != all[0]) {
+      throw InputError(
+          fmt::format("rank {} loaded a different experiment than rank 0 (digest {:016x} vs {:016x}); "
+                      "every rank must see the same files",
+                      r, all[r], all[0]));
+    }
+  }
+}
+
+MpiEvaluator::MpiEvaluator(const MpiSession& session)
+    : session_(session),
+      capacity_(static_cast<std::size_t>(session.size()), 0),
+      busy_(static_cast<std::size_t>(session.size()), 0) {
+  for (int r = 1; r < session.size(); ++r) {
+    int threads = 0;
+    MPI_Recv(&threads, 1, MPI_INT, r, kHello, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    capacity_[static_cast<std::size_t>(r)] = threads;
+    total_capacity_ += threads;
+  }
+}
+
+MpiEvaluator::~MpiEvaluator() {
+  for (int r = 1; r < session_.size(); ++r) MPI_Send(nullptr, 0, MPI_BYTE, r, kStop, MPI_COMM_WORLD);
+}
+
+void MpiEvaluator::Submit(std::uint64_t id, const vm::Program& program) {
+  std::vector<std::uint8_t> message(8);
+  std::memcpy(message.data(), &id, 8);
+  const std::vector<std::uint8_t> bytes = vm::EncodeProgram(program);
+  message.insert(message.end(), bytes.begin(), bytes.end());
+  waiting_.emplace_back(id, std::move(message));
+  Dispatch();
+}
+
+// hands waiting jobs to the ranks with free threads, the least loaded first
+void MpiEvaluator::Dispatch() {
+  while (!waiting_.empty()) {
+    int best = -1;
+    for (int r = 1; r < session_.size(); ++r) {
+      const auto u = static_cast<std::size_t>(r);
+      if (busy_[u] < capacity_[u] && (best < 0 || busy_[u] * capacity_[static_cast<std::size_t>(best)] <
+                                                      busy_[static_cast<std::size_t>(best)] * capacity_[u])) {
+        best = r;
+      }
+    }
+    if (best < 0) return;
+    const std::vector<std::uint8_t>& message = waiting_.front().second;
+    MPI_Send(message.data(), static_cast<int>(message.size()), MPI_BYTE, best, kJob, MPI_COMM_WORLD);
+    ++busy_[static_cast<std::size_t>(best)];
+    waiting_.pop_front();
+  }
+}
+
+EvalOutcome MpiEvaluator::Receive() {
+  Dispatch();
+  WireResult wire{};
+  MPI_Request request = MPI_REQUEST_NULL;
+  MPI_Irecv(&wire, sizeof wire, MPI_BYTE, MPI_ANY_SOURCE, kResult, MPI_COMM_WORLD, &request);
+  MPI_Status status;
+  int done = 0;
+  while (true) {
+    MPI_Test(&request, &done, &status);
+    if (done != 0) break;
+    std::this_thread::sleep_for(kPoll);
+  }
+  --busy_[static_cast<std::size_t>(status.MPI_SOURCE)];
+  Dispatch();
+  EvalOutcome out;
+  out.id = wire.id;
+  out.result.fitness = wire.fitness;
+  out.result.distance = wire.distance;
+  out.result.steps = wire.steps;
+  out.result.simulated_seconds = wire.simulated_seconds;
+  out.result.end_reason = static_cast<sim::EndReason>(wire.end_reason);
+  return out;
+}
+
+void ServeEvaluations(const MpiSession& session, const EvalSetup& setup, int threads) {
+  (void)session;
+  ThreadEvaluator local(setup, threads);
+  int capacity = local.workers();
+  MPI_Send(&capacity, 1, MPI_INT, 0, kHello, MPI_COMM_WORLD);
+  std::vector<std::uint8_t> buffer;
+  while (true) {
+    bool worked = false;
+    int flag = 0;
+    MPI_Status status;
+    MPI_Iprobe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status);
+    if (flag != 0) {
+      int count = 0;
+      MPI_Get_count(&status, MPI_BYTE, &count);
+      buffer.resize(static_cast<std::size_t>(count));
+      MPI_Recv(buffer.data(), count, MPI_BYTE, 0, status.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      if (status.MPI_TAG == kStop) return;
+      if (count < 8) throw InputError("MPI: a malformed job arrived from rank 0");
+      std::uint64_t id = 0;
+      std::memcpy(&id, buffer.data(), 8);
+      local.Submit(id, vm::DecodeProgramBytes(std::span<const std::uint8_t>(buffer).subspan(8), "MPI job"));
+      worked = true;
+    }
+    while (std::optional<EvalOutcome> r = local.TryReceive()) {
+      const WireResult wire{
+          r->id,           r->result.fitness,           r->result.distance,
+          r->result.steps, r->result.simulated_seconds, static_cast<std::int32_t>(r->result.end_reason)};
+      MPI_Send(&wire, sizeof wire, MPI_BYTE, 0, kResult, MPI_COMM_WORLD);
+      worked = true;
+    }
+    if (!worked) std::this_thread::sleep_for(kPoll);
+  }
+}
+
+}  // namespace sigel::eval

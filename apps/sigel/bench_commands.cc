@@ -13,8 +13,10 @@
 #include "bench/eval_workload.h"
 #include "bench/vm_workload.h"
 #include "sigel/common/error.h"
+#include "sigel/common/rng.h"
 #include "sigel/eval/thread_evaluator.h"
 #include "sigel/evo/evolution.h"
+#include "sigel/evo/tournament.h"
 #include "sigel/sim/episode.h"
 #include "sigel/vm/controller_def.h"
 #include "sigel/vm/machine.h"
@@ -177,6 +179,71 @@ void BenchEvolve(const EvolveBenchOptions& o) {
   fmt::print("speedup: {:.3f}\n", rate_many / rate_one);
 }
 
+struct ScheduleBenchOptions {
+  int population = 100;
+  double tournaments = 0.5;
+  int reproduction = 15;
+  int mutation = 5;
+  int crossover = 80;
+  int generations = 2000;
+};
+
+// How much one generation can be parallelised: with instant variation and evaluations of one time
+// unit, the dependency schedule's critical path (in evaluations) against the work per generation.
+// A lower bound of a generation's time on P workers is max(critical path, work / P).
+void BenchSchedule(const ScheduleBenchOptions& o) {
+  evo::EvolutionDef def;
+  def.population = o.population;
+  def.tournaments_per_generation = o.tournaments;
+  def.reproduction = o.reproduction;
+  def.mutation = o.mutation;
+  def.crossover = o.crossover;
+  if (def.population < 4 || evo::TournamentsPerGeneration(def) < 1 || o.generations < 1 ||
+      o.reproduction + o.mutation + o.crossover <= 0) {
+    throw InputError("bench schedule: --population >= 4, at least one tournament, positive weights");
+  }
+  Rng master(1);
+  std::uint64_t next_id = 1;
+  double depth_sum = 0.0;
+  double work_sum = 0.0;
+  int deepest = 0;
+  for (int g = 0; g < o.generations; ++g) {
+    std::vector<int> ready(static_cast<std::size_t>(def.population), 0);
+    int work = 0;
+    for (const evo::TournamentPlan& t : evo::DrawGeneration(def, master, next_id)) {
+      int start = 0;
+      for (int i = 0; i < t.player_count(); ++i)
+        start = std::max(start, ready[static_cast<std::size_t>(t.players[static_cast<std::size_t>(i)])]);
+      for (int i = 0; i < t.player_count(); ++i)
+        ready[static_cast<std::size_t>(t.players[static_cast<std::size_t>(i)])] = start;
+      // the losers' slots (any one per contest, for the depth) wait for their children
+      if (t.op == evo::Operator::kMutation) {
+        ready[static_cast<std::size_t>(t.players[1])] = start + 1;
+        work += 1;
+      } else if (t.op == evo::Operator::kCrossover) {
+        ready[static_cast<std::size_t>(t.players[1])] = start + 1;
+        ready[static_cast<std::size_t>(t.players[3])] = start + 1;
+        work += 2;
+      }
+    }
+    const int depth = *std::max_element(ready.begin(), ready.end());
+    deepest = std::max(deepest, depth);
+    depth_sum += depth;
+    work_sum += work;
+  }
+  const double depth = depth_sum / o.generations;
+  const double work = work_sum / o.generations;
+  fmt::print("population {}, {} tournaments per generation, weights R/M/X {}/{}/{}, {} generations drawn\n",
+             o.population, evo::TournamentsPerGeneration(def), o.reproduction, o.mutation, o.crossover, o.generations);
+  fmt::print("evaluations_per_generation: {:.2f}\n", work);
+  fmt::print("critical_path_evaluations: {:.2f} (deepest {})\n", depth, deepest);
+  for (int p : {1, 2, 16, 100, 1000}) {
+    fmt::print("workers_{}: generation >= {:.2f} evaluation times, speedup <= {:.1f}\n", p, std::max(depth, work / p),
+               work / std::max(depth, work / p));
+  }
+  fmt::print("max_speedup: {:.1f}\n", work / depth);
+}
+
 }  // namespace
 
 void AddBenchCommands(CLI::App& app) {
@@ -210,6 +277,18 @@ void AddBenchCommands(CLI::App& app) {
   evolve_cmd->add_option("--threads", evolve_opts->threads, "threads to compare with 1")->capture_default_str();
   evolve_cmd->add_option("--repeats", evolve_opts->repeats, "alternating repetitions")->capture_default_str();
   evolve_cmd->callback([evolve_opts] { BenchEvolve(*evolve_opts); });
+
+  auto sched = std::make_shared<ScheduleBenchOptions>();
+  CLI::App* sched_cmd = bench_cmd->add_subcommand(
+      "schedule", "how far one generation's dependency schedule can be parallelised (last line: max_speedup)");
+  sched_cmd->add_option("--population", sched->population, "population size")->capture_default_str();
+  sched_cmd->add_option("--tournaments", sched->tournaments, "tournaments per generation per slot")
+      ->capture_default_str();
+  sched_cmd->add_option("--reproduction", sched->reproduction, "operator weight")->capture_default_str();
+  sched_cmd->add_option("--mutation", sched->mutation, "operator weight")->capture_default_str();
+  sched_cmd->add_option("--crossover", sched->crossover, "operator weight")->capture_default_str();
+  sched_cmd->add_option("--generations", sched->generations, "generations to draw")->capture_default_str();
+  sched_cmd->callback([sched] { BenchSchedule(*sched); });
 }
 
 }  // namespace sigel::app

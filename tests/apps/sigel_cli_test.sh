@@ -169,6 +169,13 @@ check "experiment 5 locks the stiff leg" grep -q 'lock_joints = \["leg1_shoulder
 "$sigel" export "$tmp/exp5" --population --generation 0 >"$tmp/exp5pop.txt"
 check "half of experiment 5's first population comes from experiment 1" test "$(grep -c "origin import" "$tmp/exp5pop.txt")" -eq 4
 
+# the schedule's parallelism: more slots per tournament chain, more parallelism
+"$sigel" bench schedule --generations 200 | tail -n 1 >"$tmp/sched.txt"
+check "bench schedule last line" grep -Eq "^max_speedup: [0-9.]+$" "$tmp/sched.txt"
+small=$("$sigel" bench schedule --generations 200 --population 100 | sed -n 's/^max_speedup: //p')
+large=$("$sigel" bench schedule --generations 200 --population 1000 | sed -n 's/^max_speedup: //p')
+check "a larger population can use more workers ($small < $large)" awk -v a="$small" -v b="$large" 'BEGIN { exit !(a < b) }'
+
 # usage errors exit 2, --help exits 0
 "$sigel" vm run >/dev/null 2>&1
 check "missing argument exits 2" test $? -eq 2

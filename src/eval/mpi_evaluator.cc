@@ -2,6 +2,7 @@
 
 #include <mpi.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <cstdlib>
@@ -34,8 +35,21 @@ struct WireResult {
   std::int32_t end_reason;
 };
 
-// idle ranks poll instead of spinning inside MPI, so that they leave the cores to the workers
-constexpr auto kPoll = std::chrono::microseconds(100);
+// idle ranks poll instead of spinning inside MPI, so that they leave the cores to the
+// evaluations: the pause doubles from 20 µs to 1 ms while nothing happens
+class Backoff {
+ public:
+  void Reset() { pause_ = kMin; }
+  void Wait() {
+    std::this_thread::sleep_for(pause_);
+    pause_ = std::min(pause_ * 2, kMax);
+  }
+
+ private:
+  static constexpr std::chrono::microseconds kMin{20};
+  static constexpr std::chrono::microseconds kMax{1000};
+  std::chrono::microseconds pause_ = kMin;
+};
 
 std::uint64_t Fnv(const std::string& text) {
   std::uint64_t h = 0xcbf29ce484222325ULL;
@@ -139,10 +153,11 @@ EvalOutcome MpiEvaluator::Receive() {
   MPI_Irecv(&wire, sizeof wire, MPI_BYTE, MPI_ANY_SOURCE, kResult, MPI_COMM_WORLD, &request);
   MPI_Status status;
   int done = 0;
+  Backoff backoff;
   while (true) {
     MPI_Test(&request, &done, &status);
     if (done != 0) break;
-    std::this_thread::sleep_for(kPoll);
+    backoff.Wait();
   }
   --busy_[static_cast<std::size_t>(status.MPI_SOURCE)];
   Dispatch();
@@ -162,6 +177,7 @@ void ServeEvaluations(const MpiSession& session, const EvalSetup& setup, int thr
   int capacity = local.workers();
   MPI_Send(&capacity, 1, MPI_INT, 0, kHello, MPI_COMM_WORLD);
   std::vector<std::uint8_t> buffer;
+  Backoff backoff;
   while (true) {
     bool worked = false;
     int flag = 0;
@@ -186,7 +202,11 @@ void ServeEvaluations(const MpiSession& session, const EvalSetup& setup, int thr
       MPI_Send(&wire, sizeof wire, MPI_BYTE, 0, kResult, MPI_COMM_WORLD);
       worked = true;
     }
-    if (!worked) std::this_thread::sleep_for(kPoll);
+    if (worked) {
+      backoff.Reset();
+    } else {
+      backoff.Wait();
+    }
   }
 }
 

@@ -3,6 +3,8 @@
 # experiments all stop with a clear error; a killed rank stops the job and sigel resume (without
 # MPI) finishes it with the uninterrupted digests. Usage: mpi_test.sh PATH/TO/sigel
 set -uo pipefail
+# shellcheck source=tests/apps/lib.sh
+source "$(dirname "$0")/lib.sh"
 sigel="$1"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -11,13 +13,6 @@ export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_
 mpi=(mpirun --oversubscribe)
 # under the asan preset: Open MPI's own allocations are not ours to report
 export ASAN_OPTIONS="${ASAN_OPTIONS:-}:detect_leaks=0"
-failures=0
-passed=0
-check() {
-  local name="$1"
-  shift
-  if "$@"; then passed=$((passed + 1)); else echo "FAIL: $name" >&2; failures=$((failures + 1)); fi
-}
 
 cat >"$tmp/exp.toml" <<'TOML'
 name = "mpi"
@@ -76,5 +71,4 @@ check "resume without MPI exits 0" test $? -eq 0
 "$sigel" status "$tmp/killed" --json >"$tmp/killed.json"
 check "resumed after a lost rank: the uninterrupted digests" cmp -s "$tmp/long-threads.json" "$tmp/killed.json"
 
-echo "mpi: $passed passed, $failures failed"
-test "$failures" -eq 0
+finish mpi

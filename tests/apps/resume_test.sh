@@ -3,16 +3,11 @@
 # digests of the same run never interrupted; Ctrl-C stops at a generation boundary; a second
 # writer is refused. Usage: resume_test.sh PATH/TO/sigel
 set -uo pipefail
+# shellcheck source=tests/apps/lib.sh
+source "$(dirname "$0")/lib.sh"
 sigel="$1"
 tmp=$(mktemp -d)
 trap 'kill -9 $(jobs -p) 2>/dev/null; rm -rf "$tmp"' EXIT
-failures=0
-passed=0
-check() {
-  local name="$1"
-  shift
-  if "$@"; then passed=$((passed + 1)); else echo "FAIL: $name" >&2; failures=$((failures + 1)); fi
-}
 
 cat >"$tmp/exp.toml" <<'TOML'
 name = "crash"
@@ -83,5 +78,4 @@ check "Ctrl-C says how to resume" grep -q "continue with: sigel resume $tmp/int"
 "$sigel" status "$tmp/int" >"$tmp/int_status.txt"
 check "the interrupted run is stored and unfinished" grep -q "^run 0: generation [0-9]*/100000, best" "$tmp/int_status.txt"
 
-echo "resume: $passed passed, $failures failed"
-test "$failures" -eq 0
+finish resume

@@ -2,23 +2,12 @@
 # End-to-end checks of the sigel command line: outputs, exit codes (0 ok, 1 bad input, 2 usage)
 # and error messages. Usage: sigel_cli_test.sh PATH/TO/sigel SOURCE_DIR
 set -uo pipefail
+# shellcheck source=tests/apps/lib.sh
+source "$(dirname "$0")/lib.sh"
 sigel="$1"
 src="$2"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-failures=0
-passed=0
-
-check() {  # check NAME CONDITION...
-  local name="$1"
-  shift
-  if "$@"; then
-    passed=$((passed + 1))
-  else
-    echo "FAIL: $name" >&2
-    failures=$((failures + 1))
-  fi
-}
 
 # the sample program issues its commands at the times its instructions dictate
 "$sigel" vm run "$src/experiments/programs/oscillator.txt" --duration 1 >"$tmp/run.txt"
@@ -184,5 +173,4 @@ check "unknown command exits 2" test $? -eq 2
 "$sigel" --help >/dev/null
 check "help exits 0" test $? -eq 0
 
-echo "sigel_cli: $passed passed, $failures failed"
-test "$failures" -eq 0
+finish sigel_cli

@@ -109,7 +109,9 @@ MpiEvaluator::MpiEvaluator(const MpiSession& session)
   for (int r = 1; r < session.size(); ++r) {
     int threads = 0;
     MPI_Recv(&threads, 1, MPI_INT, r, kHello, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-    capacity_[static_cast<std::size_t>(r)] = threads;
+    // one job more than threads: the next evaluation is already there when a thread finishes,
+    // so no thread waits for the round trip to rank 0
+    capacity_[static_cast<std::size_t>(r)] = threads + 1;
     total_capacity_ += threads;
   }
 }

@@ -61,7 +61,7 @@ class MpiEvaluator final : public Evaluator {
   const MpiSession& session_;
   std::vector<int> capacity_;  // per rank: jobs it may hold (its threads + 1)
   std::vector<int> busy_;      // per rank: jobs out
-  int total_capacity_ = 0;  // threads of all ranks
+  int total_capacity_ = 0;     // threads of all ranks
   std::deque<std::pair<std::uint64_t, std::vector<std::uint8_t>>> waiting_;  // not yet sent
 };
 

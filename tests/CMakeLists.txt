@@ -14,8 +14,11 @@ add_executable(sigel_tests
   sim/episode_test.cc
   sim/fitness_test.cc
   config/experiment_test.cc
+  eval/thread_evaluator_test.cc
   evo/variation_test.cc
   evo/tournament_test.cc
+  evo/tournament_play_test.cc
+  evo/golden_digest_test.cc
   evo/evolution_test.cc
   store/store_test.cc)
 target_include_directories(sigel_tests PRIVATE ${PROJECT_SOURCE_DIR})
@@ -37,6 +40,9 @@ add_test(NAME sigel_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/sigel_cli_
 
 add_test(NAME sigel_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/resume_test.sh $<TARGET_FILE:sigel>)
 set_tests_properties(sigel_resume PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+
+add_test(NAME sigel_faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/fault_test.sh $<TARGET_FILE:sigel>)
+set_tests_properties(sigel_faults PROPERTIES TIMEOUT 900)
 
 if(SIGEL_WITH_MPI AND MPI_C_FOUND)
   add_test(NAME sigel_mpi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/mpi_test.sh $<TARGET_FILE:sigel>)

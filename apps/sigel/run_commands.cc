@@ -76,6 +76,11 @@ std::unique_ptr<eval::Evaluator> Distribute(const config::Experiment& e, int thr
 #endif
 }
 
+// the resolved experiment beside the database, for sigel eval --experiment
+void WriteResolved(const std::string& out, const std::string& source, const std::string& resolved) {
+  std::ofstream(fs::path(out) / "experiment.toml") << "# as resolved by sigel run from " << source << "\n" << resolved;
+}
+
 bool IsRankZero() {
 #ifdef SIGEL_HAVE_MPI
   const eval::MpiSession* mpi = eval::MpiSession::current();
@@ -112,9 +117,7 @@ void Run(const RunOptions& o) {
   }
   store::Store store = store::Store::Create(
       out, {e.name, fs::absolute(o.experiment).string(), ReadText(o.experiment), resolved}, runs, o.force);
-  // the resolved experiment beside the database, for sigel eval --experiment
-  std::ofstream(fs::path(out) / "experiment.toml") << "# as resolved by sigel run from " << o.experiment << "\n"
-                                                   << resolved;
+  WriteResolved(out, o.experiment, resolved);
   distributed = Distribute(e, o.runner.threads, served);
   if (!RunExperiment(e, store, out, o.runner, distributed.get())) throw Interrupted();
 }
@@ -130,6 +133,8 @@ void Resume(const std::string& out, const RunnerOptions& runner) {
   store::Store store = store::Store::Open(out, true);
   const store::ExperimentRecord record = store.Experiment();
   const config::Experiment e = config::ParseExperiment(record.resolved, store.path() + " (stored experiment)");
+  // a run killed right after creating its database had not written it yet
+  if (!fs::exists(fs::path(out) / "experiment.toml")) WriteResolved(out, record.source_path, record.resolved);
   const std::unique_ptr<eval::Evaluator> distributed = Distribute(e, runner.threads, served);
   bool any = false;
   for (const store::RunRecord& r : store.Runs()) any = any || !r.finished;

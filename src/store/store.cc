@@ -5,7 +5,10 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <optional>
@@ -46,10 +49,25 @@ CREATE TABLE checkpoints (
   slots BLOB NOT NULL, PRIMARY KEY (run, generation));
 )SQL";
 
+// test hook (docs/development.md): with SIGEL_FAULT_AT_STATEMENT=N in the environment the process
+// kills itself with SIGKILL just before its N-th write statement, so that a test can crash a run
+// at every point where the store writes and prove that each one resumes
+void BeforeWrite(const char* what) {
+  static const long fault_at = [] {
+    const char* v = std::getenv("SIGEL_FAULT_AT_STATEMENT");
+    return v != nullptr ? std::atol(v) : 0L;
+  }();
+  static long count = 0;  // the store is used from one thread
+  if (fault_at <= 0 || ++count != fault_at) return;
+  std::fprintf(stderr, "sigel: fault injection: killed before write statement %ld: %.60s\n", count, what);
+  std::fflush(stderr);
+  std::raise(SIGKILL);
+}
+
 // a prepared statement; every failure becomes an InputError naming the database
 class Statement {
  public:
-  Statement(sqlite3* db, const std::string& path, const char* sql) : db_(db), path_(path) {
+  Statement(sqlite3* db, const std::string& path, const char* sql) : db_(db), path_(path), sql_(sql) {
     if (sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr) != SQLITE_OK) Fail();
   }
   Statement(const Statement&) = delete;
@@ -80,8 +98,13 @@ class Statement {
     if (rc != SQLITE_DONE) Fail();
     return false;
   }
+  // executes a write and makes the statement ready for the next bindings
   void Run() {
+    BeforeWrite(sql_);
     Step();
+    Reset();
+  }
+  void Reset() {
     sqlite3_reset(stmt_);
     sqlite3_clear_bindings(stmt_);
   }
@@ -107,10 +130,12 @@ class Statement {
 
   sqlite3* db_;
   const std::string& path_;
+  const char* sql_;
   sqlite3_stmt* stmt_ = nullptr;
 };
 
 void Exec(sqlite3* db, const std::string& path, const char* sql) {
+  BeforeWrite(sql);
   char* message = nullptr;
   if (sqlite3_exec(db, sql, nullptr, nullptr, &message) != SQLITE_OK) {
     const std::string text = message != nullptr ? message : sqlite3_errmsg(db);
@@ -226,6 +251,12 @@ Store Store::Create(const std::string& dir, const ExperimentRecord& experiment, 
 Store Store::Open(const std::string& dir, bool write) {
   Store s;
   s.path_ = DbPath(dir);
+  if (!fs::is_regular_file(s.path_) && fs::exists(s.path_ + ".new")) {
+    throw InputError(
+        fmt::format("{}: holds no finished database: sigel run was stopped while creating it, before anything was "
+                    "computed; start it again with sigel run EXPERIMENT --out {}",
+                    dir, dir));
+  }
   if (!fs::is_regular_file(s.path_)) {
     throw InputError(fmt::format("{}: no sigel database here (not an output folder of sigel run)", dir));
   }
@@ -319,7 +350,7 @@ evo::Population ReadSlots(sqlite3* db, const std::string& path, int run, int gen
     x.evaluated = ind.Int(5) != 0;
     x.program = vm::DecodeProgramBytes(ind.Blob(6), fmt::format("{}: individual {}", path, id));
     population.push_back(std::move(x));
-    ind.Run();
+    ind.Reset();
   }
   return population;
 }

@@ -174,6 +174,92 @@ TEST(Fitness, AdaptiveWeighsSpeedByHeightAndStopsWhenFallen) {
   EXPECT_NEAR(r.fitness, 100.0 * 0.04 * (19 * 0.2 + 0.05) / 52.0 / 0.2, 1e-9);
 }
 
+TEST(Fitness, NiceWalkingStopsBelowTheBandToo) {
+  // sinks 0.15 m at 2 s: outside a band of 0.1, inside one of 0.2
+  auto sink = [](double t) { return Pose{0.1 * t, 0.0, t < 1.999 ? 0.2 : 0.05}; };
+  const Scripted r = Script(Def(FitnessFunction::kNiceWalking, 0.1), 10.0, sink);
+  EXPECT_EQ(r.fitness, 0.0);
+  EXPECT_EQ(r.reason, EndReason::kHeightBand);
+  EXPECT_EQ(r.steps, 1000);
+  EXPECT_NEAR(Script(Def(FitnessFunction::kNiceWalking, 0.2), 10.0, sink).fitness, 0.1, 1e-12);
+  // the band is measured from the start height, not from zero
+  auto high = [](double t) { return Pose{0.1 * t, 0.0, 0.2 + 0.04 * t}; };  // ends 0.4 m above the start
+  EXPECT_EQ(Script(Def(FitnessFunction::kNiceWalking, 0.3), 10.0, high).reason, EndReason::kHeightBand);
+  EXPECT_NEAR(Script(Def(FitnessFunction::kNiceWalking, 0.45), 10.0, high).fitness, 0.1, 1e-12);
+}
+
+TEST(Fitness, RealSpeedCountsThePartOfThePathAfterTheLastSample) {
+  // 10.3 s: 20 samples every 0.5 s, then 0.3 s more; 1.03 m in all
+  EXPECT_NEAR(Script(Def(FitnessFunction::kRealSpeed), 10.3, Straight).fitness, 0.1, 1e-9);
+  // the last piece goes back: path 1.0 + 0.03 m, end-to-end 0.97 m
+  auto back = [](double t) { return Pose{t <= 10.0 ? 0.1 * t : 1.0 - 0.1 * (t - 10.0), 0.0, 0.2}; };
+  EXPECT_NEAR(Script(Def(FitnessFunction::kRealSpeed), 10.3, back).fitness, 1.03 / 10.3, 1e-9);
+  EXPECT_NEAR(Script(Def(FitnessFunction::kDistance), 10.3, back).fitness, 0.97 / 10.3, 1e-9);
+}
+
+TEST(Fitness, AdaptiveHeightIsCappedAtTheStartHeight) {
+  // above the start height counts as the start height: the same score as staying level
+  auto rising = [](double t) { return Pose{0.1 * t, 0.0, 0.2 + 0.03 * t}; };
+  EXPECT_NEAR(Script(Def(FitnessFunction::kAdaptive), 10.0, rising).fitness, 100.0 * 0.1 * 50.0 / 52.0, 1e-9);
+  // 0.3 m before 5 s, 0.12 m from then on: 24 samples capped at 0.2, 26 at 0.12
+  auto high_then_low = [](double t) { return Pose{0.1 * t, 0.0, t == 0.0 ? 0.2 : (t < 4.999 ? 0.3 : 0.12)}; };
+  const Scripted r = Script(Def(FitnessFunction::kAdaptive), 10.0, high_then_low);
+  EXPECT_EQ(r.reason, EndReason::kDuration);
+  EXPECT_NEAR(r.fitness, 100.0 * 0.1 * (24 * 0.2 + 26 * 0.12) / 52.0 / 0.2, 1e-9);
+}
+
+TEST(Fitness, AdaptiveCountsHeightsAtOrBelowTheFloorAsZero) {
+  // drops through the floor at 4 s: that sample adds nothing and ends the episode
+  auto through = [](double t) { return Pose{0.1 * t, 0.0, t < 3.999 ? 0.2 : -0.05}; };
+  const Scripted r = Script(Def(FitnessFunction::kAdaptive), 10.0, through);
+  EXPECT_EQ(r.reason, EndReason::kFell);
+  EXPECT_EQ(r.steps, 2000);
+  EXPECT_NEAR(r.fitness, 100.0 * 0.04 * (19 * 0.2) / 52.0 / 0.2, 1e-9);
+  // a sample between half the start height and the start height lowers the score but goes on
+  auto dip = [](double t) { return Pose{0.1 * t, 0.0, t > 3.999 && t < 4.001 ? 0.12 : 0.2}; };
+  const Scripted d = Script(Def(FitnessFunction::kAdaptive), 10.0, dip);
+  EXPECT_EQ(d.reason, EndReason::kDuration);
+  EXPECT_NEAR(d.fitness, 100.0 * 0.1 * (49 * 0.2 + 0.12) / 52.0 / 0.2, 1e-9);
+}
+
+TEST(Fitness, AdaptiveScoresZeroForATorsoStartingAtOrBelowTheFloor) {
+  auto floor = [](double t) { return Pose{0.1 * t, 0.0, 0.0}; };
+  EXPECT_EQ(Script(Def(FitnessFunction::kAdaptive), 1.0, floor).fitness, 0.0);
+}
+
+TEST(Fitness, ForceWithoutJointsIsSpeed) {
+  // no hinge or slide joint carries load: no unevenness
+  const ModelPtr m = LoadInline(R"(
+<mujoco>
+  <worldbody>
+    <body name="torso" pos="0 0 0.2"><freejoint/><geom type="box" size="0.1 0.1 0.05"/></body>
+  </worldbody>
+</mujoco>)");
+  DataPtr d(mj_makeData(m.get()));
+  mj_kinematics(m.get(), d.get());
+  FitnessMeter meter;
+  meter.Start(Def(FitnessFunction::kForce), *m, *d, 1, 10);
+  d->qpos[0] = 0.5;
+  mj_kinematics(m.get(), d.get());
+  EXPECT_TRUE(meter.Observe(*m, *d));
+  EXPECT_NEAR(meter.Finish(*d, 10.0, true), 0.05, 1e-12);
+}
+
+TEST(Fitness, ANonPositiveDurationScoresZero) {
+  const ModelPtr m = LoadInline(kBody);
+  for (FitnessFunction f : {FitnessFunction::kNiceWalking, FitnessFunction::kDistance, FitnessFunction::kRealSpeed,
+                            FitnessFunction::kForce, FitnessFunction::kAdaptive}) {
+    DataPtr d(mj_makeData(m.get()));
+    mj_kinematics(m.get(), d.get());
+    FitnessMeter meter;
+    meter.Start(Def(f), *m, *d, 1, 0);
+    d->qpos[0] = 0.5;  // moved, so that only the duration rule gives 0
+    mj_kinematics(m.get(), d.get());
+    EXPECT_EQ(meter.Finish(*d, 0.0, true), 0.0) << FitnessName(f);
+    EXPECT_EQ(meter.Finish(*d, -1.0, true), 0.0) << FitnessName(f);
+  }
+}
+
 TEST(Fitness, InvalidStateScoresZero) {
   const ModelPtr m = LoadInline(kBody);
   DataPtr d(mj_makeData(m.get()));

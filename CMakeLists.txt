@@ -37,9 +37,11 @@ target_compile_options(sigel_options INTERFACE
 # --- common: errors, random streams -----------------------------------------
 add_library(sigel_common
   src/common/error.cc
-  src/common/rng.cc)
+  src/common/rng.cc
+  src/common/version.cc)
 target_include_directories(sigel_common PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(sigel_common PRIVATE sigel_options)
+set_source_files_properties(src/common/version.cc PROPERTIES COMPILE_DEFINITIONS SIGEL_VERSION="${PROJECT_VERSION}")
 
 # --- vm: the controller register machine (no physics) -----------------------
 add_library(sigel_vm
@@ -100,6 +102,11 @@ add_library(sigel_config src/config/experiment.cc)
 target_include_directories(sigel_config PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(sigel_config PUBLIC sigel_sim sigel_evo PRIVATE sigel_options fmt::fmt toml11::toml11)
 
+# --- experiment: the engine that runs, resumes, stops and queries experiments --------
+add_library(sigel_experiment src/experiment/output_folder.cc)
+target_include_directories(sigel_experiment PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(sigel_experiment PUBLIC sigel_config sigel_store sigel_evo sigel_eval PRIVATE sigel_options fmt::fmt)
+
 # --- bench workloads: shared by `sigel bench` and the Google Benchmark suite ----
 add_library(sigel_bench_workload bench/vm_workload.cc bench/eval_workload.cc)
 target_include_directories(sigel_bench_workload PUBLIC ${PROJECT_SOURCE_DIR})
@@ -111,11 +118,11 @@ add_executable(sigel
   apps/sigel/vm_commands.cc
   apps/sigel/sim_commands.cc
   apps/sigel/run_commands.cc
-  apps/sigel/experiment_runner.cc
+  apps/sigel/progress_observer.cc
   apps/sigel/report_command.cc
   apps/sigel/bench_commands.cc)
 target_include_directories(sigel PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(sigel PRIVATE sigel_vm sigel_sim sigel_eval sigel_evo sigel_store sigel_config nlohmann_json::nlohmann_json sigel_bench_workload sigel_options fmt::fmt CLI11::CLI11)
+target_link_libraries(sigel PRIVATE sigel_vm sigel_sim sigel_eval sigel_evo sigel_store sigel_config sigel_experiment nlohmann_json::nlohmann_json sigel_bench_workload sigel_options fmt::fmt CLI11::CLI11)
 
 if(SIGEL_BUILD_TESTS)
   enable_testing()

@@ -8,6 +8,7 @@
 
 #include "apps/sigel/commands.h"
 #include "sigel/common/error.h"
+#include "sigel/common/version.h"
 #ifdef SIGEL_HAVE_MPI
 #include "sigel/eval/mpi_evaluator.h"
 #endif
@@ -16,7 +17,7 @@ namespace {
 
 int Main(int argc, char** argv) {
   CLI::App app{"sigel: evolves walking-robot controllers by linear genetic programming", "sigel"};
-  app.set_version_flag("--version", "sigel 0.1.0");
+  app.set_version_flag("--version", sigel::VersionLine());
   app.require_subcommand(1);
   sigel::app::AddVmCommands(app);
   sigel::app::AddSimCommands(app);

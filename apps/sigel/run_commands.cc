@@ -1,9 +1,8 @@
 // sigel run, resume, status, export: experiments and their stores.
+#include <csignal>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -12,7 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/sigel/commands.h"
-#include "apps/sigel/experiment_runner.h"
+#include "apps/sigel/progress_observer.h"
 #include "sigel/common/error.h"
 #include "sigel/config/experiment.h"
 #include "sigel/eval/evaluator.h"
@@ -20,6 +19,8 @@
 #include "sigel/eval/mpi_evaluator.h"
 #endif
 #include "sigel/evo/evolution.h"
+#include "sigel/experiment/output_folder.h"
+#include "sigel/experiment/stop_token.h"
 #include "sigel/store/store.h"
 #include "sigel/vm/program_text.h"
 
@@ -35,6 +36,12 @@ class Interrupted : public std::runtime_error {
   Interrupted() : std::runtime_error("interrupted") {}
 };
 
+// what `run` and `resume` share
+struct RunnerOptions {
+  int threads = 0;  // 0: every core
+  bool quiet = false;
+};
+
 struct RunOptions {
   std::string experiment;
   std::string out;
@@ -47,11 +54,33 @@ struct RunOptions {
   bool force = false;
 };
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
+// Ctrl-C asks the running experiment to stop at its next generation boundary
+experiment::StopSource interrupt;
+
+extern "C" void OnInterrupt(int /*signal*/) { interrupt.RequestStop(); }
+
+// runs the folder's unfinished runs with the terminal's progress; throws Interrupted on Ctrl-C
+void RunFolder(experiment::OutputFolder& folder, const RunnerOptions& o, eval::Evaluator* evaluator) {
+  ProgressObserver progress(folder.experiment(), o.quiet);
+  interrupt.Reset();
+  const auto previous = std::signal(SIGINT, OnInterrupt);
+  const experiment::ExperimentSummary summary = folder.Run({o.threads, evaluator}, progress, interrupt.token());
+  std::signal(SIGINT, previous);
+  if (summary.stopped) throw Interrupted();
+}
+
+// "# individual: ..." header and program text of each individual
+std::string FormatIndividuals(const evo::Population& population, int run, int generation) {
+  std::string out;
+  for (std::size_t i = 0; i < population.size(); ++i) {
+    const evo::Individual& ind = population[i];
+    out += fmt::format(
+        "# individual: run {} generation {} slot {} id {} fitness {:.17g} origin {} made in generation {} "
+        "parents {} {}\n",
+        run, generation, i, ind.id, ind.fitness, evo::OriginName(ind.origin), ind.generation, ind.parent1, ind.parent2);
+    out += vm::FormatProgram(ind.program);
+  }
+  return out;
 }
 
 // under mpirun: ranks other than 0 only evaluate. Returns the evaluator rank 0 hands out work
@@ -76,11 +105,6 @@ std::unique_ptr<eval::Evaluator> Distribute(const config::Experiment& e, int thr
 #endif
 }
 
-// the resolved experiment beside the database, for sigel eval --experiment
-void WriteResolved(const std::string& out, const std::string& source, const std::string& resolved) {
-  std::ofstream(fs::path(out) / "experiment.toml") << "# as resolved by sigel run from " << source << "\n" << resolved;
-}
-
 bool IsRankZero() {
 #ifdef SIGEL_HAVE_MPI
   const eval::MpiSession* mpi = eval::MpiSession::current();
@@ -99,27 +123,15 @@ void Run(const RunOptions& o) {
   if (o.seed) e.seed = *o.seed;
   config::Validate(e, o.experiment + " with the command-line overrides");
   const std::string out = o.out.empty() ? (fs::path("out") / e.name).string() : o.out;
-  if (IsRankZero()) CheckedImports(e);  // before anything is written
+  if (IsRankZero()) experiment::CheckedImports(e);  // before anything is written
   bool served = false;
-  std::unique_ptr<eval::Evaluator> distributed;
   if (!IsRankZero()) {
     Distribute(e, o.runner.threads, served);
     return;
   }
-  const std::string resolved = config::FormatExperiment(e);
-  std::vector<store::RunRecord> runs;
-  for (int r = 0; r < e.runs; ++r) {
-    store::RunRecord record;
-    record.run = r;
-    record.seed = evo::RunSeed(e.seed, r);
-    record.generations = e.evolution.generations;
-    runs.push_back(record);
-  }
-  store::Store store = store::Store::Create(
-      out, {e.name, fs::absolute(o.experiment).string(), ReadText(o.experiment), resolved}, runs, o.force);
-  WriteResolved(out, o.experiment, resolved);
-  distributed = Distribute(e, o.runner.threads, served);
-  if (!RunExperiment(e, store, out, o.runner, distributed.get())) throw Interrupted();
+  experiment::OutputFolder folder = experiment::OutputFolder::Create(out, e, o.experiment, o.force);
+  const std::unique_ptr<eval::Evaluator> distributed = Distribute(e, o.runner.threads, served);
+  RunFolder(folder, o.runner, distributed.get());
 }
 
 void Resume(const std::string& out, const RunnerOptions& runner) {
@@ -130,19 +142,13 @@ void Resume(const std::string& out, const RunnerOptions& runner) {
                runner.threads, served);
     return;
   }
-  store::Store store = store::Store::Open(out, true);
-  const store::ExperimentRecord record = store.Experiment();
-  const config::Experiment e = config::ParseExperiment(record.resolved, store.path() + " (stored experiment)");
-  // a run killed right after creating its database had not written it yet
-  if (!fs::exists(fs::path(out) / "experiment.toml")) WriteResolved(out, record.source_path, record.resolved);
-  const std::unique_ptr<eval::Evaluator> distributed = Distribute(e, runner.threads, served);
-  bool any = false;
-  for (const store::RunRecord& r : store.Runs()) any = any || !r.finished;
-  if (!any) {
+  experiment::OutputFolder folder = experiment::OutputFolder::Open(out, true);
+  const std::unique_ptr<eval::Evaluator> distributed = Distribute(folder.experiment(), runner.threads, served);
+  if (folder.finished()) {
     fmt::print("{}: every run is finished; nothing to resume\n", out);
     return;
   }
-  if (!RunExperiment(e, store, out, runner, distributed.get())) throw Interrupted();
+  RunFolder(folder, runner, distributed.get());
 }
 
 void Status(const std::string& out, bool json) {
@@ -176,39 +182,27 @@ struct ExportOptions {
 };
 
 void Export(const ExportOptions& o) {
-  const store::Store store = store::Store::Open(o.dir, false);
-  const std::vector<store::RunRecord> runs = store.Runs();
-  if (o.run && (*o.run < 0 || *o.run >= static_cast<int>(runs.size()))) {
-    throw InputError(fmt::format("--run {}: {} has runs 0..{}", *o.run, o.dir, runs.size() - 1));
-  }
+  const experiment::OutputFolder folder = experiment::OutputFolder::Open(o.dir, false);
   if (o.best || (!o.population && !o.run)) {
-    std::optional<evo::Individual> best;
-    int best_run = 0;
-    int best_generation = 0;
-    for (const store::RunRecord& r : runs) {
-      if (r.generation < 0 || (o.run && r.run != *o.run)) continue;
-      const int g = o.generation.value_or(r.generation);
-      for (const evo::Individual& ind : store.PopulationAt(r.run, g)) {
-        if (!best || ind.fitness > best->fitness) {
-          best = ind;
-          best_run = r.run;
-          best_generation = g;
-        }
-      }
-    }
-    if (!best) throw InputError(fmt::format("{}: no stored population yet", o.dir));
+    const std::optional<experiment::Found> found = folder.Best(o.run, o.generation);
+    if (!found) throw InputError(fmt::format("{}: no stored population yet", o.dir));
+    const evo::Individual& best = found->individual;
     fmt::print(
         "# sigel best program of {}: run {}, generation {}, individual {}, fitness {:.17g}, made in generation "
         "{} by {}, parents {} {}\n",
-        o.dir, best_run, best_generation, best->id, best->fitness, best->generation, evo::OriginName(best->origin),
-        best->parent1, best->parent2);
-    fmt::print("{}", vm::FormatProgram(best->program));
+        o.dir, found->run, found->generation, best.id, best.fitness, best.generation, evo::OriginName(best.origin),
+        best.parent1, best.parent2);
+    fmt::print("{}", vm::FormatProgram(best.program));
     return;
+  }
+  const std::vector<store::RunRecord> runs = folder.Runs();
+  if (o.run && (*o.run < 0 || *o.run >= static_cast<int>(runs.size()))) {
+    throw InputError(fmt::format("--run {}: {} has runs 0..{}", *o.run, o.dir, runs.size() - 1));
   }
   for (const store::RunRecord& r : runs) {
     if (r.generation < 0 || (o.run && r.run != *o.run)) continue;
     const int g = o.generation.value_or(r.generation);
-    fmt::print("{}", FormatIndividuals(store.PopulationAt(r.run, g), r.run, g));
+    fmt::print("{}", FormatIndividuals(folder.Population(r.run, g), r.run, g));
   }
 }
 

@@ -19,6 +19,7 @@
 #include <fmt/format.h>
 
 #include "sigel/common/error.h"
+#include "sigel/common/version.h"
 #include "sigel/vm/program_binary.h"
 
 namespace sigel::store {
@@ -227,7 +228,7 @@ Store Store::Create(const std::string& dir, const ExperimentRecord& experiment, 
     Exec(db, tmp, kSchema);
     Statement meta(db, tmp, "INSERT INTO meta (key, value) VALUES (?, ?)");
     meta.Bind(1, std::string("schema_version")).Bind(2, std::to_string(kSchemaVersion)).Run();
-    meta.Bind(1, std::string("written_by")).Bind(2, std::string("sigel 0.1.0")).Run();
+    meta.Bind(1, std::string("written_by")).Bind(2, VersionLine()).Run();
     Statement e(db, tmp, "INSERT INTO experiment (id, name, source_path, given, resolved) VALUES (1, ?, ?, ?, ?)");
     e.Bind(1, experiment.name)
         .Bind(2, experiment.source_path)
@@ -286,7 +287,12 @@ Store Store::Open(const std::string& dir, bool write) {
         fmt::format("{}: schema version {} is older than this sigel reads ({})", s.path_, version, kSchemaVersion));
   }
   if (write) Exec(s.db_, s.path_, "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL;");
-  Exec(s.db_, s.path_, "PRAGMA quick_check");
+  // quick_check answers with rows: "ok", or one per problem found
+  Statement check(s.db_, s.path_, "PRAGMA quick_check");
+  const std::string verdict = check.Step() ? check.Text(0) : "no answer";
+  if (verdict != "ok") {
+    throw InputError(fmt::format("{}: the database is damaged ({}); restore it from a copy", s.path_, verdict));
+  }
   return s;
 }
 

@@ -179,7 +179,7 @@ TEST_F(StoreTest, CorruptTruncatedOrForeignFilesGiveClearErrors) {
   fs::resize_file(db, size / 2);
   const std::string error = OpenError(dir_);
   EXPECT_NE(error.find(db), std::string::npos) << error;
-  // scribble over the middle of an intact copy: every read either works or throws InputError
+  // scribble over the middle of an intact copy
   {
     fs::remove_all(dir_);
     Store store = Store::Create(dir_, Experiment(), Runs(), false);
@@ -192,14 +192,10 @@ TEST_F(StoreTest, CorruptTruncatedOrForeignFilesGiveClearErrors) {
     const std::string junk(3000, '\x5a');
     f.write(junk.data(), static_cast<std::streamsize>(junk.size()));
   }
-  try {
-    const Store store = Store::Open(dir_, false);
-    for (const RunRecord& r : store.Runs()) {
-      if (r.generation >= 0) store.LatestCheckpoint(r.run);
-    }
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(db), std::string::npos) << e.what();
-  }
+  // the integrity check at opening finds it
+  const std::string damaged = OpenError(dir_);
+  EXPECT_NE(damaged.find(db), std::string::npos) << damaged;
+  EXPECT_NE(damaged.find("damaged"), std::string::npos) << damaged;
 }
 
 }  // namespace

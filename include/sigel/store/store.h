@@ -5,8 +5,6 @@
 // in. A writer holds DIR/sigel.lock, so two processes never write one database. Schema: docs/store.md.
 #pragma once
 
-#include <sqlite3.h>
-
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -15,6 +13,9 @@
 
 #include "sigel/evo/evolution.h"
 #include "sigel/evo/individual.h"
+
+// the database connection, kept opaque so that callers need not see <sqlite3.h>
+struct sqlite3;
 
 namespace sigel::store {
 

@@ -1,0 +1,80 @@
+#include "apps/sigel/progress_observer.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include <fmt/format.h>
+
+namespace sigel::app {
+
+ProgressObserver::ProgressObserver(const config::Experiment& e, bool quiet)
+    : experiment_(e), tty_(::isatty(STDERR_FILENO) != 0), quiet_(quiet) {}
+
+std::string ProgressObserver::Duration(double seconds) {
+  const auto s = static_cast<long>(std::lround(seconds));
+  if (s >= 3600) return fmt::format("{}h{:02d}m", s / 3600, (s / 60) % 60);
+  if (s >= 60) return fmt::format("{}m{:02d}s", s / 60, s % 60);
+  return fmt::format("{}s", s);
+}
+
+void ProgressObserver::ExperimentStarted(const experiment::ExperimentStart& s) {
+  total_ = s.remaining_generations;
+  dir_ = s.dir;
+  fmt::print("experiment {}: {} run(s) x {} generations, population {}, robot {}, {} s episodes, {} workers -> {}\n",
+             s.name, s.runs, s.generations, s.population, experiment_.robot.model, s.duration, s.workers, s.dir);
+  std::fflush(stdout);
+}
+
+void ProgressObserver::GenerationDone(int run, const evo::GenerationStats& s) {
+  ++done_;
+  evaluations_ += s.evaluations;
+  wall_ += s.wall_seconds;
+  if (quiet_) return;
+  const double rate = wall_ > 0.0 ? static_cast<double>(evaluations_) / wall_ : 0.0;
+  const double eta = done_ > 0 ? wall_ / done_ * (total_ - done_) : 0.0;
+  const int runs = experiment_.runs;
+  const int generations = experiment_.evolution.generations;
+  if (tty_) {
+    constexpr int kWidth = 24;
+    const int filled = total_ > 0 ? std::min(kWidth, done_ * kWidth / total_) : kWidth;
+    fmt::print(stderr, "\rrun {}/{} gen {:>4}/{} [{:<{}}] best {:.4f} mean {:.4f}  {:.1f} eval/s  ETA {}   ", run + 1,
+               runs, s.generation, generations, std::string(static_cast<std::size_t>(filled), '#'), kWidth, s.best,
+               s.mean, rate, Duration(eta));
+    if (done_ == total_) fmt::print(stderr, "\n");
+  } else {
+    fmt::print(
+        "run {} generation {}/{}: best {:.6f} mean {:.6f} worst {:.6f}, {} evaluations, {:.1f} eval/s, "
+        "ETA {}\n",
+        run, s.generation, generations, s.best, s.mean, s.worst, s.evaluations, rate, Duration(eta));
+    std::fflush(stdout);
+  }
+}
+
+void ProgressObserver::ExperimentFinished(const experiment::ExperimentSummary& summary) {
+  if (summary.stopped) {
+    fmt::print(
+        "\nstopped after generation {} of run {}: everything up to it is stored.\n"
+        "continue with: sigel resume {}\n",
+        summary.stopped_generation, summary.stopped_run, dir_);
+    return;
+  }
+  const double wall = summary.wall_seconds;
+  fmt::print("done in {}: {} evaluations, {:.1f} evaluations/s; {:.2f}% of the time outside evaluation\n",
+             Duration(wall), summary.evaluations, wall > 0 ? static_cast<double>(summary.evaluations) / wall : 0.0,
+             wall > 0 ? 100.0 * summary.busy_seconds / wall : 0.0);
+  const sim::FitnessFunction f = experiment_.fitness.function;
+  for (const store::RunRecord& r : summary.runs) {
+    fmt::print("run {}: best {} {:.4f}{} (digest {})\n", r.run, sim::FitnessName(f), r.best_fitness,
+               f == sim::FitnessFunction::kAdaptive ? "" : " m/s", r.digest);
+  }
+  fmt::print(
+      "look at the result:\n  sigel status {0}\n  sigel export {0} --best > best.txt\n"
+      "  sigel eval {1} best.txt --experiment {0}/experiment.toml --trajectory walk.json\n",
+      dir_, experiment_.robot.model);
+}
+
+}  // namespace sigel::app

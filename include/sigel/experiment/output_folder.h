@@ -1,0 +1,85 @@
+// The experiment engine: an output folder of an experiment (its database, docs/store.md), which
+// runs or resumes every unfinished run on an evaluator, reports through an Observer, stops on
+// a StopToken at a generation boundary with everything stored, and answers queries about runs,
+// populations and the best individuals. The CLI and the dashboard both drive it; it prints nothing.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sigel/config/experiment.h"
+#include "sigel/eval/evaluator.h"
+#include "sigel/evo/evolution.h"
+#include "sigel/evo/individual.h"
+#include "sigel/experiment/observer.h"
+#include "sigel/experiment/stop_token.h"
+#include "sigel/store/store.h"
+#include "sigel/vm/program.h"
+
+namespace sigel::experiment {
+
+struct RunOptions {
+  int threads = 0;                       // for the local threads backend; 0 = every core
+  eval::Evaluator* evaluator = nullptr;  // another backend (MPI); null = local threads
+};
+
+// an individual with where it was found
+struct Found {
+  int run = 0;
+  int generation = 0;  // the population it is in
+  evo::Individual individual;
+};
+
+class OutputFolder {
+ public:
+  // --- opening ----------------------------------------------------------------
+  // a new output folder for `e`, read from the file `source` (its text is stored as given);
+  // refuses a folder that holds results unless `replace`. Writes DIR/experiment.toml beside.
+  static OutputFolder Create(const std::string& dir, const config::Experiment& e, const std::string& source,
+                             bool replace);
+  // an existing output folder; `write` takes the folder's lock (to run)
+  static OutputFolder Open(const std::string& dir, bool write);
+
+  OutputFolder(OutputFolder&&) noexcept;
+  OutputFolder& operator=(OutputFolder&&) noexcept;
+  ~OutputFolder();
+
+  const std::string& dir() const { return dir_; }
+  const config::Experiment& experiment() const { return experiment_; }
+  const store::Store& store() const { return store_; }
+
+  // --- running ------------------------------------------------------------------
+  // runs or continues every unfinished run, one after another, each generation one
+  // transaction; returns the summary also given to observer.ExperimentFinished
+  ExperimentSummary Run(const RunOptions& options, Observer& observer, StopToken stop = {});
+  bool finished() const;
+
+  // --- queries --------------------------------------------------------------------
+  std::vector<store::RunRecord> Runs() const { return store_.Runs(); }
+  std::vector<evo::GenerationStats> Stats(int run) const { return store_.Stats(run); }
+  // the population after `generation` (-1: the latest) of `run`
+  evo::Population Population(int run, int generation = -1) const { return store_.PopulationAt(run, generation); }
+  // the fittest individual of the latest (or `generation`'s) population of `run`, or of every run;
+  // the first of equals in run and slot order. Throws InputError for a run that does not exist.
+  std::optional<Found> Best(std::optional<int> run = std::nullopt, std::optional<int> generation = std::nullopt) const;
+
+ private:
+  OutputFolder(std::string dir, config::Experiment e, store::Store store);
+
+  std::string dir_;
+  config::Experiment experiment_;
+  store::Store store_;
+};
+
+// --- imports ------------------------------------------------------------------------
+
+// programs to seed a population with: a program file, a folder of program files (by file name),
+// or an output folder of sigel run (every run's latest population, best first)
+std::vector<vm::Program> ImportPrograms(const std::string& path);
+
+// the programs `[init] import` names, each checked against the experiment's language (empty
+// when nothing is imported); throws InputError naming the program and line
+std::vector<vm::Program> CheckedImports(const config::Experiment& e);
+
+}  // namespace sigel::experiment

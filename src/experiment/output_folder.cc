@@ -1,0 +1,227 @@
+#include "sigel/experiment/output_folder.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "sigel/common/error.h"
+#include "sigel/eval/thread_evaluator.h"
+#include "sigel/sim/robot.h"
+#include "sigel/vm/decoded_program.h"
+#include "sigel/vm/program_text.h"
+
+namespace sigel::experiment {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// the resolved experiment beside the database, for sigel eval --experiment
+void WriteResolved(const std::string& dir, const std::string& source, const std::string& resolved) {
+  std::ofstream(fs::path(dir) / "experiment.toml") << "# as resolved by sigel run from " << source << "\n" << resolved;
+}
+
+// passes every result on to the observer, in the thread that runs the experiment
+class ObservedEvaluator final : public eval::Evaluator {
+ public:
+  ObservedEvaluator(eval::Evaluator& inner, Observer& observer) : inner_(inner), observer_(observer) {}
+  void Submit(std::uint64_t id, const vm::Program& program) override { inner_.Submit(id, program); }
+  eval::EvalOutcome Receive() override {
+    eval::EvalOutcome out = inner_.Receive();
+    observer_.EvaluationDone(run_, out.id, out.result);
+    return out;
+  }
+  int workers() const override { return inner_.workers(); }
+  void set_run(int run) { run_ = run; }
+
+ private:
+  eval::Evaluator& inner_;
+  Observer& observer_;
+  int run_ = 0;
+};
+
+}  // namespace
+
+OutputFolder::OutputFolder(std::string dir, config::Experiment e, store::Store store)
+    : dir_(std::move(dir)), experiment_(std::move(e)), store_(std::move(store)) {}
+
+OutputFolder::OutputFolder(OutputFolder&&) noexcept = default;
+OutputFolder& OutputFolder::operator=(OutputFolder&&) noexcept = default;
+OutputFolder::~OutputFolder() = default;
+
+OutputFolder OutputFolder::Create(const std::string& dir, const config::Experiment& e, const std::string& source,
+                                  bool replace) {
+  const std::string resolved = config::FormatExperiment(e);
+  std::vector<store::RunRecord> runs;
+  for (int r = 0; r < e.runs; ++r) {
+    store::RunRecord record;
+    record.run = r;
+    record.seed = evo::RunSeed(e.seed, r);
+    record.generations = e.evolution.generations;
+    runs.push_back(record);
+  }
+  store::Store store =
+      store::Store::Create(dir, {e.name, fs::absolute(source).string(), ReadText(source), resolved}, runs, replace);
+  WriteResolved(dir, source, resolved);
+  return OutputFolder(dir, e, std::move(store));
+}
+
+OutputFolder OutputFolder::Open(const std::string& dir, bool write) {
+  store::Store store = store::Store::Open(dir, write);
+  const store::ExperimentRecord record = store.Experiment();
+  config::Experiment e = config::ParseExperiment(record.resolved, store.path() + " (stored experiment)");
+  // a run killed right after creating its database had not written it yet
+  if (write && !fs::exists(fs::path(dir) / "experiment.toml")) WriteResolved(dir, record.source_path, record.resolved);
+  return OutputFolder(dir, std::move(e), std::move(store));
+}
+
+bool OutputFolder::finished() const {
+  const std::vector<store::RunRecord> runs = store_.Runs();
+  return std::all_of(runs.begin(), runs.end(), [](const store::RunRecord& r) { return r.finished; });
+}
+
+ExperimentSummary OutputFolder::Run(const RunOptions& options, Observer& observer, StopToken stop) {
+  const config::Experiment& e = experiment_;
+  const std::vector<store::RunRecord> runs = store_.Runs();
+  int remaining = 0;
+  for (const store::RunRecord& r : runs) {
+    if (!r.finished) remaining += r.generations - r.generation;
+  }
+  std::optional<sim::Robot> robot;
+  std::unique_ptr<eval::ThreadEvaluator> threads;
+  std::string robot_name = e.robot.model;
+  if (options.evaluator == nullptr) {
+    robot.emplace(sim::Robot::Load(e.robot, e.simulation.timestep));
+    robot_name = robot->name();
+    threads = std::make_unique<eval::ThreadEvaluator>(eval::EvalSetup{&*robot, e.controller, e.simulation, e.fitness},
+                                                      options.threads);
+  }
+  ObservedEvaluator evaluator(options.evaluator != nullptr ? *options.evaluator : *threads, observer);
+  observer.ExperimentStarted({e.name, dir_, robot_name, e.runs, e.evolution.generations, e.evolution.population,
+                              e.simulation.duration, evaluator.workers(), remaining});
+
+  ExperimentSummary summary;
+  std::vector<vm::Program> imported;
+  bool imports_loaded = false;
+  for (const store::RunRecord& record : runs) {
+    if (record.finished) continue;
+    evaluator.set_run(record.run);
+    std::optional<evo::EvolutionState> checkpoint = store_.LatestCheckpoint(record.run);
+    std::optional<evo::Evolution> evolution;
+    if (checkpoint) {
+      evolution.emplace(e.evolution, e.controller.language, *checkpoint);
+    } else {
+      if (!imports_loaded) {
+        imported = CheckedImports(e);
+        imports_loaded = true;
+      }
+      const int import_count = static_cast<int>(std::lround(e.init.import_fraction * e.evolution.population));
+      evolution.emplace(e.evolution, e.controller.language, record.seed, imported, import_count);
+    }
+    observer.RunStarted(record.run, checkpoint ? checkpoint->generation : -1);
+    auto save = [&](const evo::GenerationStats& s) {
+      const bool done = s.generation >= e.evolution.generations;
+      store_.SaveGeneration(record.run, s, evolution->created(), evolution->State(), evolution->Best(),
+                            evolution->Digest(), done);
+      summary.evaluations += s.evaluations;
+      summary.wall_seconds += s.wall_seconds;
+      summary.busy_seconds += s.busy_seconds;
+      observer.GenerationDone(record.run, s);
+    };
+    if (!checkpoint) save(evolution->EvaluatePopulation(evaluator));
+    while (evolution->generation() < e.evolution.generations && !stop.stop_requested()) {
+      save(evolution->RunGeneration(evaluator));
+    }
+    if (evolution->generation() < e.evolution.generations) {
+      summary.stopped = true;
+      summary.stopped_run = record.run;
+      summary.stopped_generation = evolution->generation();
+      break;
+    }
+    store::RunRecord r = record;
+    r.generation = evolution->generation();
+    r.best_fitness = evolution->Best().fitness;
+    r.digest = evolution->Digest();
+    r.finished = true;
+    observer.RunFinished(r);
+  }
+  summary.runs = store_.Runs();
+  observer.ExperimentFinished(summary);
+  return summary;
+}
+
+std::optional<Found> OutputFolder::Best(std::optional<int> run, std::optional<int> generation) const {
+  const std::vector<store::RunRecord> runs = store_.Runs();
+  if (run && (*run < 0 || *run >= static_cast<int>(runs.size()))) {
+    throw InputError(fmt::format("--run {}: {} has runs 0..{}", *run, dir_, runs.size() - 1));
+  }
+  std::optional<Found> best;
+  for (const store::RunRecord& r : runs) {
+    if (r.generation < 0 || (run && r.run != *run)) continue;
+    const int g = generation.value_or(r.generation);
+    for (evo::Individual& ind : store_.PopulationAt(r.run, g)) {
+      if (!best || ind.fitness > best->individual.fitness) best = Found{r.run, g, std::move(ind)};
+    }
+  }
+  return best;
+}
+
+std::vector<vm::Program> CheckedImports(const config::Experiment& e) {
+  if (e.init.import_fraction <= 0.0) return {};
+  std::vector<vm::Program> programs = ImportPrograms(e.init.import);
+  for (std::size_t i = 0; i < programs.size(); ++i) {
+    try {
+      vm::Decode(programs[i], e.controller);
+    } catch (const InputError& error) {
+      throw InputError(fmt::format("init.import: {}: program {}: {}", e.init.import, i + 1, error.what()));
+    }
+  }
+  return programs;
+}
+
+std::vector<vm::Program> ImportPrograms(const std::string& path) {
+  std::vector<vm::Program> programs;
+  if (!fs::exists(path)) throw InputError(fmt::format("init.import: {}: no such file or folder", path));
+  if (!fs::is_directory(path)) {
+    programs.push_back(vm::LoadProgramFile(path));
+    return programs;
+  }
+  if (fs::exists(fs::path(path) / "sigel.db")) {
+    const store::Store source = store::Store::Open(path, false);
+    evo::Population all;
+    for (const store::RunRecord& run : source.Runs()) {
+      if (run.generation < 0) continue;
+      for (evo::Individual& ind : source.PopulationAt(run.run, -1)) all.push_back(std::move(ind));
+    }
+    std::stable_sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.fitness > b.fitness; });
+    for (evo::Individual& ind : all) programs.push_back(std::move(ind.program));
+    if (programs.empty()) throw InputError(fmt::format("init.import: {}: holds no stored population yet", path));
+    return programs;
+  }
+  std::vector<std::string> files;
+  for (const auto& entry : fs::directory_iterator(path)) {
+    if (entry.is_regular_file()) files.push_back(entry.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  for (const std::string& f : files) programs.push_back(vm::LoadProgramFile(f));
+  if (programs.empty()) throw InputError(fmt::format("init.import: {}: the folder holds no program files", path));
+  return programs;
+}
+
+}  // namespace sigel::experiment

@@ -1,0 +1,159 @@
+// The experiment engine as a library: observers see every step in order, a stop token stops at a
+// generation boundary with everything stored, a stopped experiment resumes to the digests of an
+// uninterrupted one, and the queries find the best individual.
+#include "sigel/experiment/output_folder.h"
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "sigel/common/error.h"
+#include "sigel/sim/episode.h"
+
+namespace sigel::experiment {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kExperiment = R"(
+name = "engine"
+seed = 3
+runs = 2
+[robot]
+model = "hopper"
+[simulation]
+duration = 0.2
+[evolution]
+population = 8
+generations = 4
+min_length = 5
+max_length = 30
+)";
+
+// writes down every call, and can ask to stop after a given generation of a given run
+class Recorder final : public Observer {
+ public:
+  void ExperimentStarted(const ExperimentStart& s) override {
+    events.push_back("start " + s.name + " " + std::to_string(s.remaining_generations));
+  }
+  void RunStarted(int run, int from) override {
+    events.push_back("run " + std::to_string(run) + " from " + std::to_string(from));
+  }
+  void EvaluationDone(int /*run*/, std::uint64_t /*id*/, const sim::EpisodeResult& /*r*/) override { ++evaluations; }
+  void GenerationDone(int run, const evo::GenerationStats& s) override {
+    events.push_back("gen " + std::to_string(run) + "." + std::to_string(s.generation));
+    generation_evaluations += s.evaluations;
+    if (run == stop_run && s.generation == stop_generation) stop.RequestStop();
+  }
+  void RunFinished(const store::RunRecord& r) override { events.push_back("finished " + std::to_string(r.run)); }
+  void ExperimentFinished(const ExperimentSummary& s) override { events.push_back(s.stopped ? "stopped" : "done"); }
+
+  std::vector<std::string> events;
+  std::int64_t evaluations = 0;
+  std::int64_t generation_evaluations = 0;
+  int stop_run = -1;
+  int stop_generation = -1;
+  StopSource stop;
+};
+
+class OutputFolderTest : public ::testing::Test {
+ protected:
+  OutputFolderTest() : dir_(fs::temp_directory_path() / ("sigel_engine_" + std::to_string(::getpid()))) {
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    source_ = (dir_ / "engine.toml").string();
+    std::ofstream(source_) << kExperiment;
+  }
+  ~OutputFolderTest() override { fs::remove_all(dir_); }
+
+  OutputFolder Create(const std::string& name) {
+    return OutputFolder::Create((dir_ / name).string(), config::LoadExperiment(source_), source_, false);
+  }
+  static std::vector<std::string> Digests(const OutputFolder& folder) {
+    std::vector<std::string> out;
+    for (const store::RunRecord& r : folder.Runs()) out.push_back(r.digest);
+    return out;
+  }
+
+  fs::path dir_;
+  std::string source_;
+};
+
+TEST_F(OutputFolderTest, ObserversSeeEveryStepInOrder) {
+  OutputFolder folder = Create("a");
+  Recorder recorder;
+  const ExperimentSummary summary = folder.Run({2, nullptr}, recorder);
+  const std::vector<std::string> expected = {
+      "start engine 10", "run 0 from -1", "gen 0.0", "gen 0.1", "gen 0.2", "gen 0.3", "gen 0.4",    "finished 0",
+      "run 1 from -1",   "gen 1.0",       "gen 1.1", "gen 1.2", "gen 1.3", "gen 1.4", "finished 1", "done"};
+  EXPECT_EQ(recorder.events, expected);
+  EXPECT_FALSE(summary.stopped);
+  EXPECT_EQ(recorder.evaluations, recorder.generation_evaluations);
+  EXPECT_EQ(summary.evaluations, recorder.evaluations);
+  EXPECT_GE(summary.evaluations, 16);
+  ASSERT_EQ(summary.runs.size(), 2u);
+  EXPECT_TRUE(summary.runs[0].finished && summary.runs[1].finished);
+  EXPECT_TRUE(folder.finished());
+  EXPECT_TRUE(fs::exists(dir_ / "a" / "experiment.toml"));
+}
+
+TEST_F(OutputFolderTest, StopsAtAGenerationBoundaryAndResumesToTheSameDigests) {
+  std::vector<std::string> reference;
+  {
+    OutputFolder folder = Create("ref");
+    Recorder recorder;
+    folder.Run({1, nullptr}, recorder);
+    reference = Digests(folder);
+  }
+  {
+    OutputFolder folder = Create("stopped");
+    Recorder recorder;
+    recorder.stop_run = 1;
+    recorder.stop_generation = 2;
+    const ExperimentSummary summary = folder.Run({2, nullptr}, recorder, recorder.stop.token());
+    EXPECT_TRUE(summary.stopped);
+    EXPECT_EQ(summary.stopped_run, 1);
+    EXPECT_EQ(summary.stopped_generation, 2);
+    EXPECT_EQ(recorder.events.back(), "stopped");
+    EXPECT_FALSE(folder.finished());
+    const std::vector<store::RunRecord> runs = folder.Runs();
+    EXPECT_TRUE(runs[0].finished);
+    EXPECT_EQ(runs[1].generation, 2);  // stored up to the generation it stopped after
+  }
+  OutputFolder folder = OutputFolder::Open((dir_ / "stopped").string(), true);
+  Recorder recorder;
+  folder.Run({2, nullptr}, recorder);
+  EXPECT_EQ(recorder.events.front(), "start engine 2");
+  EXPECT_EQ(recorder.events[1], "run 1 from 2");
+  EXPECT_EQ(Digests(folder), reference);
+}
+
+TEST_F(OutputFolderTest, BestIsTheFittestOfTheAskedPopulations) {
+  OutputFolder folder = Create("q");
+  Recorder recorder;
+  folder.Run({2, nullptr}, recorder);
+  const std::optional<Found> best = folder.Best();
+  ASSERT_TRUE(best.has_value());
+  double top = -1.0;
+  for (int run = 0; run < 2; ++run) {
+    for (const evo::Individual& ind : folder.Population(run)) top = std::max(top, ind.fitness);
+  }
+  EXPECT_EQ(best->individual.fitness, top);
+  EXPECT_EQ(best->generation, 4);
+  for (int run = 0; run < 2; ++run) {
+    const std::optional<Found> in_run = folder.Best(run, 0);
+    ASSERT_TRUE(in_run.has_value());
+    EXPECT_EQ(in_run->run, run);
+    EXPECT_EQ(in_run->generation, 0);
+    for (const evo::Individual& ind : folder.Population(run, 0)) EXPECT_LE(ind.fitness, in_run->individual.fitness);
+  }
+  EXPECT_THROW(folder.Best(2), InputError);
+}
+
+}  // namespace
+}  // namespace sigel::experiment

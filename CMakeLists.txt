@@ -38,6 +38,7 @@ target_compile_options(sigel_options INTERFACE
 add_library(sigel_common
   src/common/error.cc
   src/common/rng.cc
+  src/common/hash.cc
   src/common/version.cc)
 target_include_directories(sigel_common PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(sigel_common PRIVATE sigel_options)
@@ -75,7 +76,8 @@ target_compile_definitions(sigel_sim PRIVATE SIGEL_SOURCE_ROBOTS_DIR="${PROJECT_
 # --- eval: the evaluator interface and the local threads backend ---------------
 add_library(sigel_eval
   src/eval/evaluator.cc
-  src/eval/thread_evaluator.cc)
+  src/eval/thread_evaluator.cc
+  src/eval/cached_evaluator.cc)
 target_include_directories(sigel_eval PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(sigel_eval PUBLIC sigel_sim PRIVATE sigel_options TBB::tbb fmt::fmt)
 if(SIGEL_WITH_MPI AND MPI_C_FOUND)

@@ -15,6 +15,7 @@ add_executable(sigel_tests
   sim/fitness_test.cc
   config/experiment_test.cc
   eval/thread_evaluator_test.cc
+  eval/cached_evaluator_test.cc
   evo/variation_test.cc
   evo/tournament_test.cc
   evo/tournament_play_test.cc

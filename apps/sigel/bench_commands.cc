@@ -1,8 +1,10 @@
 // sigel bench: speed measurements printed as "key: value" lines, the headline figure last.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -14,6 +16,8 @@
 #include "bench/vm_workload.h"
 #include "sigel/common/error.h"
 #include "sigel/common/rng.h"
+#include "sigel/config/experiment.h"
+#include "sigel/eval/cached_evaluator.h"
 #include "sigel/eval/thread_evaluator.h"
 #include "sigel/evo/evolution.h"
 #include "sigel/evo/tournament.h"
@@ -109,74 +113,120 @@ void BenchEval(const EvalBenchOptions& o) {
 
 struct EvolveBenchOptions {
   std::string robot = "quadruped";
+  std::string experiment;  // instead of the built-in workload: its robot, controller, evolution, fitness
   int population = 100;
   int generations = 4;
   double duration = 2.0;
   int threads = 2;
   int repeats = 1;
+  std::string cache = "off";  // off | on: threads compared; compare: the cache off and on
 };
 
 struct EvolveMeasurement {
   double wall = 0.0;
   double busy = 0.0;
   std::int64_t evaluations = 0;
+  std::int64_t cache_hits = 0;
   std::string digest;
 };
 
-// one run of the paper's settings (lengths 100..1000, SIGEL's instruction weights)
-EvolveMeasurement MeasureEvolution(const EvolveBenchOptions& o, const eval::EvalSetup& setup, int threads) {
-  evo::EvolutionDef def;
-  def.population = o.population;
-  def.generations = o.generations;
-  eval::ThreadEvaluator evaluator(setup, threads);
-  evo::Evolution evolution(def, setup.controller.language, 1);
+// the evolution the benchmark plays, and what each of its evaluations shares
+struct EvolveWorkload {
+  std::optional<sim::Robot> robot;
+  eval::EvalSetup setup;
+  evo::EvolutionDef evolution;
+  std::string what;
+};
+
+// the paper's settings (lengths 100..1000, SIGEL's instruction weights) on a robot, or an
+// experiment's with the bench's --population, --generations and --duration
+void MakeWorkload(const EvolveBenchOptions& o, EvolveWorkload& w) {
+  if (o.experiment.empty()) {
+    sim::RobotDef robot_def;
+    robot_def.model = o.robot;
+    w.robot.emplace(sim::Robot::Load(robot_def, 0.002));
+    w.setup.controller.language = vm::Language::SigelWalking();
+  } else {
+    const config::Experiment e = config::LoadExperiment(o.experiment);
+    w.robot.emplace(sim::Robot::Load(e.robot, e.simulation.timestep));
+    w.setup.controller = e.controller;
+    w.setup.fitness = e.fitness;
+    w.evolution = e.evolution;
+  }
+  w.setup.robot = &*w.robot;
+  w.setup.simulation.timestep = w.robot->model().opt.timestep;
+  w.setup.simulation.duration = o.duration;
+  w.evolution.population = o.population;
+  w.evolution.generations = o.generations;
+  w.what = fmt::format(
+      "{}, population {}, generation 0 + {} generations of {} tournaments, {} s episodes, programs of {}..{} lines",
+      o.experiment.empty() ? w.robot->name() : o.experiment + " (" + w.robot->name() + ")", o.population, o.generations,
+      evo::TournamentsPerGeneration(w.evolution), o.duration, w.evolution.min_length, w.evolution.max_length);
+}
+
+EvolveMeasurement MeasureEvolution(const EvolveWorkload& w, int threads, bool cache) {
+  eval::ThreadEvaluator evaluator(w.setup, threads);
+  eval::CachedEvaluator cached(evaluator, w.setup.controller, cache ? 200'000 : 0);
+  evo::Evolution evolution(w.evolution, w.setup.controller.language, 1);
   EvolveMeasurement m;
   auto add = [&m](const evo::GenerationStats& s) {
     m.wall += s.wall_seconds;
     m.busy += s.busy_seconds;
     m.evaluations += s.evaluations;
   };
-  add(evolution.EvaluatePopulation(evaluator));
-  for (int g = 1; g <= o.generations; ++g) add(evolution.RunGeneration(evaluator));
+  add(evolution.EvaluatePopulation(cached));
+  for (int g = 1; g <= w.evolution.generations; ++g) add(evolution.RunGeneration(cached));
+  m.cache_hits = cached.hits();
   m.digest = evolution.Digest();
   return m;
 }
 
-// the same evolution on 1 thread and on N threads, alternating; identical work by construction
+// two configurations of the same evolution, alternating; identical results by construction
 void BenchEvolve(const EvolveBenchOptions& o) {
   if (o.population < 4 || o.generations < 0 || !(o.duration > 0.0) || o.threads < 1 || o.repeats < 1) {
     throw InputError("bench evolve: --population >= 4, --generations >= 0, --duration > 0, --threads >= 1");
   }
-  sim::RobotDef robot_def;
-  robot_def.model = o.robot;
-  const sim::Robot robot = sim::Robot::Load(robot_def, 0.002);
-  eval::EvalSetup setup;
-  setup.robot = &robot;
-  setup.controller.language = vm::Language::SigelWalking();
-  setup.simulation.duration = o.duration;
-  fmt::print(
-      "workload: {}, population {}, generation 0 + {} generations of {} tournaments, {} s episodes, "
-      "programs of 100..1000 lines\n",
-      robot.name(), o.population, o.generations, o.population / 2, o.duration);
-  EvolveMeasurement one;
-  EvolveMeasurement many;
+  EvolveWorkload w;
+  MakeWorkload(o, w);
+  fmt::print("workload: {}\n", w.what);
+  const bool compare_cache = o.cache == "compare";
+  struct Config {
+    int threads;
+    bool cache;
+    EvolveMeasurement total;
+  };
+  std::array<Config, 2> configs =
+      compare_cache ? std::array<Config, 2>{Config{o.threads, false, {}}, Config{o.threads, true, {}}}
+                    : std::array<Config, 2>{Config{1, o.cache == "on", {}}, Config{o.threads, o.cache == "on", {}}};
   for (int r = 0; r < o.repeats; ++r) {
-    for (auto [threads, total] : {std::pair{1, &one}, std::pair{o.threads, &many}}) {
-      const EvolveMeasurement m = MeasureEvolution(o, setup, threads);
-      total->wall += m.wall;
-      total->busy += m.busy;
-      total->evaluations += m.evaluations;
-      total->digest = m.digest;
+    for (Config& c : configs) {
+      const EvolveMeasurement m = MeasureEvolution(w, c.threads, c.cache);
+      c.total.wall += m.wall;
+      c.total.busy += m.busy;
+      c.total.evaluations += m.evaluations;
+      c.total.cache_hits += m.cache_hits;
+      c.total.digest = m.digest;
     }
   }
-  const double rate_one = static_cast<double>(one.evaluations) / one.wall;
-  const double rate_many = static_cast<double>(many.evaluations) / many.wall;
-  fmt::print("digests_equal: {}\n", one.digest == many.digest ? "true" : "false");
-  fmt::print("evaluations: {}\n", many.evaluations);
-  fmt::print("threads_1_evaluations_per_second: {:.2f}\n", rate_one);
-  fmt::print("threads_{}_evaluations_per_second: {:.2f}\n", o.threads, rate_many);
-  fmt::print("outside_evaluation_share_threads_{}: {:.3f}%\n", o.threads, 100.0 * many.busy / many.wall);
-  fmt::print("speedup: {:.3f}\n", rate_many / rate_one);
+  const EvolveMeasurement& a = configs[0].total;
+  const EvolveMeasurement& b = configs[1].total;
+  const double rate_a = static_cast<double>(a.evaluations) / a.wall;
+  const double rate_b = static_cast<double>(b.evaluations) / b.wall;
+  fmt::print("digests_equal: {}\n", a.digest == b.digest ? "true" : "false");
+  fmt::print("evaluations: {}\n", b.evaluations);
+  if (compare_cache) {
+    fmt::print("cache_hits: {}\n", b.cache_hits);
+    fmt::print("cache_hit_rate: {:.2f}%\n",
+               100.0 * static_cast<double>(b.cache_hits) / static_cast<double>(b.evaluations));
+    fmt::print("cache_off_evaluations_per_second: {:.2f}\n", rate_a);
+    fmt::print("cache_on_evaluations_per_second: {:.2f}\n", rate_b);
+    fmt::print("cache_speedup: {:.3f}\n", rate_b / rate_a);
+    return;
+  }
+  fmt::print("threads_1_evaluations_per_second: {:.2f}\n", rate_a);
+  fmt::print("threads_{}_evaluations_per_second: {:.2f}\n", o.threads, rate_b);
+  fmt::print("outside_evaluation_share_threads_{}: {:.3f}%\n", o.threads, 100.0 * b.busy / b.wall);
+  fmt::print("speedup: {:.3f}\n", rate_b / rate_a);
 }
 
 struct ScheduleBenchOptions {
@@ -276,6 +326,14 @@ void AddBenchCommands(CLI::App& app) {
   evolve_cmd->add_option("--duration", evolve_opts->duration, "simulated seconds per episode")->capture_default_str();
   evolve_cmd->add_option("--threads", evolve_opts->threads, "threads to compare with 1")->capture_default_str();
   evolve_cmd->add_option("--repeats", evolve_opts->repeats, "alternating repetitions")->capture_default_str();
+  evolve_cmd->add_option("--experiment", evolve_opts->experiment,
+                         "take robot, controller, evolution and fitness from an experiment file");
+  evolve_cmd
+      ->add_option("--cache", evolve_opts->cache,
+                   "evaluation cache: off or on (1 thread vs N), or compare (off vs on on N threads; last line: "
+                   "cache_speedup)")
+      ->check(CLI::IsMember({"off", "on", "compare"}))
+      ->capture_default_str();
   evolve_cmd->callback([evolve_opts] { BenchEvolve(*evolve_opts); });
 
   auto sched = std::make_shared<ScheduleBenchOptions>();

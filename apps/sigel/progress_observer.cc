@@ -66,6 +66,11 @@ void ProgressObserver::ExperimentFinished(const experiment::ExperimentSummary& s
   fmt::print("done in {}: {} evaluations, {:.1f} evaluations/s; {:.2f}% of the time outside evaluation\n",
              Duration(wall), summary.evaluations, wall > 0 ? static_cast<double>(summary.evaluations) / wall : 0.0,
              wall > 0 ? 100.0 * summary.busy_seconds / wall : 0.0);
+  fmt::print("evaluation cache: {} of {} evaluations answered without simulating ({:.1f}% hit rate)\n",
+             summary.cache_hits, summary.evaluations,
+             summary.evaluations > 0
+                 ? 100.0 * static_cast<double>(summary.cache_hits) / static_cast<double>(summary.evaluations)
+                 : 0.0);
   const sim::FitnessFunction f = experiment_.fitness.function;
   for (const store::RunRecord& r : summary.runs) {
     fmt::print("run {}: best {} {:.4f}{} (digest {})\n", r.run, sim::FitnessName(f), r.best_fitness,

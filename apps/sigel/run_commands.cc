@@ -161,7 +161,9 @@ void Status(const std::string& out, bool json) {
                       {"generations", r.generations},
                       {"best_fitness", r.best_fitness},
                       {"digest", r.digest},
-                      {"finished", r.finished}});
+                      {"finished", r.finished},
+                      {"evaluations", r.evaluations},
+                      {"cache_hits", r.cache_hits}});
     } else if (r.generation < 0) {
       fmt::print("run {}: not started\n", r.run);
     } else {

@@ -182,6 +182,7 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
   evolution.Read("mutation", e.evolution.mutation, 0, 1'000'000);
   evolution.Read("crossover", e.evolution.crossover, 0, 1'000'000);
   evolution.Read("segment_swap", e.evolution.segment_swap);
+  evolution.Read("cache_entries", e.cache_entries, 0, 100'000'000);
   evolution.RejectUnknown();
 
   Table fitness = top.Sub("fitness");
@@ -270,9 +271,9 @@ std::string FormatExperiment(const Experiment& e) {
   const evo::EvolutionDef& v = e.evolution;
   out += fmt::format(
       "\n[evolution]\npopulation = {}\ngenerations = {}\ntournaments_per_generation = {}\nmin_length = {}\n"
-      "max_length = {}\nreproduction = {}\nmutation = {}\ncrossover = {}\nsegment_swap = {}\n",
+      "max_length = {}\nreproduction = {}\nmutation = {}\ncrossover = {}\nsegment_swap = {}\ncache_entries = {}\n",
       v.population, v.generations, v.tournaments_per_generation, v.min_length, v.max_length, v.reproduction, v.mutation,
-      v.crossover, v.segment_swap);
+      v.crossover, v.segment_swap, e.cache_entries);
   out += fmt::format("\n[fitness]\nfunction = {}\nheight_band = {}\n",
                      str(std::string(sim::FitnessName(e.fitness.function))), e.fitness.height_band);
   out += fmt::format("\n[init]\nimport = {}\nimport_fraction = {}\n", str(e.init.import), e.init.import_fraction);

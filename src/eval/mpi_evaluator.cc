@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "sigel/common/error.h"
+#include "sigel/common/hash.h"
 #include "sigel/eval/thread_evaluator.h"
 #include "sigel/vm/program_binary.h"
 
@@ -51,12 +52,6 @@ class Backoff {
   std::chrono::microseconds pause_ = kMin;
 };
 
-std::uint64_t Fnv(const std::string& text) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (char c : text) h = (h ^ static_cast<std::uint8_t>(c)) * 0x100000001b3ULL;
-  return h;
-}
-
 bool LaunchedByMpi() {
   for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_SIZE", "PMI_RANK"}) {
     if (std::getenv(v) != nullptr) return true;
@@ -89,7 +84,7 @@ void MpiSession::Abort(int code) {
 }
 
 void CheckSameExperiment(const MpiSession& session, const std::string& resolved_experiment) {
-  const std::uint64_t mine = Fnv(resolved_experiment);
+  const std::uint64_t mine = Fnv1a64(resolved_experiment);
   std::vector<std::uint64_t> all(static_cast<std::size_t>(session.size()));
   MPI_Allgather(&mine, 1, MPI_UINT64_T, all.data(), 1, MPI_UINT64_T, MPI_COMM_WORLD);
   for (std::size_t r = 1; r < all.size(); ++r) {

@@ -1,6 +1,7 @@
 #include "sigel/evo/evolution.h"
 
 #include <algorithm>
+#include <array>
 #include <cassert>
 #include <chrono>
 #include <cstdint>
@@ -11,6 +12,7 @@
 
 #include <fmt/format.h>
 
+#include "sigel/common/hash.h"
 #include "sigel/evo/tournament.h"
 #include "sigel/evo/variation.h"
 #include "sigel/vm/program_binary.h"
@@ -299,14 +301,15 @@ const Individual& Evolution::Best() const {
 }
 
 std::string Evolution::Digest() const {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  auto mix = [&h](std::uint8_t byte) { h = (h ^ byte) * 0x100000001b3ULL; };
+  std::uint64_t h = kFnvOffset;
   for (const Individual& ind : population_) {
-    for (std::uint8_t b : vm::EncodeProgram(ind.program)) mix(b);
+    h = Fnv1a64(vm::EncodeProgram(ind.program), h);
     std::uint64_t bits = 0;
     std::memcpy(&bits, &ind.fitness, sizeof bits);
-    for (int k = 0; k < 8; ++k) mix(static_cast<std::uint8_t>(bits >> (8 * k)));
-    mix(ind.evaluated ? 1 : 0);
+    std::array<std::uint8_t, 9> tail{};
+    for (std::size_t k = 0; k < 8; ++k) tail[k] = static_cast<std::uint8_t>(bits >> (8 * k));
+    tail[8] = ind.evaluated ? 1 : 0;
+    h = Fnv1a64(tail, h);
   }
   return fmt::format("{:016x}", h);
 }

@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "sigel/common/error.h"
+#include "sigel/eval/cached_evaluator.h"
 #include "sigel/eval/thread_evaluator.h"
 #include "sigel/sim/robot.h"
 #include "sigel/vm/decoded_program.h"
@@ -40,7 +41,8 @@ void WriteResolved(const std::string& dir, const std::string& source, const std:
 // passes every result on to the observer, in the thread that runs the experiment
 class ObservedEvaluator final : public eval::Evaluator {
  public:
-  ObservedEvaluator(eval::Evaluator& inner, Observer& observer) : inner_(inner), observer_(observer) {}
+  ObservedEvaluator(eval::Evaluator& inner, Observer& observer, int run)
+      : inner_(inner), observer_(observer), run_(run) {}
   void Submit(std::uint64_t id, const vm::Program& program) override { inner_.Submit(id, program); }
   eval::EvalOutcome Receive() override {
     eval::EvalOutcome out = inner_.Receive();
@@ -48,12 +50,11 @@ class ObservedEvaluator final : public eval::Evaluator {
     return out;
   }
   int workers() const override { return inner_.workers(); }
-  void set_run(int run) { run_ = run; }
 
  private:
   eval::Evaluator& inner_;
   Observer& observer_;
-  int run_ = 0;
+  int run_;
 };
 
 }  // namespace
@@ -112,7 +113,7 @@ ExperimentSummary OutputFolder::Run(const RunOptions& options, Observer& observe
     threads = std::make_unique<eval::ThreadEvaluator>(eval::EvalSetup{&*robot, e.controller, e.simulation, e.fitness},
                                                       options.threads);
   }
-  ObservedEvaluator evaluator(options.evaluator != nullptr ? *options.evaluator : *threads, observer);
+  eval::Evaluator& evaluator = options.evaluator != nullptr ? *options.evaluator : *threads;
   observer.ExperimentStarted({e.name, dir_, robot_name, e.runs, e.evolution.generations, e.evolution.population,
                               e.simulation.duration, evaluator.workers(), remaining});
 
@@ -121,7 +122,6 @@ ExperimentSummary OutputFolder::Run(const RunOptions& options, Observer& observe
   bool imports_loaded = false;
   for (const store::RunRecord& record : runs) {
     if (record.finished) continue;
-    evaluator.set_run(record.run);
     std::optional<evo::EvolutionState> checkpoint = store_.LatestCheckpoint(record.run);
     std::optional<evo::Evolution> evolution;
     if (checkpoint) {
@@ -134,19 +134,35 @@ ExperimentSummary OutputFolder::Run(const RunOptions& options, Observer& observe
       const int import_count = static_cast<int>(std::lround(e.init.import_fraction * e.evolution.population));
       evolution.emplace(e.evolution, e.controller.language, record.seed, imported, import_count);
     }
+    // the cache of this run; a resumed run first learns what it had evaluated before
+    eval::CachedEvaluator cached(evaluator, e.controller, static_cast<std::size_t>(e.cache_entries));
+    if (checkpoint && e.cache_entries > 0) {
+      for (const evo::Individual& ind : store_.Individuals(record.run)) {
+        if (ind.evaluated && ind.origin != evo::Origin::kReproduction) {
+          sim::EpisodeResult known;
+          known.fitness = ind.fitness;
+          cached.Remember(ind.program, known);
+        }
+      }
+    }
+    ObservedEvaluator observed(cached, observer, record.run);
     observer.RunStarted(record.run, checkpoint ? checkpoint->generation : -1);
-    auto save = [&](const evo::GenerationStats& s) {
+    std::int64_t hits_before = 0;
+    auto save = [&](evo::GenerationStats s) {
+      s.cache_hits = cached.hits() - hits_before;
+      hits_before = cached.hits();
       const bool done = s.generation >= e.evolution.generations;
       store_.SaveGeneration(record.run, s, evolution->created(), evolution->State(), evolution->Best(),
                             evolution->Digest(), done);
       summary.evaluations += s.evaluations;
+      summary.cache_hits += s.cache_hits;
       summary.wall_seconds += s.wall_seconds;
       summary.busy_seconds += s.busy_seconds;
       observer.GenerationDone(record.run, s);
     };
-    if (!checkpoint) save(evolution->EvaluatePopulation(evaluator));
+    if (!checkpoint) save(evolution->EvaluatePopulation(observed));
     while (evolution->generation() < e.evolution.generations && !stop.stop_requested()) {
-      save(evolution->RunGeneration(evaluator));
+      save(evolution->RunGeneration(observed));
     }
     if (evolution->generation() < e.evolution.generations) {
       summary.stopped = true;

@@ -40,7 +40,7 @@ CREATE TABLE runs (
 CREATE TABLE generations (
   run INTEGER NOT NULL, generation INTEGER NOT NULL, best REAL, mean REAL, worst REAL,
   evaluations INTEGER, simulated_steps INTEGER, wall_seconds REAL, busy_seconds REAL,
-  PRIMARY KEY (run, generation));
+  cache_hits INTEGER NOT NULL DEFAULT 0, PRIMARY KEY (run, generation));
 CREATE TABLE individuals (
   run INTEGER NOT NULL, id INTEGER NOT NULL, generation INTEGER NOT NULL, origin TEXT NOT NULL,
   parent1 INTEGER NOT NULL, parent2 INTEGER NOT NULL, fitness REAL NOT NULL, evaluated INTEGER NOT NULL,
@@ -287,6 +287,15 @@ Store Store::Open(const std::string& dir, bool write) {
         fmt::format("{}: schema version {} is older than this sigel reads ({})", s.path_, version, kSchemaVersion));
   }
   if (write) Exec(s.db_, s.path_, "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL;");
+  // cache_hits came later within schema version 1: a writer adds it, a reader reads 0
+  {
+    Statement q(s.db_, s.path_, "SELECT COUNT(*) FROM pragma_table_info('generations') WHERE name = 'cache_hits'");
+    s.has_cache_hits_ = q.Step() && q.Int(0) > 0;
+  }
+  if (!s.has_cache_hits_ && write) {
+    Exec(s.db_, s.path_, "ALTER TABLE generations ADD COLUMN cache_hits INTEGER NOT NULL DEFAULT 0");
+    s.has_cache_hits_ = true;
+  }
   // quick_check answers with rows: "ok", or one per problem found
   Statement check(s.db_, s.path_, "PRAGMA quick_check");
   const std::string verdict = check.Step() ? check.Text(0) : "no answer";
@@ -304,29 +313,50 @@ ExperimentRecord Store::Experiment() const {
 
 std::vector<RunRecord> Store::Runs() const {
   std::vector<RunRecord> runs;
-  Statement q(db_, path_,
-              "SELECT run, seed, generations, generation, finished, best_fitness, digest FROM runs ORDER BY run");
+  const std::string sql = fmt::format(
+      "SELECT run, seed, generations, generation, finished, best_fitness, digest, "
+      "(SELECT COALESCE(SUM(evaluations), 0) FROM generations g WHERE g.run = runs.run), "
+      "(SELECT COALESCE(SUM({}), 0) FROM generations g WHERE g.run = runs.run) FROM runs ORDER BY run",
+      has_cache_hits_ ? "cache_hits" : "0");
+  Statement q(db_, path_, sql.c_str());
   while (q.Step()) {
     runs.push_back({static_cast<int>(q.Int(0)), static_cast<std::uint64_t>(q.Int(1)), static_cast<int>(q.Int(2)),
-                    static_cast<int>(q.Int(3)), q.Int(4) != 0, q.Real(5), q.Text(6)});
+                    static_cast<int>(q.Int(3)), q.Int(4) != 0, q.Real(5), q.Text(6), q.Int(7), q.Int(8)});
   }
   return runs;
 }
 
 std::vector<evo::GenerationStats> Store::Stats(int run) const {
   std::vector<evo::GenerationStats> out;
-  Statement q(db_, path_,
-              "SELECT generation, best, mean, worst, evaluations, simulated_steps, wall_seconds, busy_seconds "
-              "FROM generations WHERE run = ? ORDER BY generation");
+  const std::string sql = fmt::format(
+      "SELECT generation, best, mean, worst, evaluations, {}, simulated_steps, wall_seconds, busy_seconds "
+      "FROM generations WHERE run = ? ORDER BY generation",
+      has_cache_hits_ ? "cache_hits" : "0");
+  Statement q(db_, path_, sql.c_str());
   q.Bind(1, run);
   while (q.Step()) {
-    out.push_back(
-        {static_cast<int>(q.Int(0)), q.Real(1), q.Real(2), q.Real(3), q.Int(4), q.Int(5), q.Real(6), q.Real(7)});
+    out.push_back({static_cast<int>(q.Int(0)), q.Real(1), q.Real(2), q.Real(3), q.Int(4), q.Int(5), q.Int(6), q.Real(7),
+                   q.Real(8)});
   }
   return out;
 }
 
 namespace {
+
+// individual `id` from a row of: generation, origin, parent1, parent2, fitness, evaluated, program
+// (starting at column `c`)
+evo::Individual ReadIndividual(const Statement& q, int c, std::uint64_t id, const std::string& path) {
+  evo::Individual x;
+  x.id = id;
+  x.generation = static_cast<int>(q.Int(c));
+  x.origin = OriginFromName(q.Text(c + 1), path);
+  x.parent1 = static_cast<std::uint64_t>(q.Int(c + 2));
+  x.parent2 = static_cast<std::uint64_t>(q.Int(c + 3));
+  x.fitness = q.Real(c + 4);
+  x.evaluated = q.Int(c + 5) != 0;
+  x.program = vm::DecodeProgramBytes(q.Blob(c + 6), fmt::format("{}: individual {}", path, id));
+  return x;
+}
 
 // the individuals a checkpoint's slot list names, in slot order
 evo::Population ReadSlots(sqlite3* db, const std::string& path, int run, int generation,
@@ -346,22 +376,23 @@ evo::Population ReadSlots(sqlite3* db, const std::string& path, int run, int gen
       throw InputError(
           fmt::format("{}: generation {} of run {} names missing individual {}", path, generation, run, id));
     }
-    evo::Individual x;
-    x.id = id;
-    x.generation = static_cast<int>(ind.Int(0));
-    x.origin = OriginFromName(ind.Text(1), path);
-    x.parent1 = static_cast<std::uint64_t>(ind.Int(2));
-    x.parent2 = static_cast<std::uint64_t>(ind.Int(3));
-    x.fitness = ind.Real(4);
-    x.evaluated = ind.Int(5) != 0;
-    x.program = vm::DecodeProgramBytes(ind.Blob(6), fmt::format("{}: individual {}", path, id));
-    population.push_back(std::move(x));
+    population.push_back(ReadIndividual(ind, 0, id, path));
     ind.Reset();
   }
   return population;
 }
 
 }  // namespace
+
+std::vector<evo::Individual> Store::Individuals(int run) const {
+  std::vector<evo::Individual> out;
+  Statement q(db_, path_,
+              "SELECT id, generation, origin, parent1, parent2, fitness, evaluated, program FROM individuals "
+              "WHERE run = ? ORDER BY id");
+  q.Bind(1, run);
+  while (q.Step()) out.push_back(ReadIndividual(q, 1, static_cast<std::uint64_t>(q.Int(0)), path_));
+  return out;
+}
 
 std::optional<evo::EvolutionState> Store::LatestCheckpoint(int run) const {
   Statement q(db_, path_,
@@ -400,9 +431,10 @@ void Store::SaveGeneration(int run, const evo::GenerationStats& s, const std::ve
   try {
     Statement g(db_, path_,
                 "INSERT INTO generations (run, generation, best, mean, worst, evaluations, simulated_steps, "
-                "wall_seconds, busy_seconds) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+                "wall_seconds, busy_seconds, cache_hits) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
     g.Bind(1, run).Bind(2, s.generation).Bind(3, s.best).Bind(4, s.mean).Bind(5, s.worst);
-    g.Bind(6, s.evaluations).Bind(7, s.simulated_steps).Bind(8, s.wall_seconds).Bind(9, s.busy_seconds).Run();
+    g.Bind(6, s.evaluations).Bind(7, s.simulated_steps).Bind(8, s.wall_seconds).Bind(9, s.busy_seconds);
+    g.Bind(10, s.cache_hits).Run();
     Statement ind(
         db_, path_,
         "INSERT INTO individuals (run, id, generation, origin, parent1, parent2, fitness, evaluated, program) "

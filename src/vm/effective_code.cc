@@ -121,4 +121,34 @@ DecodedProgram DecodeEffective(const Program& program, const ControllerDef& def)
   return DecodeKept(program, def, AnalyseEffectiveCode(program, def.registers).effective);
 }
 
+Hash128 BehaviourKey(const Program& program, const ControllerDef& def) {
+  const DecodedProgram d = DecodeEffective(program, def);
+  std::vector<std::uint8_t> bytes;
+  bytes.reserve(32 * d.code.size() + 48);
+  auto put = [&bytes](std::uint64_t v, int n) {
+    for (int k = 0; k < n; ++k) bytes.push_back(static_cast<std::uint8_t>(v >> (8 * k)));
+  };
+  // the settings first, so that keys of different controllers never meet
+  put(static_cast<std::uint64_t>(d.registers), 1);
+  put(static_cast<std::uint64_t>(d.register_bits), 1);
+  put(static_cast<std::uint64_t>(d.max_delay), 8);
+  put(static_cast<std::uint64_t>(d.move_duration), 8);
+  put(d.entry, 4);
+  put(static_cast<std::uint64_t>(d.entry_delay), 8);
+  for (const DecodedInstruction& ins : d.code) {
+    // only the fields the machine reads for this opcode, so that unused operands do not split keys
+    const int arity = Arity(ins.op);
+    const bool load = ins.op == Opcode::kLoad;
+    const bool jump = ins.op == Opcode::kJmp;
+    put(static_cast<std::uint64_t>(ins.op), 1);
+    put(arity >= 1 && !jump ? ins.a : 0, 1);
+    put(arity == 2 && !load ? ins.b : 0, 1);
+    put(load ? static_cast<std::uint32_t>(ins.value) : 0, 4);
+    put(jump ? ins.target : 0, 4);
+    put(static_cast<std::uint64_t>(ins.duration), 8);
+    put(jump ? static_cast<std::uint64_t>(ins.taken_duration) : 0, 8);
+  }
+  return Hash128Of(bytes);
+}
+
 }  // namespace sigel::vm

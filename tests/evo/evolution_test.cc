@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "sigel/common/rng.h"
+#include "sigel/eval/cached_evaluator.h"
 #include "sigel/eval/evaluator.h"
 #include "sigel/eval/thread_evaluator.h"
 #include "sigel/sim/robot.h"
@@ -107,6 +108,35 @@ TEST_F(EvolutionTest, SameFinalPopulationForOneTwoAndFourThreadsAndShuffledResul
   }
   // the run did something: the population changed every generation
   for (std::size_t g = 1; g < reference.digests.size(); ++g) EXPECT_NE(reference.digests[g], reference.digests[g - 1]);
+}
+
+TEST_F(EvolutionTest, TheEvaluationCacheChangesNoBit) {
+  eval::SerialEvaluator serial(setup_);
+  const Outcome reference = Run(serial);
+  std::int64_t hits = -1;
+  for (int threads : {1, 2, 4}) {
+    eval::ThreadEvaluator evaluator(setup_, threads);
+    eval::CachedEvaluator cached(evaluator, setup_.controller, 100000);
+    const Outcome o = Run(cached);
+    EXPECT_EQ(o.digests, reference.digests) << threads << " threads";
+    EXPECT_EQ(o.next_master_draw, reference.next_master_draw) << threads << " threads";
+    // every repeat of a behaviour is a hit, whatever the arrival order
+    if (hits >= 0) {
+      EXPECT_EQ(cached.hits(), hits) << threads << " threads";
+    }
+    hits = cached.hits();
+  }
+  EXPECT_GT(hits, 0);
+  for (std::uint64_t seed : {1u, 2u}) {
+    ShuffledEvaluator shuffled(setup_, seed);
+    eval::CachedEvaluator cached(shuffled, setup_.controller, 100000);
+    const Outcome o = Run(cached);
+    EXPECT_EQ(o.digests, reference.digests) << "shuffle " << seed;
+    EXPECT_EQ(cached.hits(), hits) << "shuffle " << seed;
+  }
+  // a tiny cache drops entries all the time, and still changes nothing
+  eval::CachedEvaluator tiny(serial, setup_.controller, 3);
+  EXPECT_EQ(Run(tiny).digests, reference.digests);
 }
 
 TEST_F(EvolutionTest, TheBestNeverGetsWorseAndOnlyChildrenAreEvaluated) {

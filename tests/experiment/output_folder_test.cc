@@ -133,6 +133,34 @@ TEST_F(OutputFolderTest, StopsAtAGenerationBoundaryAndResumesToTheSameDigests) {
   EXPECT_EQ(Digests(folder), reference);
 }
 
+TEST_F(OutputFolderTest, TheCacheCountsItsHitsAndChangesNoDigest) {
+  config::Experiment off = config::LoadExperiment(source_);
+  off.cache_entries = 0;
+  OutputFolder without = OutputFolder::Create((dir_ / "off").string(), off, source_, false);
+  Recorder quiet;
+  without.Run({2, nullptr}, quiet);
+  OutputFolder with = Create("on");
+  Recorder recorder;
+  const ExperimentSummary summary = with.Run({2, nullptr}, recorder);
+  EXPECT_EQ(Digests(with), Digests(without));
+  std::int64_t hits = 0;
+  std::int64_t evaluations = 0;
+  for (const store::RunRecord& r : with.Runs()) {
+    hits += r.cache_hits;
+    evaluations += r.evaluations;
+  }
+  EXPECT_GT(hits, 0);
+  EXPECT_EQ(hits, summary.cache_hits);
+  EXPECT_EQ(evaluations, summary.evaluations);
+  std::int64_t per_generation = 0;
+  for (const evo::GenerationStats& g : with.Stats(0)) per_generation += g.cache_hits;
+  EXPECT_EQ(per_generation, with.Runs()[0].cache_hits);
+  for (const store::RunRecord& r : without.Runs()) {
+    EXPECT_EQ(r.cache_hits, 0);
+    EXPECT_GT(r.evaluations, 0);
+  }
+}
+
 TEST_F(OutputFolderTest, BestIsTheFittestOfTheAskedPopulations) {
   OutputFolder folder = Create("q");
   Recorder recorder;

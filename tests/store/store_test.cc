@@ -66,6 +66,7 @@ class StoreTest : public ::testing::Test {
     stats.generation = s.generation;
     stats.best = 1.5;
     stats.evaluations = 6;
+    stats.cache_hits = 2;
     store.SaveGeneration(run, stats, s.population, s, s.population[0], "digest", s.generation == 5);
   }
 
@@ -157,6 +158,36 @@ TEST_F(StoreTest, OtherSchemaVersionsAreRejectedClearly) {
   EXPECT_NE(OpenError(dir_).find("schema version 0 is older than this sigel reads (1)"), std::string::npos);
   SetSchemaVersion(db, "1");
   EXPECT_EQ(OpenError(dir_), "");
+}
+
+TEST_F(StoreTest, CountsEvaluationsAndCacheHitsPerRunAndReadsDatabasesFromBeforeTheCache) {
+  {
+    Store store = Store::Create(dir_, Experiment(), Runs(), false);
+    for (int g = 0; g < 3; ++g) Save(store, 0, State(g, static_cast<std::uint64_t>(g)));
+    EXPECT_EQ(store.Runs()[0].evaluations, 18);
+    EXPECT_EQ(store.Runs()[0].cache_hits, 6);
+    EXPECT_EQ(store.Runs()[1].evaluations, 0);
+    EXPECT_EQ(store.Stats(0)[2].cache_hits, 2);
+    EXPECT_EQ(store.Individuals(0).size(), 18u);
+  }
+  // a database written before the column existed
+  {
+    sqlite3* h = nullptr;
+    ASSERT_EQ(sqlite3_open((dir_ + "/sigel.db").c_str(), &h), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(h, "ALTER TABLE generations DROP COLUMN cache_hits", nullptr, nullptr, nullptr), SQLITE_OK);
+    sqlite3_close(h);
+  }
+  {
+    const Store reader = Store::Open(dir_, false);
+    EXPECT_EQ(reader.Runs()[0].evaluations, 18);
+    EXPECT_EQ(reader.Runs()[0].cache_hits, 0);
+    EXPECT_EQ(reader.Stats(0).size(), 3u);
+  }
+  // a writer adds it, and later generations count their hits
+  Store writer = Store::Open(dir_, true);
+  Save(writer, 0, State(3, 3));
+  EXPECT_EQ(writer.Runs()[0].cache_hits, 2);
+  EXPECT_EQ(writer.Runs()[0].evaluations, 24);
 }
 
 TEST_F(StoreTest, CorruptTruncatedOrForeignFilesGiveClearErrors) {

@@ -30,6 +30,8 @@ struct Experiment {
   sim::SimulationDef simulation;
   vm::ControllerDef controller;
   evo::EvolutionDef evolution;
+  // [evolution] cache_entries: the evaluation cache's bound per run (eval/cached_evaluator.h); 0 = off
+  int cache_entries = 200'000;
   sim::FitnessDef fitness;
   InitDef init;
 };

@@ -26,7 +26,8 @@ struct GenerationStats {
   double best = 0.0;
   double mean = 0.0;
   double worst = 0.0;
-  std::int64_t evaluations = 0;
+  std::int64_t evaluations = 0;  // results received, whether simulated or answered by a cache
+  std::int64_t cache_hits = 0;   // of them, answered by the evaluation cache (set by its owner)
   std::int64_t simulated_steps = 0;
   double wall_seconds = 0.0;
   double busy_seconds = 0.0;  // of the calling thread outside Receive: scheduling, variation, bookkeeping

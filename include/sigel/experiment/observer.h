@@ -34,6 +34,7 @@ struct ExperimentSummary {
   int stopped_generation = -1;
   std::vector<store::RunRecord> runs;  // every run, as stored at the end
   std::int64_t evaluations = 0;        // in this call
+  std::int64_t cache_hits = 0;         // of them, answered by the evaluation cache
   double wall_seconds = 0.0;           // of this call's generations
   double busy_seconds = 0.0;           // of them outside evaluation
 };

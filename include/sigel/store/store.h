@@ -29,6 +29,8 @@ struct RunRecord {
   bool finished = false;
   double best_fitness = 0.0;
   std::string digest;
+  std::int64_t evaluations = 0;  // over its stored generations
+  std::int64_t cache_hits = 0;
 };
 
 struct ExperimentRecord {
@@ -59,6 +61,8 @@ class Store {
   std::optional<evo::EvolutionState> LatestCheckpoint(int run) const;
   // the population after `generation` (-1: the latest)
   evo::Population PopulationAt(int run, int generation) const;
+  // every individual the run made, in the order of their ids
+  std::vector<evo::Individual> Individuals(int run) const;
   const std::string& path() const { return path_; }
 
   // --- writing (one transaction) ----------------------------------------------
@@ -72,6 +76,7 @@ class Store {
 
   sqlite3* db_ = nullptr;
   std::string path_;
+  bool has_cache_hits_ = true;  // false: a database from before the column, opened read-only
   std::unique_ptr<Lock> lock_;
 };
 

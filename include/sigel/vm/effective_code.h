@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "sigel/common/hash.h"
 #include "sigel/vm/controller_def.h"
 #include "sigel/vm/decoded_program.h"
 #include "sigel/vm/program.h"
@@ -26,5 +27,10 @@ EffectiveCode AnalyseEffectiveCode(const Program& program, int registers);
 
 // the program decoded with its introns stripped; behaves exactly like Decode(program, def)
 DecodedProgram DecodeEffective(const Program& program, const ControllerDef& def);
+
+// what a program does under `def`, as a key: a 128-bit hash of its decoded effective code (every
+// field the machine reads, with the introns' time folded in). Programs with equal keys issue the
+// same commands at the same times on any sensor input. Throws InputError as Decode does.
+Hash128 BehaviourKey(const Program& program, const ControllerDef& def);
 
 }  // namespace sigel::vm

@@ -105,7 +105,7 @@ target_include_directories(sigel_config PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(sigel_config PUBLIC sigel_sim sigel_evo PRIVATE sigel_options fmt::fmt toml11::toml11)
 
 # --- experiment: the engine that runs, resumes, stops and queries experiments --------
-add_library(sigel_experiment src/experiment/output_folder.cc)
+add_library(sigel_experiment src/experiment/output_folder.cc src/experiment/run_set.cc)
 target_include_directories(sigel_experiment PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(sigel_experiment PUBLIC sigel_config sigel_store sigel_evo sigel_eval PRIVATE sigel_options fmt::fmt)
 

@@ -22,7 +22,8 @@ add_executable(sigel_tests
   evo/golden_digest_test.cc
   evo/evolution_test.cc
   store/store_test.cc
-  experiment/output_folder_test.cc)
+  experiment/output_folder_test.cc
+  experiment/run_set_test.cc)
 target_include_directories(sigel_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(sigel_tests PRIVATE sigel_vm sigel_sim sigel_eval sigel_evo sigel_store sigel_config sigel_experiment sigel_options fmt::fmt GTest::gtest
                                           GTest::gtest_main)

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -24,6 +25,7 @@ std::string ProgressObserver::Duration(double seconds) {
 void ProgressObserver::ExperimentStarted(const experiment::ExperimentStart& s) {
   total_ = s.remaining_generations;
   dir_ = s.dir;
+  began_ = std::chrono::steady_clock::now();
   fmt::print("experiment {}: {} run(s) x {} generations, population {}, robot {}, {} s episodes, {} workers -> {}\n",
              s.name, s.runs, s.generations, s.population, experiment_.robot.model, s.duration, s.workers, s.dir);
   std::fflush(stdout);
@@ -32,10 +34,12 @@ void ProgressObserver::ExperimentStarted(const experiment::ExperimentStart& s) {
 void ProgressObserver::GenerationDone(int run, const evo::GenerationStats& s) {
   ++done_;
   evaluations_ += s.evaluations;
-  wall_ += s.wall_seconds;
   if (quiet_) return;
-  const double rate = wall_ > 0.0 ? static_cast<double>(evaluations_) / wall_ : 0.0;
-  const double eta = done_ > 0 ? wall_ / done_ * (total_ - done_) : 0.0;
+  // runs play side by side: rates and the ETA come from the elapsed time, not from the sum of
+  // the generations' overlapping wall times
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - began_).count();
+  const double rate = elapsed > 0.0 ? static_cast<double>(evaluations_) / elapsed : 0.0;
+  const double eta = done_ > 0 ? elapsed / done_ * (total_ - done_) : 0.0;
   const int runs = experiment_.runs;
   const int generations = experiment_.evolution.generations;
   if (tty_) {
@@ -56,10 +60,16 @@ void ProgressObserver::GenerationDone(int run, const evo::GenerationStats& s) {
 
 void ProgressObserver::ExperimentFinished(const experiment::ExperimentSummary& summary) {
   if (summary.stopped) {
+    // runs play side by side: each stopped at its own generation
+    std::string where;
+    for (const store::RunRecord& r : summary.runs) {
+      if (r.finished) continue;
+      where += fmt::format("{}run {} after generation {}", where.empty() ? "" : ", ", r.run, r.generation);
+    }
     fmt::print(
-        "\nstopped after generation {} of run {}: everything up to it is stored.\n"
+        "\nstopped: {}; everything up to there is stored.\n"
         "continue with: sigel resume {}\n",
-        summary.stopped_generation, summary.stopped_run, dir_);
+        where, dir_);
     return;
   }
   const double wall = summary.wall_seconds;

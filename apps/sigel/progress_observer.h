@@ -2,6 +2,7 @@
 // generation otherwise, and the closing summary with the commands to look at the result.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <string>
 
@@ -29,7 +30,7 @@ class ProgressObserver final : public experiment::Observer {
   int total_ = 0;
   int done_ = 0;
   std::int64_t evaluations_ = 0;
-  double wall_ = 0.0;
+  std::chrono::steady_clock::time_point began_;
 };
 
 }  // namespace sigel::app

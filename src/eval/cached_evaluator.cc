@@ -39,19 +39,27 @@ void CachedEvaluator::Submit(std::uint64_t id, const vm::Program& program) {
 }
 
 EvalOutcome CachedEvaluator::Receive() {
-  if (ready_.empty()) {
-    EvalOutcome out = inner_.Receive();
-    const auto it = running_.find(out.id);
-    if (it == running_.end()) return out;  // not cached (rejected program or no cache)
-    const Hash128 key = it->second;
-    running_.erase(it);
-    Store(key, out.result);
-    const auto waiters = waiting_.find(key);
-    assert(waiters != waiting_.end());
-    for (std::uint64_t id : waiters->second) Answer(id, out.result);
-    waiting_.erase(waiters);
-    return out;
-  }
+  if (ready_.empty()) Accept(inner_.Receive());
+  EvalOutcome out = ready_.front();
+  ready_.pop_front();
+  return out;
+}
+
+void CachedEvaluator::Accept(const EvalOutcome& outcome) {
+  ready_.push_back(outcome);
+  const auto it = running_.find(outcome.id);
+  if (it == running_.end()) return;  // not cached (rejected program or no cache)
+  const Hash128 key = it->second;
+  running_.erase(it);
+  Store(key, outcome.result);
+  const auto waiters = waiting_.find(key);
+  assert(waiters != waiting_.end());
+  for (std::uint64_t id : waiters->second) Answer(id, outcome.result);
+  waiting_.erase(waiters);
+}
+
+std::optional<EvalOutcome> CachedEvaluator::Next() {
+  if (ready_.empty()) return std::nullopt;
   EvalOutcome out = ready_.front();
   ready_.pop_front();
   return out;

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdint>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -26,23 +27,11 @@ using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
-// the part of a generation that waits for results, kept apart from the calling thread's busy time
-class Waiting {
- public:
-  eval::EvalOutcome Receive(eval::Evaluator& evaluator) {
-    const auto start = Clock::now();
-    eval::EvalOutcome out = evaluator.Receive();
-    waited_ += Clock::now() - start;
-    return out;
-  }
-  double seconds() const { return Seconds(waited_); }
+}  // namespace
 
- private:
-  Clock::duration waited_{};
-};
-
-// one generation's tournaments on the dependency schedule
-class Schedule {
+// one generation's tournaments on the dependency schedule, played as results arrive; with no
+// plans, generation 0: the evaluation of every unevaluated slot
+class Evolution::Schedule {
  public:
   Schedule(Population& population, std::vector<TournamentPlan> plans, const EvolutionDef& def,
            const vm::Language& language, int generation, eval::Evaluator& evaluator, std::vector<Individual>& created)
@@ -61,22 +50,34 @@ class Schedule {
     }
   }
 
-  void Run(GenerationStats& stats, Waiting& waiting) {
-    for (std::size_t t = 0; t < plans_.size(); ++t) TryPlay(t);
-    while (played_count_ < plans_.size() || !pending_.empty()) {
-      assert(!pending_.empty() && "tournaments left but nothing to wait for");
-      const eval::EvalOutcome outcome = waiting.Receive(evaluator_);
-      const auto it = pending_.find(outcome.id);
-      assert(it != pending_.end());
-      const std::size_t slot = it->second;
-      pending_.erase(it);
-      population_[slot].fitness = outcome.result.fitness;
-      population_[slot].evaluated = true;
-      created_.push_back(population_[slot]);
-      ++stats.evaluations;
-      stats.simulated_steps += outcome.result.steps;
-      TryNext(slot);
+  // submits what can be submitted now
+  void Start(bool initial) {
+    if (initial) {
+      for (std::size_t i = 0; i < population_.size(); ++i) {
+        if (population_[i].evaluated) continue;
+        pending_[population_[i].id] = i;
+        evaluator_.Submit(population_[i].id, population_[i].program);
+      }
+      return;
     }
+    for (std::size_t t = 0; t < plans_.size(); ++t) TryPlay(t);
+  }
+
+  bool done() const { return played_count_ == plans_.size() && pending_.empty(); }
+  bool waiting_for(std::uint64_t id) const { return pending_.count(id) != 0; }
+
+  // one result: the slot is evaluated, and the tournaments waiting on it may play
+  void Deliver(const eval::EvalOutcome& outcome, GenerationStats& stats) {
+    const auto it = pending_.find(outcome.id);
+    assert(it != pending_.end());
+    const std::size_t slot = it->second;
+    pending_.erase(it);
+    population_[slot].fitness = outcome.result.fitness;
+    population_[slot].evaluated = true;
+    if (!plans_.empty()) created_.push_back(population_[slot]);
+    ++stats.evaluations;
+    stats.simulated_steps += outcome.result.steps;
+    if (!plans_.empty()) TryNext(slot);
   }
 
  private:
@@ -182,8 +183,6 @@ class Schedule {
   std::unordered_map<std::uint64_t, std::size_t> pending_;  // evaluation id -> slot
 };
 
-}  // namespace
-
 std::string_view OriginName(Origin origin) {
   switch (origin) {
     case Origin::kRandom:
@@ -235,48 +234,63 @@ Evolution::Evolution(const EvolutionDef& def, const vm::Language& language, cons
 
 EvolutionState Evolution::State() const { return {generation_, master_.state(), next_id_, population_}; }
 
+Evolution::~Evolution() = default;
+
 GenerationStats Evolution::EvaluatePopulation(eval::Evaluator& evaluator) {
-  const auto start = Clock::now();
-  GenerationStats stats;
-  stats.generation = generation_;
-  Waiting waiting;
-  created_.clear();
-  std::unordered_map<std::uint64_t, std::size_t> pending;
-  for (std::size_t i = 0; i < population_.size(); ++i) {
-    if (population_[i].evaluated) continue;
-    pending[population_[i].id] = i;
-    evaluator.Submit(population_[i].id, population_[i].program);
-  }
-  while (!pending.empty()) {
-    const eval::EvalOutcome outcome = waiting.Receive(evaluator);
-    const auto it = pending.find(outcome.id);
-    assert(it != pending.end());
-    population_[it->second].fitness = outcome.result.fitness;
-    population_[it->second].evaluated = true;
-    pending.erase(it);
-    ++stats.evaluations;
-    stats.simulated_steps += outcome.result.steps;
-  }
-  for (const Individual& ind : population_) created_.push_back(ind);
-  stats.wall_seconds = Seconds(Clock::now() - start);
-  stats.busy_seconds = stats.wall_seconds - waiting.seconds();
-  return Stats(stats);
+  StartEvaluation(evaluator);
+  while (!step_done()) Deliver(evaluator.Receive());
+  return Finish();
 }
 
 GenerationStats Evolution::RunGeneration(eval::Evaluator& evaluator) {
-  const auto start = Clock::now();
-  ++generation_;
-  GenerationStats stats;
-  stats.generation = generation_;
-  Waiting waiting;
+  StartGeneration(evaluator);
+  while (!step_done()) Deliver(evaluator.Receive());
+  return Finish();
+}
+
+void Evolution::StartEvaluation(eval::Evaluator& evaluator) { Begin(evaluator, true); }
+
+void Evolution::StartGeneration(eval::Evaluator& evaluator) { Begin(evaluator, false); }
+
+void Evolution::Begin(eval::Evaluator& evaluator, bool initial) {
+  assert(!schedule_ && "a step is already under way");
+  started_ = Clock::now();
+  const auto begin = started_;
+  if (!initial) ++generation_;
+  step_ = GenerationStats{};
+  step_.generation = generation_;
   created_.clear();
-  Schedule schedule(population_, DrawGeneration(def_, master_, next_id_), def_, language_, generation_, evaluator,
-                    created_);
-  schedule.Run(stats, waiting);
-  std::sort(created_.begin(), created_.end(), [](const Individual& a, const Individual& b) { return a.id < b.id; });
-  stats.wall_seconds = Seconds(Clock::now() - start);
-  stats.busy_seconds = stats.wall_seconds - waiting.seconds();
-  return Stats(stats);
+  std::vector<TournamentPlan> plans;
+  if (!initial) plans = DrawGeneration(def_, master_, next_id_);
+  initial_ = initial;
+  schedule_ =
+      std::make_unique<Schedule>(population_, std::move(plans), def_, language_, generation_, evaluator, created_);
+  schedule_->Start(initial);
+  busy_ = Clock::now() - begin;
+}
+
+void Evolution::Deliver(const eval::EvalOutcome& outcome) {
+  assert(schedule_ && schedule_->waiting_for(outcome.id));
+  const auto begin = Clock::now();
+  schedule_->Deliver(outcome, step_);
+  busy_ += Clock::now() - begin;
+}
+
+bool Evolution::step_done() const { return schedule_ && schedule_->done(); }
+
+GenerationStats Evolution::Finish() {
+  assert(step_done());
+  const auto begin = Clock::now();
+  schedule_.reset();
+  if (initial_) {
+    for (const Individual& ind : population_) created_.push_back(ind);
+  } else {
+    std::sort(created_.begin(), created_.end(), [](const Individual& a, const Individual& b) { return a.id < b.id; });
+  }
+  const auto end = Clock::now();
+  step_.wall_seconds = Seconds(end - started_);
+  step_.busy_seconds = Seconds(busy_ + (end - begin));
+  return Stats(step_);
 }
 
 GenerationStats Evolution::Stats(const GenerationStats& partial) const {

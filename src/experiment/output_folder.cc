@@ -16,6 +16,7 @@
 #include "sigel/common/error.h"
 #include "sigel/eval/cached_evaluator.h"
 #include "sigel/eval/thread_evaluator.h"
+#include "sigel/experiment/run_set.h"
 #include "sigel/sim/robot.h"
 #include "sigel/vm/decoded_program.h"
 #include "sigel/vm/program_text.h"
@@ -37,25 +38,6 @@ std::string ReadText(const std::string& path) {
 void WriteResolved(const std::string& dir, const std::string& source, const std::string& resolved) {
   std::ofstream(fs::path(dir) / "experiment.toml") << "# as resolved by sigel run from " << source << "\n" << resolved;
 }
-
-// passes every result on to the observer, in the thread that runs the experiment
-class ObservedEvaluator final : public eval::Evaluator {
- public:
-  ObservedEvaluator(eval::Evaluator& inner, Observer& observer, int run)
-      : inner_(inner), observer_(observer), run_(run) {}
-  void Submit(std::uint64_t id, const vm::Program& program) override { inner_.Submit(id, program); }
-  eval::EvalOutcome Receive() override {
-    eval::EvalOutcome out = inner_.Receive();
-    observer_.EvaluationDone(run_, out.id, out.result);
-    return out;
-  }
-  int workers() const override { return inner_.workers(); }
-
- private:
-  eval::Evaluator& inner_;
-  Observer& observer_;
-  int run_;
-};
 
 }  // namespace
 
@@ -117,66 +99,86 @@ ExperimentSummary OutputFolder::Run(const RunOptions& options, Observer& observe
   observer.ExperimentStarted({e.name, dir_, robot_name, e.runs, e.evolution.generations, e.evolution.population,
                               e.simulation.duration, evaluator.workers(), remaining});
 
+  const auto began = std::chrono::steady_clock::now();
   ExperimentSummary summary;
+  // every unfinished run, from its checkpoint or new, each with its own cache
+  std::vector<store::RunRecord> records;
+  std::vector<std::unique_ptr<evo::Evolution>> evolutions;
+  std::vector<int> from;
+  RunSet set(evaluator);
   std::vector<vm::Program> imported;
   bool imports_loaded = false;
   for (const store::RunRecord& record : runs) {
     if (record.finished) continue;
     std::optional<evo::EvolutionState> checkpoint = store_.LatestCheckpoint(record.run);
-    std::optional<evo::Evolution> evolution;
     if (checkpoint) {
-      evolution.emplace(e.evolution, e.controller.language, *checkpoint);
+      evolutions.push_back(std::make_unique<evo::Evolution>(e.evolution, e.controller.language, *checkpoint));
     } else {
       if (!imports_loaded) {
         imported = CheckedImports(e);
         imports_loaded = true;
       }
       const int import_count = static_cast<int>(std::lround(e.init.import_fraction * e.evolution.population));
-      evolution.emplace(e.evolution, e.controller.language, record.seed, imported, import_count);
+      evolutions.push_back(
+          std::make_unique<evo::Evolution>(e.evolution, e.controller.language, record.seed, imported, import_count));
     }
-    // the cache of this run; a resumed run first learns what it had evaluated before
-    eval::CachedEvaluator cached(evaluator, e.controller, static_cast<std::size_t>(e.cache_entries));
+    const std::size_t lane =
+        set.Add(*evolutions.back(), e.evolution.generations, e.controller, static_cast<std::size_t>(e.cache_entries));
+    // a resumed run first relearns what it had evaluated
     if (checkpoint && e.cache_entries > 0) {
       for (const evo::Individual& ind : store_.Individuals(record.run)) {
-        if (ind.evaluated && ind.origin != evo::Origin::kReproduction) {
-          sim::EpisodeResult known;
-          known.fitness = ind.fitness;
-          cached.Remember(ind.program, known);
-        }
+        if (!ind.evaluated || ind.origin == evo::Origin::kReproduction) continue;
+        sim::EpisodeResult known;
+        known.fitness = ind.fitness;
+        set.cache(lane).Remember(ind.program, known);
       }
     }
-    ObservedEvaluator observed(cached, observer, record.run);
-    observer.RunStarted(record.run, checkpoint ? checkpoint->generation : -1);
-    std::int64_t hits_before = 0;
-    auto save = [&](evo::GenerationStats s) {
-      s.cache_hits = cached.hits() - hits_before;
-      hits_before = cached.hits();
-      const bool done = s.generation >= e.evolution.generations;
-      store_.SaveGeneration(record.run, s, evolution->created(), evolution->State(), evolution->Best(),
-                            evolution->Digest(), done);
-      summary.evaluations += s.evaluations;
-      summary.cache_hits += s.cache_hits;
-      summary.wall_seconds += s.wall_seconds;
-      summary.busy_seconds += s.busy_seconds;
-      observer.GenerationDone(record.run, s);
-    };
-    if (!checkpoint) save(evolution->EvaluatePopulation(observed));
-    while (evolution->generation() < e.evolution.generations && !stop.stop_requested()) {
-      save(evolution->RunGeneration(observed));
-    }
-    if (evolution->generation() < e.evolution.generations) {
-      summary.stopped = true;
-      summary.stopped_run = record.run;
-      summary.stopped_generation = evolution->generation();
-      break;
-    }
-    store::RunRecord r = record;
-    r.generation = evolution->generation();
-    r.best_fitness = evolution->Best().fitness;
-    r.digest = evolution->Digest();
-    r.finished = true;
-    observer.RunFinished(r);
+    records.push_back(record);
+    from.push_back(checkpoint ? checkpoint->generation : -1);
   }
+
+  std::vector<std::int64_t> hits_before(records.size(), 0);
+  RunSet::Callbacks callbacks;
+  callbacks.start = [&](std::size_t lane) {
+    if (stop.stop_requested()) return false;
+    observer.RunStarted(records[lane].run, from[lane]);
+    return true;
+  };
+  callbacks.evaluation = [&](std::size_t lane, const eval::EvalOutcome& outcome) {
+    observer.EvaluationDone(records[lane].run, outcome.id, outcome.result);
+  };
+  callbacks.generation = [&](std::size_t lane, evo::GenerationStats s) {
+    const evo::Evolution& evolution = *evolutions[lane];
+    const std::int64_t hits = set.cache(lane).hits();
+    s.cache_hits = hits - hits_before[lane];
+    hits_before[lane] = hits;
+    const bool done = s.generation >= e.evolution.generations;
+    store_.SaveGeneration(records[lane].run, s, evolution.created(), evolution.State(), evolution.Best(),
+                          evolution.Digest(), done);
+    summary.evaluations += s.evaluations;
+    summary.cache_hits += s.cache_hits;
+    summary.busy_seconds += s.busy_seconds;
+    observer.GenerationDone(records[lane].run, s);
+    if (done) {
+      store::RunRecord r = records[lane];
+      r.generation = evolution.generation();
+      r.best_fitness = evolution.Best().fitness;
+      r.digest = evolution.Digest();
+      r.finished = true;
+      observer.RunFinished(r);
+    }
+    return !stop.stop_requested();
+  };
+  set.Play(callbacks, options.side_by_side ? 0 : 1);
+
+  for (std::size_t lane = 0; lane < records.size(); ++lane) {
+    if (evolutions[lane]->generation() >= e.evolution.generations) continue;
+    summary.stopped = true;
+    summary.stopped_run = records[lane].run;
+    summary.stopped_generation = evolutions[lane]->generation();
+    break;
+  }
+  summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
   summary.runs = store_.Runs();
   observer.ExperimentFinished(summary);
   return summary;

@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -85,13 +86,33 @@ class OutputFolderTest : public ::testing::Test {
 };
 
 TEST_F(OutputFolderTest, ObserversSeeEveryStepInOrder) {
-  OutputFolder folder = Create("a");
-  Recorder recorder;
-  const ExperimentSummary summary = folder.Run({2, nullptr}, recorder);
+  // one after another: the whole sequence is fixed
+  OutputFolder sequential = Create("seq");
+  Recorder one;
+  sequential.Run({2, nullptr, false}, one);
   const std::vector<std::string> expected = {
       "start engine 10", "run 0 from -1", "gen 0.0", "gen 0.1", "gen 0.2", "gen 0.3", "gen 0.4",    "finished 0",
       "run 1 from -1",   "gen 1.0",       "gen 1.1", "gen 1.2", "gen 1.3", "gen 1.4", "finished 1", "done"};
-  EXPECT_EQ(recorder.events, expected);
+  EXPECT_EQ(one.events, expected);
+  // side by side: each run's calls in its own order, between the experiment's start and end
+  OutputFolder folder = Create("a");
+  Recorder recorder;
+  const ExperimentSummary summary = folder.Run({2, nullptr}, recorder);
+  EXPECT_EQ(recorder.events.front(), "start engine 10");
+  EXPECT_EQ(recorder.events.back(), "done");
+  for (const char run : {'0', '1'}) {
+    std::vector<std::string> mine;
+    for (const std::string& event : recorder.events) {
+      if (event.find(std::string(" ") + run) != std::string::npos && event.rfind("start", 0) != 0)
+        mine.push_back(event);
+    }
+    const std::string r(1, run);
+    const std::vector<std::string> want = {"run " + r + " from -1", "gen " + r + ".0", "gen " + r + ".1",
+                                           "gen " + r + ".2",       "gen " + r + ".3", "gen " + r + ".4",
+                                           "finished " + r};
+    EXPECT_EQ(mine, want);
+  }
+  EXPECT_EQ(Digests(folder), Digests(sequential));
   EXPECT_FALSE(summary.stopped);
   EXPECT_EQ(recorder.evaluations, recorder.generation_evaluations);
   EXPECT_EQ(summary.evaluations, recorder.evaluations);
@@ -117,19 +138,21 @@ TEST_F(OutputFolderTest, StopsAtAGenerationBoundaryAndResumesToTheSameDigests) {
     recorder.stop_generation = 2;
     const ExperimentSummary summary = folder.Run({2, nullptr}, recorder, recorder.stop.token());
     EXPECT_TRUE(summary.stopped);
-    EXPECT_EQ(summary.stopped_run, 1);
-    EXPECT_EQ(summary.stopped_generation, 2);
     EXPECT_EQ(recorder.events.back(), "stopped");
     EXPECT_FALSE(folder.finished());
+    // every run stopped at its next generation boundary, stored up to it
     const std::vector<store::RunRecord> runs = folder.Runs();
-    EXPECT_TRUE(runs[0].finished);
-    EXPECT_EQ(runs[1].generation, 2);  // stored up to the generation it stopped after
+    EXPECT_EQ(runs[1].generation, 2);
+    EXPECT_FALSE(runs[1].finished);
+    EXPECT_GE(runs[0].generation, 1);
+    const int first = runs[0].finished ? 1 : 0;
+    EXPECT_EQ(summary.stopped_run, first);
+    EXPECT_EQ(summary.stopped_generation, runs[static_cast<std::size_t>(first)].generation);
   }
   OutputFolder folder = OutputFolder::Open((dir_ / "stopped").string(), true);
   Recorder recorder;
   folder.Run({2, nullptr}, recorder);
-  EXPECT_EQ(recorder.events.front(), "start engine 2");
-  EXPECT_EQ(recorder.events[1], "run 1 from 2");
+  EXPECT_NE(std::find(recorder.events.begin(), recorder.events.end(), "run 1 from 2"), recorder.events.end());
   EXPECT_EQ(Digests(folder), reference);
 }
 

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <deque>
 #include <list>
+#include <optional>
 #include <unordered_map>
 #include <utility>
 #include <vector>
@@ -28,6 +29,12 @@ class CachedEvaluator final : public Evaluator {
   void Submit(std::uint64_t id, const vm::Program& program) override;
   EvalOutcome Receive() override;
   int workers() const override { return inner_.workers(); }
+
+  // --- step by step, for a caller that receives the inner evaluator's results itself -----
+  // a result of the inner evaluator for a job submitted through this cache
+  void Accept(const EvalOutcome& outcome);
+  // the next answer ready (an accepted result, or a job answered from the cache)
+  std::optional<EvalOutcome> Next();
 
   // remembers a result known from elsewhere (a stored individual, when a run resumes)
   void Remember(const vm::Program& program, const sim::EpisodeResult& result);

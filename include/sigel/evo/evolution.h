@@ -9,7 +9,9 @@
 // for any number of workers and any order in which results arrive.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -51,10 +53,25 @@ class Evolution {
   // continues from a checkpoint
   Evolution(const EvolutionDef& def, const vm::Language& language, const EvolutionState& state);
 
+  ~Evolution();
+  Evolution(const Evolution&) = delete;  // a step under way refers to the population
+  Evolution& operator=(const Evolution&) = delete;
+
+  // --- playing, blocking ------------------------------------------------------------
   // evaluates every unevaluated slot (generation 0); returns its statistics
   GenerationStats EvaluatePopulation(eval::Evaluator& evaluator);
   // plays one generation of tournaments
   GenerationStats RunGeneration(eval::Evaluator& evaluator);
+
+  // --- playing, step by step (for a caller that drives several runs on one evaluator) --
+  // Start* submits what can be submitted at once; Deliver hands over one result of a job this
+  // run submitted, which may submit more; once step_done(), Finish returns the statistics.
+  // EvaluatePopulation and RunGeneration are Start* + Deliver(Receive()) until done + Finish.
+  void StartEvaluation(eval::Evaluator& evaluator);
+  void StartGeneration(eval::Evaluator& evaluator);
+  void Deliver(const eval::EvalOutcome& outcome);
+  bool step_done() const;
+  GenerationStats Finish();
 
   const Population& population() const { return population_; }
   int generation() const { return generation_; }
@@ -69,6 +86,10 @@ class Evolution {
   std::string Digest() const;
 
  private:
+  class Schedule;
+  using Clock = std::chrono::steady_clock;
+
+  void Begin(eval::Evaluator& evaluator, bool initial);
   GenerationStats Stats(const GenerationStats& partial) const;
 
   EvolutionDef def_;
@@ -78,6 +99,12 @@ class Evolution {
   int generation_ = 0;
   std::uint64_t next_id_ = 1;
   std::vector<Individual> created_;
+  // the step under way
+  std::unique_ptr<Schedule> schedule_;
+  bool initial_ = false;
+  GenerationStats step_;
+  Clock::time_point started_;
+  Clock::duration busy_{};
 };
 
 // the master stream of run `run` of an experiment with `seed`

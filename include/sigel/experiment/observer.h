@@ -35,10 +35,12 @@ struct ExperimentSummary {
   std::vector<store::RunRecord> runs;  // every run, as stored at the end
   std::int64_t evaluations = 0;        // in this call
   std::int64_t cache_hits = 0;         // of them, answered by the evaluation cache
-  double wall_seconds = 0.0;           // of this call's generations
-  double busy_seconds = 0.0;           // of them outside evaluation
+  double wall_seconds = 0.0;           // of this call
+  double busy_seconds = 0.0;           // of the generations' scheduling, variation and bookkeeping
 };
 
+// Runs play side by side: the calls of different runs interleave, each run's in its own order
+// (started, its evaluations and generations, finished).
 class Observer {
  public:
   virtual ~Observer() = default;

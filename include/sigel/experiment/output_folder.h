@@ -22,6 +22,8 @@ namespace sigel::experiment {
 struct RunOptions {
   int threads = 0;                       // for the local threads backend; 0 = every core
   eval::Evaluator* evaluator = nullptr;  // another backend (MPI); null = local threads
+  // every unfinished run at once on the one evaluator (the results are the same either way)
+  bool side_by_side = true;
 };
 
 // an individual with where it was found
@@ -50,8 +52,9 @@ class OutputFolder {
   const store::Store& store() const { return store_; }
 
   // --- running ------------------------------------------------------------------
-  // runs or continues every unfinished run, one after another, each generation one
-  // transaction; returns the summary also given to observer.ExperimentFinished
+  // runs or continues every unfinished run, side by side on one evaluator (run_set.h), each
+  // generation of each run one transaction; returns the summary also given to
+  // observer.ExperimentFinished
   ExperimentSummary Run(const RunOptions& options, Observer& observer, StopToken stop = {});
   bool finished() const;
 

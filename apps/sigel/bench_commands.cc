@@ -1,9 +1,15 @@
 // sigel bench: speed measurements printed as "key: value" lines, the headline figure last.
+#include <unistd.h>
+
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdint>
+#include <deque>
+#include <filesystem>
+#include <functional>
 #include <memory>
+#include <numeric>
 #include <optional>
 #include <string>
 #include <utility>
@@ -21,9 +27,12 @@
 #include "sigel/eval/thread_evaluator.h"
 #include "sigel/evo/evolution.h"
 #include "sigel/evo/tournament.h"
+#include "sigel/experiment/output_folder.h"
+#include "sigel/experiment/run_set.h"
 #include "sigel/sim/episode.h"
 #include "sigel/vm/controller_def.h"
 #include "sigel/vm/machine.h"
+#include "sigel/vm/program_generator.h"
 
 namespace sigel::app {
 
@@ -236,11 +245,119 @@ struct ScheduleBenchOptions {
   int mutation = 5;
   int crossover = 80;
   int generations = 2000;
+  // the virtual machine room
+  std::string experiment;
+  int runs = 5;
+  int workers = 0;        // 0: the critical path of one run (infinitely many workers, unit episodes)
+  int sample = 30;        // episodes measured for the distribution of episode times
+  double duration = 0.0;  // override of the experiment's episode length (s), 0 = as given
+  bool check = false;     // also run the experiment for real on --workers threads
 };
 
-// How much one generation can be parallelised: with instant variation and evaluations of one time
-// unit, the dependency schedule's critical path (in evaluations) against the work per generation.
-// A lower bound of a generation's time on P workers is max(critical path, work / P).
+// W workers on a virtual clock: a job starts when a worker is free, takes the time `length`
+// gives it, and results come back in the order they finish; fitness is a fixed function of the
+// job, so that the real scheduler (evolution, run set, cache) plays as it would
+class VirtualClock final : public eval::Evaluator {
+ public:
+  VirtualClock(int workers, std::function<double(std::uint64_t)> length)
+      : workers_(workers), length_(std::move(length)) {}
+  void Submit(std::uint64_t id, const vm::Program& /*program*/) override {
+    waiting_.push_back(id);
+    Dispatch();
+  }
+  eval::EvalOutcome Receive() override {
+    std::pop_heap(running_.begin(), running_.end(), std::greater<>{});
+    const auto [end, id] = running_.back();
+    running_.pop_back();
+    now_ = end;
+    Dispatch();
+    eval::EvalOutcome out;
+    out.id = id;
+    std::uint64_t s = id ^ 0x5eedULL;
+    out.result.fitness = static_cast<double>(SplitMix64(s) % 1000) / 1000.0;
+    out.result.steps = 1;
+    return out;
+  }
+  int workers() const override { return workers_; }
+  double now() const { return now_; }
+  double busy() const { return busy_; }
+
+ private:
+  void Dispatch() {
+    while (!waiting_.empty() && static_cast<int>(running_.size()) < workers_) {
+      const double length = length_(waiting_.front());
+      busy_ += length;
+      running_.emplace_back(now_ + length, waiting_.front());
+      std::push_heap(running_.begin(), running_.end(), std::greater<>{});
+      waiting_.pop_front();
+    }
+  }
+
+  int workers_;
+  std::function<double(std::uint64_t)> length_;
+  std::deque<std::uint64_t> waiting_;
+  std::vector<std::pair<double, std::uint64_t>> running_;  // (end, id), a min-heap
+  double now_ = 0.0;
+  double busy_ = 0.0;
+};
+
+struct VirtualPlay {
+  double makespan = 0.0;
+  double busy = 0.0;
+  std::int64_t evaluations = 0;
+  std::vector<double> generation_spans;  // of lane 0, generations 1..
+};
+
+// plays `runs` runs of `def` on the virtual clock, side by side or one after another
+VirtualPlay PlayVirtual(const evo::EvolutionDef& def, const vm::ControllerDef& controller, int runs, int workers,
+                        std::size_t cache_entries, bool side_by_side,
+                        const std::function<double(std::uint64_t)>& length) {
+  VirtualClock clock(workers, length);
+  std::vector<std::unique_ptr<evo::Evolution>> evolutions;
+  experiment::RunSet set(clock);
+  for (int r = 0; r < runs; ++r) {
+    evolutions.push_back(std::make_unique<evo::Evolution>(def, controller.language, evo::RunSeed(1, r)));
+    set.Add(*evolutions.back(), def.generations, controller, cache_entries);
+  }
+  VirtualPlay play;
+  double last = 0.0;
+  experiment::RunSet::Callbacks callbacks;
+  callbacks.generation = [&](std::size_t lane, const evo::GenerationStats& s) {
+    play.evaluations += s.evaluations;
+    if (lane == 0) {
+      if (s.generation > 0) play.generation_spans.push_back(clock.now() - last);
+      last = clock.now();
+    }
+    return true;
+  };
+  set.Play(callbacks, side_by_side ? 0 : 1);
+  play.makespan = clock.now();
+  play.busy = clock.busy();
+  return play;
+}
+
+// wall seconds of `n` episodes of random programs of the experiment, measured one at a time
+std::vector<double> MeasureEpisodes(const config::Experiment& e, const sim::Robot& robot, int n) {
+  const eval::EvalSetup setup{&robot, e.controller, e.simulation, e.fitness};
+  sim::Episode episode(robot);
+  Rng rng(42);
+  std::vector<double> seconds;
+  for (int i = 0; i < n; ++i) {
+    const vm::Program program =
+        vm::RandomProgram(e.controller.language, static_cast<std::size_t>(e.evolution.min_length),
+                          static_cast<std::size_t>(e.evolution.max_length), rng);
+    const auto start = std::chrono::steady_clock::now();
+    eval::Evaluate(setup, episode, program);
+    seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  return seconds;
+}
+
+// The real scheduler (evolution, dependency schedule, run set, cache) on a virtual clock. Without
+// --workers: one run, unit episodes, unlimited workers, so a generation takes its critical path
+// (in evaluations); a lower bound of its time on P workers is max(critical path, work / P).
+// With --workers W: --runs runs side by side against one after another, with episode times
+// drawn from ones measured on the experiment's robot (unit times without --experiment).
 void BenchSchedule(const ScheduleBenchOptions& o) {
   evo::EvolutionDef def;
   def.population = o.population;
@@ -248,50 +365,91 @@ void BenchSchedule(const ScheduleBenchOptions& o) {
   def.reproduction = o.reproduction;
   def.mutation = o.mutation;
   def.crossover = o.crossover;
+  vm::ControllerDef controller;
+  std::size_t cache_entries = 0;
+  std::optional<config::Experiment> e;
+  if (!o.experiment.empty()) {
+    e = config::LoadExperiment(o.experiment);
+    if (o.duration > 0.0) e->simulation.duration = o.duration;
+    def = e->evolution;
+    controller = e->controller;
+    cache_entries = static_cast<std::size_t>(e->cache_entries);
+  }
+  def.generations = o.generations;
   if (def.population < 4 || evo::TournamentsPerGeneration(def) < 1 || o.generations < 1 ||
-      o.reproduction + o.mutation + o.crossover <= 0) {
-    throw InputError("bench schedule: --population >= 4, at least one tournament, positive weights");
+      def.reproduction + def.mutation + def.crossover <= 0 || o.runs < 1 || o.workers < 0 || o.sample < 1) {
+    throw InputError(
+        "bench schedule: --population >= 4, at least one tournament, positive weights, --generations >= 1, "
+        "--runs >= 1, --workers >= 0, --sample >= 1");
   }
-  Rng master(1);
-  std::uint64_t next_id = 1;
-  double depth_sum = 0.0;
-  double work_sum = 0.0;
-  int deepest = 0;
-  for (int g = 0; g < o.generations; ++g) {
-    std::vector<int> ready(static_cast<std::size_t>(def.population), 0);
-    int work = 0;
-    for (const evo::TournamentPlan& t : evo::DrawGeneration(def, master, next_id)) {
-      int start = 0;
-      for (int i = 0; i < t.player_count(); ++i)
-        start = std::max(start, ready[static_cast<std::size_t>(t.players[static_cast<std::size_t>(i)])]);
-      for (int i = 0; i < t.player_count(); ++i)
-        ready[static_cast<std::size_t>(t.players[static_cast<std::size_t>(i)])] = start;
-      // the losers' slots (any one per contest, for the depth) wait for their children
-      if (t.op == evo::Operator::kMutation) {
-        ready[static_cast<std::size_t>(t.players[1])] = start + 1;
-        work += 1;
-      } else if (t.op == evo::Operator::kCrossover) {
-        ready[static_cast<std::size_t>(t.players[1])] = start + 1;
-        ready[static_cast<std::size_t>(t.players[3])] = start + 1;
-        work += 2;
-      }
+  if (o.workers == 0) {
+    // programs of one line and no cache: the schedule depends on fitness only, and every child
+    // must be evaluated for the critical path to count it
+    def.min_length = def.max_length = 1;
+    const VirtualPlay play = PlayVirtual(def, controller, 1, 1 << 30, 0, true, [](std::uint64_t) { return 1.0; });
+    double depth = 0.0;
+    double deepest = 0.0;
+    for (double span : play.generation_spans) {
+      depth += span;
+      deepest = std::max(deepest, span);
     }
-    const int depth = *std::max_element(ready.begin(), ready.end());
-    deepest = std::max(deepest, depth);
-    depth_sum += depth;
-    work_sum += work;
+    depth /= static_cast<double>(play.generation_spans.size());
+    const double work =
+        static_cast<double>(play.evaluations - def.population) / static_cast<double>(play.generation_spans.size());
+    fmt::print("population {}, {} tournaments per generation, weights R/M/X {}/{}/{}, {} generations played\n",
+               def.population, evo::TournamentsPerGeneration(def), def.reproduction, def.mutation, def.crossover,
+               o.generations);
+    fmt::print("evaluations_per_generation: {:.2f}\n", work);
+    fmt::print("critical_path_evaluations: {:.2f} (deepest {:.0f})\n", depth, deepest);
+    for (int p : {1, 2, 16, 100, 1000}) {
+      fmt::print("workers_{}: generation >= {:.2f} evaluation times, speedup <= {:.1f}\n", p, std::max(depth, work / p),
+                 work / std::max(depth, work / p));
+    }
+    fmt::print("max_speedup: {:.1f}\n", work / depth);
+    return;
   }
-  const double depth = depth_sum / o.generations;
-  const double work = work_sum / o.generations;
-  fmt::print("population {}, {} tournaments per generation, weights R/M/X {}/{}/{}, {} generations drawn\n",
-             o.population, evo::TournamentsPerGeneration(def), o.reproduction, o.mutation, o.crossover, o.generations);
-  fmt::print("evaluations_per_generation: {:.2f}\n", work);
-  fmt::print("critical_path_evaluations: {:.2f} (deepest {})\n", depth, deepest);
-  for (int p : {1, 2, 16, 100, 1000}) {
-    fmt::print("workers_{}: generation >= {:.2f} evaluation times, speedup <= {:.1f}\n", p, std::max(depth, work / p),
-               work / std::max(depth, work / p));
+  std::vector<double> samples{1.0};
+  std::optional<sim::Robot> robot;
+  if (e) {
+    robot.emplace(sim::Robot::Load(e->robot, e->simulation.timestep));
+    samples = MeasureEpisodes(*e, *robot, o.sample);
+    const double mean = std::accumulate(samples.begin(), samples.end(), 0.0) / static_cast<double>(samples.size());
+    fmt::print("episodes: {} of {} s measured, wall mean {:.4f} s, min {:.4f} s, max {:.4f} s\n", samples.size(),
+               e->simulation.duration, mean, *std::min_element(samples.begin(), samples.end()),
+               *std::max_element(samples.begin(), samples.end()));
   }
-  fmt::print("max_speedup: {:.1f}\n", work / depth);
+  // each job draws one measured time, as a fixed function of its id
+  const auto length = [&samples](std::uint64_t id) {
+    std::uint64_t s = id * 0x9e3779b97f4a7c15ULL;
+    return samples[SplitMix64(s) % samples.size()];
+  };
+  fmt::print("workload: {} runs x {} generations, population {}, {} tournaments per generation, {} workers\n", o.runs,
+             o.generations, def.population, evo::TournamentsPerGeneration(def), o.workers);
+  const VirtualPlay alone = PlayVirtual(def, controller, o.runs, o.workers, cache_entries, false, length);
+  const VirtualPlay together = PlayVirtual(def, controller, o.runs, o.workers, cache_entries, true, length);
+  const auto utilisation = [&o](const VirtualPlay& p) { return p.busy / (o.workers * p.makespan); };
+  fmt::print("one_after_another_predicted_seconds: {:.2f}\n", alone.makespan);
+  fmt::print("side_by_side_predicted_seconds: {:.2f}\n", together.makespan);
+  fmt::print("one_after_another_utilisation: {:.3f}\n", utilisation(alone));
+  fmt::print("side_by_side_speedup: {:.3f}\n", alone.makespan / together.makespan);
+  if (o.check && e) {
+    // the same experiment for real, side by side on --workers threads, into a scratch folder
+    config::Experiment real = *e;
+    real.runs = o.runs;
+    real.evolution.generations = o.generations;
+    const std::string dir =
+        (std::filesystem::temp_directory_path() / fmt::format("sigel-bench-{}", ::getpid())).string();
+    std::filesystem::remove_all(dir);
+    experiment::Observer silent;
+    {
+      experiment::OutputFolder folder = experiment::OutputFolder::Create(dir, real, o.experiment, true);
+      const experiment::ExperimentSummary s = folder.Run({o.workers, nullptr}, silent);
+      fmt::print("side_by_side_measured_seconds: {:.2f} ({:+.1f}% from the prediction)\n", s.wall_seconds,
+                 100.0 * (s.wall_seconds - together.makespan) / together.makespan);
+    }
+    std::filesystem::remove_all(dir);
+  }
+  fmt::print("side_by_side_utilisation: {:.3f}\n", utilisation(together));
 }
 
 }  // namespace
@@ -345,7 +503,17 @@ void AddBenchCommands(CLI::App& app) {
   sched_cmd->add_option("--reproduction", sched->reproduction, "operator weight")->capture_default_str();
   sched_cmd->add_option("--mutation", sched->mutation, "operator weight")->capture_default_str();
   sched_cmd->add_option("--crossover", sched->crossover, "operator weight")->capture_default_str();
-  sched_cmd->add_option("--generations", sched->generations, "generations to draw")->capture_default_str();
+  sched_cmd->add_option("--generations", sched->generations, "generations to play")->capture_default_str();
+  sched_cmd->add_option("--experiment", sched->experiment,
+                        "take population, tournaments, weights, lengths and the cache from an experiment, and "
+                        "measure its episode times");
+  sched_cmd->add_option("--runs", sched->runs, "runs played side by side (with --workers)")->capture_default_str();
+  sched_cmd->add_option("--workers", sched->workers,
+                        "simulate W workers: runs side by side vs one after another (last line: "
+                        "side_by_side_utilisation)");
+  sched_cmd->add_option("--sample", sched->sample, "episodes measured for the episode times")->capture_default_str();
+  sched_cmd->add_option("--duration", sched->duration, "override: simulated seconds per episode");
+  sched_cmd->add_flag("--check", sched->check, "also run the experiment for real on --workers threads");
   sched_cmd->callback([sched] { BenchSchedule(*sched); });
 }
 

@@ -164,6 +164,16 @@ check "bench schedule last line" grep -Eq "^max_speedup: [0-9.]+$" "$tmp/sched.t
 small=$("$sigel" bench schedule --generations 200 --population 100 | sed -n 's/^max_speedup: //p')
 large=$("$sigel" bench schedule --generations 200 --population 1000 | sed -n 's/^max_speedup: //p')
 check "a larger population can use more workers ($small < $large)" awk -v a="$small" -v b="$large" 'BEGIN { exit !(a < b) }'
+# the virtual machine room: runs side by side keep more of 40 workers busy than one after another
+"$sigel" bench schedule --runs 4 --workers 40 --generations 30 >"$tmp/room.txt"
+check "bench schedule --workers last line" grep -Eq "^side_by_side_utilisation: [0-9.]+$" <(tail -n 1 "$tmp/room.txt")
+alone=$(sed -n 's/^one_after_another_utilisation: //p' "$tmp/room.txt")
+together=$(sed -n 's/^side_by_side_utilisation: //p' "$tmp/room.txt")
+check "side by side uses the workers better ($alone < $together)" awk -v a="$alone" -v b="$together" 'BEGIN { exit !(a < b && b <= 1) }'
+# the evaluation cache changes no digest
+"$sigel" bench evolve --cache compare --population 12 --generations 3 --duration 0.3 --threads 2 >"$tmp/cache.txt"
+check "bench evolve --cache compare: same digests" grep -q "^digests_equal: true$" "$tmp/cache.txt"
+check "bench evolve --cache compare last line" grep -Eq "^cache_speedup: [0-9.]+$" <(tail -n 1 "$tmp/cache.txt")
 
 # usage errors exit 2, --help exits 0
 "$sigel" vm run >/dev/null 2>&1

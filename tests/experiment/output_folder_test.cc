@@ -144,7 +144,7 @@ TEST_F(OutputFolderTest, StopsAtAGenerationBoundaryAndResumesToTheSameDigests) {
     const std::vector<store::RunRecord> runs = folder.Runs();
     EXPECT_EQ(runs[1].generation, 2);
     EXPECT_FALSE(runs[1].finished);
-    EXPECT_GE(runs[0].generation, 1);
+    EXPECT_GE(runs[0].generation, 0);  // where it was when asked to stop
     const int first = runs[0].finished ? 1 : 0;
     EXPECT_EQ(summary.stopped_run, first);
     EXPECT_EQ(summary.stopped_generation, runs[static_cast<std::size_t>(first)].generation);

@@ -52,7 +52,7 @@ void Validate(const ControllerDef& def) {
 }
 
 Ticks InstructionTicks(const ControllerDef& def, Opcode op) {
-  return SecondsToTicks(op == Opcode::kMove ? def.move_time : def.instruction_time);
+  return SecondsToTicks(Info(op).timing == Timing::kMove ? def.move_time : def.instruction_time);
 }
 
 }  // namespace sigel::vm

@@ -95,8 +95,8 @@ DecodedProgram DecodeImpl(const Program& program, const ControllerDef& def, cons
     d.a = static_cast<std::uint8_t>(RegisterIndex(ins.a, def.registers));
     d.b = static_cast<std::uint8_t>(RegisterIndex(ins.b, def.registers));
     d.duration = ticks[i] + follower[(i + 1) % n].ticks;
-    if (ins.op == Opcode::kLoad) d.value = Wrap(ins.b, def.register_bits);
-    if (ins.op == Opcode::kJmp) {
+    if (Info(ins.op).operands == Operands::kRegisterImmediate) d.value = Wrap(ins.b, def.register_bits);
+    if (Info(ins.op).operands == Operands::kOffset) {
       const KeptFollower& landing = follower[JumpTarget(i, ins.a, n)];
       d.target = decoded_index[landing.line];
       d.taken_duration = ticks[i] + landing.ticks;

@@ -23,54 +23,24 @@ struct Effects {
   bool always = false;  // an output (MOVE), time (DELAY) or control (JMP) effect
 };
 
+// what an instruction reads and writes, from the opcode table
 Effects EffectsOf(const Instruction& ins, std::size_t line, std::size_t length, int registers) {
+  const OpcodeInfo& info = Info(ins.op);
+  auto set = [&](std::uint8_t access) {
+    LiveSet out = 0;
+    if ((access & kRegA) != 0) out |= Reg(ins.a, registers);
+    if ((access & kRegB) != 0) out |= Reg(ins.b, registers);
+    if ((access & kRegR0) != 0) out |= Reg(0, registers);
+    if ((access & kCompareFlag) != 0) out |= kFlag;
+    return out;
+  };
   Effects e;
-  const LiveSet ra = Reg(ins.a, registers);
-  const LiveSet rb = Reg(ins.b, registers);
-  switch (ins.op) {
-    case Opcode::kAdd:
-    case Opcode::kSub:
-    case Opcode::kMul:
-    case Opcode::kDiv:
-    case Opcode::kMod:
-    case Opcode::kMax:
-    case Opcode::kMin:
-      e.use = ra | rb;
-      e.def = ra;
-      break;
-    case Opcode::kCopy:
-      e.use = rb;
-      e.def = ra;
-      break;
-    case Opcode::kLoad:
-      e.def = ra;
-      break;
-    case Opcode::kCmp:
-      e.use = ra | rb;
-      e.def = kFlag;
-      break;
-    case Opcode::kJmp:
-      // a jump to the next line changes nothing, taken or not
-      if (JumpTarget(line, ins.a, length) != (line + 1) % length) {
-        e.use = kFlag;
-        e.always = true;
-      }
-      break;
-    case Opcode::kDelay:
-      e.use = ra;
-      e.always = true;
-      break;
-    case Opcode::kNop:
-      break;
-    case Opcode::kSense:
-      e.use = ra;
-      e.may_def = Reg(0, registers);
-      break;
-    case Opcode::kMove:
-      e.use = ra | Reg(0, registers);
-      e.always = true;
-      break;
-  }
+  e.use = set(info.reads);
+  e.def = set(info.writes);
+  e.may_def = set(info.may_write);
+  e.always = info.effect;
+  // a jump to the next line changes nothing, taken or not
+  if (info.operands == Operands::kOffset && JumpTarget(line, ins.a, length) == (line + 1) % length) e = Effects{};
   return e;
 }
 
@@ -137,12 +107,11 @@ Hash128 BehaviourKey(const Program& program, const ControllerDef& def) {
   put(static_cast<std::uint64_t>(d.entry_delay), 8);
   for (const DecodedInstruction& ins : d.code) {
     // only the fields the machine reads for this opcode, so that unused operands do not split keys
-    const int arity = Arity(ins.op);
-    const bool load = ins.op == Opcode::kLoad;
-    const bool jump = ins.op == Opcode::kJmp;
+    const bool load = Info(ins.op).operands == Operands::kRegisterImmediate;
+    const bool jump = Info(ins.op).operands == Operands::kOffset;
     put(static_cast<std::uint64_t>(ins.op), 1);
-    put(arity >= 1 && !jump ? ins.a : 0, 1);
-    put(arity == 2 && !load ? ins.b : 0, 1);
+    put(UsesRegisterA(ins.op) ? ins.a : 0, 1);
+    put(UsesRegisterB(ins.op) ? ins.b : 0, 1);
     put(load ? static_cast<std::uint32_t>(ins.value) : 0, 4);
     put(jump ? ins.target : 0, 4);
     put(static_cast<std::uint64_t>(ins.duration), 8);

@@ -1,4 +1,8 @@
-// The fifteen instructions of the controller machine (DESIGN.md §2) and their static properties.
+// The fifteen instructions of the controller machine (DESIGN.md §2), defined once in one table:
+// mnemonic, operands, what each reads and writes, whether it acts beyond the registers, and its
+// timing class. The enum, the text parser and printer, the binary form, the decoder, the
+// effective-code analysis, the generator and the experiment file's instruction list all read it;
+// adding an instruction is one row here plus its meaning in Machine::Run.
 #pragma once
 
 #include <array>
@@ -8,46 +12,112 @@
 
 namespace sigel::vm {
 
-// --- opcodes ----------------------------------------------------------------
+// --- the table ----------------------------------------------------------------
 
-// the order is the paper's and fixes the binary encoding: never reorder, only append
-enum class Opcode : std::uint8_t {
-  kAdd,
-  kSub,
-  kMul,
-  kDiv,
-  kMod,
-  kCopy,
-  kLoad,
-  kCmp,
-  kJmp,
-  kDelay,
-  kNop,
-  kSense,
-  kMove,
-  kMax,
-  kMin,
+// the operands of the text form `OP a,b` / `OP a` / `OP`
+enum class Operands : std::uint8_t {
+  kNone,               // NOP
+  kRegister,           // one register designator
+  kOffset,             // JMP's raw offset
+  kRegisterRegister,   // destination, source
+  kRegisterImmediate,  // destination, a value wrapped to the register width
 };
 
-inline constexpr int kOpcodeCount = 15;
+// what an instruction reads or writes (bits)
+enum Access : std::uint8_t { kNoAccess = 0, kRegA = 1, kRegB = 2, kRegR0 = 4, kCompareFlag = 8 };
 
-inline constexpr std::array<Opcode, kOpcodeCount> kAllOpcodes = {
-    Opcode::kAdd,  Opcode::kSub,   Opcode::kMul,  Opcode::kDiv, Opcode::kMod,
-    Opcode::kCopy, Opcode::kLoad,  Opcode::kCmp,  Opcode::kJmp, Opcode::kDelay,
-    Opcode::kNop,  Opcode::kSense, Opcode::kMove, Opcode::kMax, Opcode::kMin,
+// which duration of the experiment an instruction takes
+enum class Timing : std::uint8_t { kInstruction, kMove };
+
+// Rows in the binary encoding's order, which is the paper's: never reorder, only append.
+// X(enumerator, mnemonic, operands, reads, writes, may_write, effect, timing)
+//   may_write: possibly written (SENSE leaves R0 alone when there are no sensors)
+//   effect: acts beyond the registers: a command (MOVE), time (DELAY) or control flow (JMP)
+#define SIGEL_OPCODES(X)                                                                 \
+  X(kAdd, "ADD", kRegisterRegister, kRegA | kRegB, kRegA, 0, false, kInstruction)        \
+  X(kSub, "SUB", kRegisterRegister, kRegA | kRegB, kRegA, 0, false, kInstruction)        \
+  X(kMul, "MUL", kRegisterRegister, kRegA | kRegB, kRegA, 0, false, kInstruction)        \
+  X(kDiv, "DIV", kRegisterRegister, kRegA | kRegB, kRegA, 0, false, kInstruction)        \
+  X(kMod, "MOD", kRegisterRegister, kRegA | kRegB, kRegA, 0, false, kInstruction)        \
+  X(kCopy, "COPY", kRegisterRegister, kRegB, kRegA, 0, false, kInstruction)              \
+  X(kLoad, "LOAD", kRegisterImmediate, 0, kRegA, 0, false, kInstruction)                 \
+  X(kCmp, "CMP", kRegisterRegister, kRegA | kRegB, kCompareFlag, 0, false, kInstruction) \
+  X(kJmp, "JMP", kOffset, kCompareFlag, 0, 0, true, kInstruction)                        \
+  X(kDelay, "DELAY", kRegister, kRegA, 0, 0, true, kInstruction)                         \
+  X(kNop, "NOP", kNone, 0, 0, 0, false, kInstruction)                                    \
+  X(kSense, "SENSE", kRegister, kRegA, 0, kRegR0, false, kInstruction)                   \
+  X(kMove, "MOVE", kRegister, kRegA | kRegR0, 0, 0, true, kMove)                         \
+  X(kMax, "MAX", kRegisterRegister, kRegA | kRegB, kRegA, 0, false, kInstruction)        \
+  X(kMin, "MIN", kRegisterRegister, kRegA | kRegB, kRegA, 0, false, kInstruction)
+
+enum class Opcode : std::uint8_t {
+#define SIGEL_OPCODE_ENUMERATOR(name, ...) name,
+  SIGEL_OPCODES(SIGEL_OPCODE_ENUMERATOR)
+#undef SIGEL_OPCODE_ENUMERATOR
+};
+
+struct OpcodeInfo {
+  std::string_view mnemonic;
+  Operands operands;
+  std::uint8_t reads;
+  std::uint8_t writes;
+  std::uint8_t may_write;
+  bool effect;
+  Timing timing;
+};
+
+inline constexpr std::array kOpcodeTable = {
+#define SIGEL_OPCODE_INFO(name, mnemonic, operands, reads, writes, may_write, effect, timing) \
+  OpcodeInfo{mnemonic,                                                                        \
+             Operands::operands,                                                              \
+             static_cast<std::uint8_t>(reads),                                                \
+             static_cast<std::uint8_t>(writes),                                               \
+             static_cast<std::uint8_t>(may_write),                                            \
+             effect,                                                                          \
+             Timing::timing},
+    SIGEL_OPCODES(SIGEL_OPCODE_INFO)
+#undef SIGEL_OPCODE_INFO
+};
+
+inline constexpr int kOpcodeCount = static_cast<int>(kOpcodeTable.size());
+
+inline constexpr std::array kAllOpcodes = {
+#define SIGEL_OPCODE_VALUE(name, ...) Opcode::name,
+    SIGEL_OPCODES(SIGEL_OPCODE_VALUE)
+#undef SIGEL_OPCODE_VALUE
 };
 
 constexpr int Index(Opcode op) { return static_cast<int>(op); }
+constexpr const OpcodeInfo& Info(Opcode op) { return kOpcodeTable[static_cast<std::size_t>(Index(op))]; }
 
 // --- properties -------------------------------------------------------------
 
 // upper-case mnemonic, e.g. "ADD"
-std::string_view Mnemonic(Opcode op);
+constexpr std::string_view Mnemonic(Opcode op) { return Info(op).mnemonic; }
 
 // case-insensitive lookup of a mnemonic; nullopt if it names no instruction
 std::optional<Opcode> ParseMnemonic(std::string_view text);
 
 // number of operands in the text form: 2 (register ops and LOAD), 1 (JMP DELAY SENSE MOVE), 0 (NOP)
-int Arity(Opcode op);
+constexpr int Arity(Opcode op) {
+  switch (Info(op).operands) {
+    case Operands::kNone:
+      return 0;
+    case Operands::kRegister:
+    case Operands::kOffset:
+      return 1;
+    case Operands::kRegisterRegister:
+    case Operands::kRegisterImmediate:
+      return 2;
+  }
+  return 0;
+}
+
+// whether the machine reads register operand a (b) of `op` as a register
+constexpr bool UsesRegisterA(Opcode op) {
+  const Operands o = Info(op).operands;
+  return o == Operands::kRegister || o == Operands::kRegisterRegister || o == Operands::kRegisterImmediate;
+}
+constexpr bool UsesRegisterB(Opcode op) { return Info(op).operands == Operands::kRegisterRegister; }
 
 }  // namespace sigel::vm

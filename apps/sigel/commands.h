@@ -8,16 +8,16 @@ namespace sigel::app {
 // sigel vm run | analyse | generate
 void AddVmCommands(CLI::App& app);
 
-// sigel robots, sigel eval
+// sigel robots, check, eval
 void AddSimCommands(CLI::App& app);
 
-// sigel run, status, export
+// sigel run, resume, status, export
 void AddRunCommands(CLI::App& app);
 
 // sigel report
 void AddReportCommand(CLI::App& app);
 
-// sigel bench vm
+// sigel bench vm | eval | evolve | schedule
 void AddBenchCommands(CLI::App& app);
 
 }  // namespace sigel::app

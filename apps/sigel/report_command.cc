@@ -161,23 +161,6 @@ std::string Chart(const Loaded& l) {
   return svg + "</svg>\n";
 }
 
-// "section.key" -> value, from the resolved TOML
-std::vector<std::pair<std::string, std::string>> Parameters(const std::string& toml) {
-  std::vector<std::pair<std::string, std::string>> out;
-  std::istringstream in(toml);
-  std::string section;
-  for (std::string line; std::getline(in, line);) {
-    if (line.empty() || line[0] == '#') continue;
-    if (line[0] == '[') {
-      section = line.substr(1, line.find(']') - 1) + ".";
-      continue;
-    }
-    const auto eq = line.find(" = ");
-    if (eq != std::string::npos) out.emplace_back(section + line.substr(0, eq), line.substr(eq + 3));
-  }
-  return out;
-}
-
 struct ReportOptions {
   std::vector<std::string> dirs;
   std::string out = "report.html";
@@ -202,7 +185,7 @@ void Report(const ReportOptions& o) {
   html += "</tr>\n";
   std::vector<std::vector<std::pair<std::string, std::string>>> params;
   params.reserve(all.size());
-  for (const Loaded& l : all) params.push_back(Parameters(l.record.resolved));
+  for (const Loaded& l : all) params.push_back(config::ExperimentParameters(l.experiment));
   std::vector<std::string> keys;
   for (const auto& p : params) {
     for (const auto& [k, v] : p) {

@@ -1,5 +1,6 @@
 #include "sigel/config/experiment.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -295,6 +296,37 @@ Experiment LoadExperiment(const std::string& path) {
   }
   relative(e.init.import);
   return e;
+}
+
+std::vector<std::pair<std::string, std::string>> ExperimentParameters(const Experiment& e) {
+  std::istringstream in(FormatExperiment(e));
+  const toml::value root = toml::parse(in, "<resolved experiment>");
+  std::vector<std::pair<std::string, std::string>> out;
+  // top-level keys first, then each table's, recursively; keys sorted within a table
+  const auto walk = [&out](const auto& self, const toml::value& table, const std::string& prefix) -> void {
+    std::vector<std::string> keys;
+    for (const auto& [k, v] : table.as_table()) keys.push_back(k);
+    std::sort(keys.begin(), keys.end());
+    std::stable_partition(keys.begin(), keys.end(), [&table](const std::string& k) { return !table.at(k).is_table(); });
+    for (const std::string& k : keys) {
+      const toml::value& v = table.at(k);
+      if (v.is_table()) {
+        self(self, v, prefix + k + ".");
+      } else {
+        std::string text;
+        if (v.is_string()) {
+          text = v.as_string().str;
+        } else if (v.is_floating()) {
+          text = fmt::format("{}", v.as_floating());  // the shortest form that reads back the same
+        } else {
+          text = toml::format(v);
+        }
+        out.emplace_back(prefix + k, text);
+      }
+    }
+  };
+  walk(walk, root, "");
+  return out;
 }
 
 }  // namespace sigel::config

@@ -4,6 +4,8 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "sigel/evo/evolution_def.h"
 #include "sigel/sim/episode.h"
@@ -44,6 +46,10 @@ Experiment LoadExperiment(const std::string& path);
 
 // every parameter as TOML, paths as resolved: ParseExperiment(FormatExperiment(e)) gives e back
 std::string FormatExperiment(const Experiment& e);
+
+// every parameter as ("section.key", value), top-level keys first, then each table's in turn,
+// keys sorted within a table; for showing experiments side by side
+std::vector<std::pair<std::string, std::string>> ExperimentParameters(const Experiment& e);
 
 // checks every value; throws InputError naming the key. Parse and Load call it.
 void Validate(const Experiment& e, const std::string& source);

@@ -1,5 +1,6 @@
 // The one interface between evolution and the machines that evaluate: submit (job id, program),
-// receive (job id, result) in any order. Backends: threads (thread_evaluator.h), MPI (later).
+// receive (job id, result) in any order. Backends: threads (thread_evaluator.h), MPI ranks
+// (mpi_evaluator.h); the evaluation cache (cached_evaluator.h) sits in front of either.
 #pragma once
 
 #include <cstdint>

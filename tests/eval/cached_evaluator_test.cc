@@ -59,6 +59,11 @@ TEST(BehaviourKey, IntronsDoNotSplitKeysButBehaviourDoes) {
   // immediates equal after wrapping to the register width, register designators equal mod 8
   EXPECT_TRUE(vm::BehaviourKey(vm::ParseProgram("LOAD 0,1\nMOVE 9\n"), def) ==
               vm::BehaviourKey(vm::ParseProgram("LOAD 0,257\nMOVE 1\n"), def));
+  // which register a MOVE names, or which a register op writes, is behaviour
+  EXPECT_FALSE(vm::BehaviourKey(vm::ParseProgram("LOAD 0,90\nMOVE 1\n"), def) ==
+               vm::BehaviourKey(vm::ParseProgram("LOAD 0,90\nMOVE 2\n"), def));
+  EXPECT_FALSE(vm::BehaviourKey(vm::ParseProgram("LOAD 3,5\nADD 0,3\nMOVE 1\n"), def) ==
+               vm::BehaviourKey(vm::ParseProgram("LOAD 3,5\nADD 0,4\nMOVE 1\n"), def));
   // the controller is part of the key
   vm::ControllerDef slow = def;
   slow.move_time = 0.2;

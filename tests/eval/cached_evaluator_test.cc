@@ -62,8 +62,10 @@ TEST(BehaviourKey, IntronsDoNotSplitKeysButBehaviourDoes) {
   // which register a MOVE names, or which a register op writes, is behaviour
   EXPECT_FALSE(vm::BehaviourKey(vm::ParseProgram("LOAD 0,90\nMOVE 1\n"), def) ==
                vm::BehaviourKey(vm::ParseProgram("LOAD 0,90\nMOVE 2\n"), def));
-  EXPECT_FALSE(vm::BehaviourKey(vm::ParseProgram("LOAD 3,5\nADD 0,3\nMOVE 1\n"), def) ==
-               vm::BehaviourKey(vm::ParseProgram("LOAD 3,5\nADD 0,4\nMOVE 1\n"), def));
+  // R0 = sensor 5 - sensor 6, against sensor 6 - sensor 5: only the source registers differ
+  const std::string head = "SENSE 5\nCOPY 3,0\nSENSE 6\nCOPY 4,0\nLOAD 0,0\n";
+  EXPECT_FALSE(vm::BehaviourKey(vm::ParseProgram(head + "ADD 0,3\nSUB 0,4\nMOVE 1\n"), def) ==
+               vm::BehaviourKey(vm::ParseProgram(head + "ADD 0,4\nSUB 0,3\nMOVE 1\n"), def));
   // the controller is part of the key
   vm::ControllerDef slow = def;
   slow.move_time = 0.2;

@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "sigel/common/error.h"
+#include "src/sim/model_preparation.h"
 
 namespace sigel::sim {
 
@@ -20,8 +21,6 @@ namespace {
 constexpr std::array<std::string_view, 5> kNames = {"nice_walking", "distance", "real_speed", "force", "adaptive"};
 constexpr std::array<std::string_view, 6> kEndNames = {"duration",   "height_band",    "fell",
                                                        "non_finite", "mujoco_warning", "mujoco_error"};
-
-bool IsJointDof(const mjModel& m, int j) { return m.jnt_type[j] == mjJNT_HINGE || m.jnt_type[j] == mjJNT_SLIDE; }
 
 // magnitude of the generalized force joint j carries: actuator, passive and constraint
 double JointLoad(const mjModel& m, const mjData& d, int j) {
@@ -72,14 +71,14 @@ bool FitnessMeter::Observe(const mjModel& m, const mjData& d) {
     double sum = 0.0;
     int n = 0;
     for (int j = 0; j < m.njnt; ++j) {
-      if (!IsJointDof(m, j)) continue;
+      if (!IsHingeOrSlide(m, j)) continue;
       sum += JointLoad(m, d, j);
       ++n;
     }
     if (n > 0) {
       const double mean = sum / n;
       for (int j = 0; j < m.njnt; ++j) {
-        if (IsJointDof(m, j)) unevenness_sum_ += std::abs(JointLoad(m, d, j) - mean);
+        if (IsHingeOrSlide(m, j)) unevenness_sum_ += std::abs(JointLoad(m, d, j) - mean);
       }
     }
   }

@@ -6,6 +6,7 @@
 #include <unistd.h>
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -55,11 +56,46 @@ ModelPtr LoadXml(const std::string& path, const std::string& shown_path, const m
   return ModelPtr(m);
 }
 
-bool HasFreeRoot(const mjModel& m) {
-  for (int b = 1; b < m.nbody; ++b) {
-    if (m.body_parentid[b] == 0 && m.body_jntnum[b] > 0 && m.jnt_type[m.body_jntadr[b]] == mjJNT_FREE) return true;
+// the bodies that the actuators move (through joints, tendons' joints, sites or bodies); in a
+// model without actuators, those of every hinge and slide joint, which get motors
+std::vector<int> DrivenBodies(const mjModel& m) {
+  std::vector<int> bodies;
+  if (m.nu == 0) {
+    for (int j = 0; j < m.njnt; ++j) {
+      if (IsHingeOrSlide(m, j)) bodies.push_back(m.jnt_bodyid[j]);
+    }
+    return bodies;
   }
-  return false;
+  for (int a = 0; a < m.nu; ++a) {
+    const int id = m.actuator_trnid[2 * a];
+    switch (m.actuator_trntype[a]) {
+      case mjTRN_JOINT:
+      case mjTRN_JOINTINPARENT:
+        bodies.push_back(m.jnt_bodyid[id]);
+        break;
+      case mjTRN_TENDON:
+        for (int w = m.tendon_adr[id]; w < m.tendon_adr[id] + m.tendon_num[id]; ++w) {
+          if (m.wrap_type[w] == mjWRAP_JOINT) bodies.push_back(m.jnt_bodyid[m.wrap_objid[w]]);
+          if (m.wrap_type[w] == mjWRAP_SITE) bodies.push_back(m.site_bodyid[m.wrap_objid[w]]);
+        }
+        break;
+      case mjTRN_SLIDERCRANK:
+      case mjTRN_SITE:
+        bodies.push_back(m.site_bodyid[id]);
+        break;
+      case mjTRN_BODY:
+        bodies.push_back(id);
+        break;
+      default:
+        break;
+    }
+  }
+  return bodies;
+}
+
+std::string BodyName(const mjModel& m, int b) {
+  const char* n = mj_id2name(&m, mjOBJ_BODY, b);
+  return n != nullptr && *n != '\0' ? fmt::format("\"{}\"", n) : fmt::format("body {}", b);
 }
 
 bool HasPlane(const mjModel& m) {
@@ -69,13 +105,14 @@ bool HasPlane(const mjModel& m) {
   return false;
 }
 
-// how far the robot must rise so that no geom's bounding sphere reaches below z = 0
-double LiftToFloor(const mjModel& m) {
+// how far the robot (the subtree of `root`) must rise so that no geom's bounding sphere reaches
+// below z = 0
+double LiftToFloor(const mjModel& m, int root) {
   std::unique_ptr<mjData, void (*)(mjData*)> d(mj_makeData(&m), mj_deleteData);
   mj_forward(&m, d.get());
   double lowest = std::numeric_limits<double>::infinity();
   for (int g = 0; g < m.ngeom; ++g) {
-    if (m.geom_bodyid[g] == 0 || m.geom_type[g] == mjGEOM_PLANE) continue;
+    if (m.body_rootid[m.geom_bodyid[g]] != root || m.geom_type[g] == mjGEOM_PLANE) continue;
     lowest = std::min(lowest, d->geom_xpos[3 * g + 2] - m.geom_rbound[g]);
   }
   return std::isfinite(lowest) ? std::max(0.0, -lowest) + 0.01 : 0.0;
@@ -173,7 +210,32 @@ bool IsUrdf(const std::string& path) {
 
 }  // namespace
 
-PreparedModel PrepareModel(const std::string& path, double motor_torque) {
+bool IsHingeOrSlide(const mjModel& m, int joint) {
+  return m.jnt_type[joint] == mjJNT_HINGE || m.jnt_type[joint] == mjJNT_SLIDE;
+}
+
+int RobotRoot(const mjModel& m, const std::string& torso, const std::string& path) {
+  if (!torso.empty()) {
+    const int b = mj_name2id(&m, mjOBJ_BODY, torso.c_str());
+    if (b <= 0) throw InputError(fmt::format("{}: robot.torso = \"{}\": no such body", path, torso));
+    return m.body_rootid[b];
+  }
+  std::set<int> roots;
+  for (int b : DrivenBodies(m)) {
+    if (b > 0) roots.insert(m.body_rootid[b]);
+  }
+  if (roots.empty()) throw InputError(fmt::format("{}: no movable body: no actuator moves any body", path));
+  if (roots.size() > 1) {
+    std::vector<std::string> names;
+    for (int r : roots) names.push_back(BodyName(m, r));
+    throw InputError(
+        fmt::format("{}: {} root bodies carry actuated joints ({}); set robot.torso to a body of the robot to measure",
+                    path, roots.size(), fmt::join(names, ", ")));
+  }
+  return *roots.begin();
+}
+
+PreparedModel PrepareModel(const std::string& path, const RobotDef& def) {
   InstallMujocoHandlers();
   // mj_saveLastXML reads MuJoCo's global copy of the last parsed file
   static std::mutex mutex;
@@ -190,31 +252,39 @@ PreparedModel PrepareModel(const std::string& path, double motor_torque) {
   }
   ModelPtr m0 = urdf ? LoadXml(urdf->name(), path, urdf->vfs()) : LoadXml(path, path, nullptr);
   if (m0->nbody < 2) throw InputError(fmt::format("{}: the model has no movable body", path));
-  const bool free_in_mjcf = !HasFreeRoot(*m0);
-  out.added_free_base = out.added_free_base || free_in_mjcf;
   out.added_floor = !HasPlane(*m0);
-  out.added_motors = m0->nu == 0;
-  if (!out.added_free_base && !out.added_floor && !out.added_motors) {
-    out.model = m0.release();
-    return out;
+  out.added_actuators = m0->nu == 0;
+  bool any_joint = false;
+  for (int j = 0; j < m0->njnt; ++j) any_joint = any_joint || IsHingeOrSlide(*m0, j);
+  if (out.added_actuators && !any_joint) {
+    throw InputError(fmt::format("{}: the model has no hinge or slide joints for sigel to drive", path));
   }
-
+  out.root = RobotRoot(*m0, def.torso, path);
+  // the robot's hinge and slide joints, which get the added actuators
   std::vector<std::string> joints;
-  for (int j = 0; j < m0->njnt; ++j) {
-    if (m0->jnt_type[j] != mjJNT_HINGE && m0->jnt_type[j] != mjJNT_SLIDE) continue;
+  for (int j = 0; j < m0->njnt && out.added_actuators; ++j) {
+    if (!IsHingeOrSlide(*m0, j) || m0->body_rootid[m0->jnt_bodyid[j]] != out.root) continue;
     const char* name = mj_id2name(m0.get(), mjOBJ_JOINT, j);
     if (name == nullptr || *name == '\0') {
       throw InputError(fmt::format("{}: joint {} has no name, so sigel cannot attach a motor to it", path, j));
     }
     joints.emplace_back(name);
   }
-  if (out.added_motors && joints.empty()) {
-    throw InputError(fmt::format("{}: the model has no hinge or slide joints for sigel to drive", path));
+  // only a root without any degree of freedom is welded to the world: free it
+  const bool free_in_mjcf = m0->body_jntnum[out.root] == 0;
+  out.added_free_base = out.added_free_base || free_in_mjcf;
+  if (!free_in_mjcf && !out.added_floor && !out.added_actuators) {
+    out.model = m0.release();
+    return out;
   }
+
   double total_mass = 0.0;
   for (int b = 0; b < m0->nbody; ++b) total_mass += m0->body_mass[b];
-  const double torque = motor_torque > 0.0 ? motor_torque : 0.5 * total_mass * 9.81 * m0->stat.extent;
-  const double lift = out.added_free_base ? LiftToFloor(*m0) : 0.0;
+  const double torque = def.motor_torque > 0.0 ? def.motor_torque : 0.5 * total_mass * 9.81 * m0->stat.extent;
+  const double lift = free_in_mjcf ? LiftToFloor(*m0, out.root) : 0.0;
+  // the root's place among the world's children, which the saved file lists in body order
+  int root_index = 0;
+  for (int b = 1; b < out.root; ++b) root_index += m0->body_parentid[b] == 0 ? 1 : 0;
   const std::string text = SaveLastXml(path);
 
   tinyxml2::XMLDocument doc;
@@ -225,33 +295,13 @@ PreparedModel PrepareModel(const std::string& path, double motor_torque) {
   tinyxml2::XMLElement* world = root != nullptr ? root->FirstChildElement("worldbody") : nullptr;
   if (world == nullptr) throw InputError(fmt::format("{}: the converted model has no worldbody", path));
 
-  if (out.added_free_base) {
-    std::vector<tinyxml2::XMLElement*> bodies;
-    for (auto* b = world->FirstChildElement("body"); b != nullptr; b = b->NextSiblingElement("body"))
-      bodies.push_back(b);
-    if (bodies.size() != 1) {
-      throw InputError(
-          fmt::format("{}: the model is fixed to the world and has {} root bodies; sigel can free exactly one", path,
-                      bodies.size()));
-    }
-    tinyxml2::XMLElement* base = bodies.front();
-    if (free_in_mjcf && base->FirstChildElement("joint") != nullptr) {
-      // the root body turns on its own joints: carry it on a new free body of negligible mass
-      tinyxml2::XMLElement* carrier = doc.NewElement("body");
-      carrier->SetAttribute("name", "sigel_base");
-      world->InsertAfterChild(base, carrier);
-      tinyxml2::XMLElement* inertial = carrier->InsertNewChildElement("inertial");
-      inertial->SetAttribute("pos", "0 0 0");
-      inertial->SetAttribute("mass", "0.001");
-      inertial->SetAttribute("diaginertia", "1e-6 1e-6 1e-6");
-      carrier->InsertEndChild(base);
-      base = carrier;
-    }
-    if (free_in_mjcf) {
-      tinyxml2::XMLElement* free = doc.NewElement("freejoint");
-      free->SetAttribute("name", "sigel_base");
-      base->InsertFirstChild(free);
-    }
+  if (free_in_mjcf) {
+    tinyxml2::XMLElement* base = world->FirstChildElement("body");
+    for (int i = 0; i < root_index && base != nullptr; ++i) base = base->NextSiblingElement("body");
+    if (base == nullptr) throw InputError(fmt::format("{}: the converted model lacks the robot's root body", path));
+    tinyxml2::XMLElement* free = doc.NewElement("freejoint");
+    free->SetAttribute("name", "sigel_base");
+    base->InsertFirstChild(free);
     std::array<double, 3> pos{0.0, 0.0, 0.0};
     if (const char* p = base->Attribute("pos")) std::sscanf(p, "%lf %lf %lf", &pos[0], &pos[1], &pos[2]);
     base->SetAttribute("pos", fmt::format("{} {} {}", pos[0], pos[1], pos[2] + lift).c_str());
@@ -263,7 +313,7 @@ PreparedModel PrepareModel(const std::string& path, double motor_torque) {
     floor->SetAttribute("size", "50 50 0.1");
     world->InsertFirstChild(floor);
   }
-  if (out.added_motors) {
+  if (out.added_actuators) {
     tinyxml2::XMLElement* actuators = FirstOrNewChild(root, "actuator");
     for (const std::string& joint : joints) {
       tinyxml2::XMLElement* motor = actuators->InsertNewChildElement("motor");
@@ -276,6 +326,7 @@ PreparedModel PrepareModel(const std::string& path, double motor_torque) {
   }
   const StagedFile prepared(path, ".sigel.xml", PrintXml(doc));
   ModelPtr prepared_model = LoadXml(prepared.name(), path, prepared.vfs());
+  out.root = RobotRoot(*prepared_model, def.torso, path);
   out.model = prepared_model.release();
   return out;
 }

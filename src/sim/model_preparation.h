@@ -1,23 +1,34 @@
 // Loading any MJCF or URDF file so that sigel can drive it (private to sim): a model without
-// actuators gets a torque motor on every hinge and slide joint, a fixed-base model gets a free
-// base (lifted to stand on the floor), and a model without a plane gets a floor.
+// actuators gets a torque motor on every hinge and slide joint of the robot, a robot whose
+// root body has no degrees of freedom gets a free joint (lifted to stand on the floor), a model
+// without a plane gets a floor.
 #pragma once
 
 #include <mujoco/mujoco.h>
 
 #include <string>
 
+#include "sigel/sim/robot.h"
+
 namespace sigel::sim {
 
 struct PreparedModel {
   mjModel* model = nullptr;  // owned by the caller (mj_deleteModel)
-  bool added_motors = false;
+  int root = -1;             // the robot's root body (see RobotRoot)
+  bool added_actuators = false;
   bool added_free_base = false;
   bool added_floor = false;
 };
 
-// motor_torque: N·m (or N) of each added motor; 0 = half the robot's weight times its extent.
-// Throws InputError naming the file and quoting MuJoCo's message.
-PreparedModel PrepareModel(const std::string& path, double motor_torque);
+// uses def.motor_torque and def.torso. Throws InputError naming the file and quoting MuJoCo's
+// message.
+PreparedModel PrepareModel(const std::string& path, const RobotDef& def);
+
+bool IsHingeOrSlide(const mjModel& m, int joint);
+
+// the root body (a child of the world) of the robot: that of the body named `torso`, else the
+// one whose subtree holds every joint the actuators move (every hinge and slide joint in a model
+// without actuators). Throws InputError naming `path` when none or several roots qualify.
+int RobotRoot(const mjModel& m, const std::string& torso, const std::string& path);
 
 }  // namespace sigel::sim

@@ -26,10 +26,6 @@ std::filesystem::path RobotsDir() {
   return SIGEL_SOURCE_ROBOTS_DIR;
 }
 
-bool IsHingeOrSlide(const mjModel& m, int joint) {
-  return m.jnt_type[joint] == mjJNT_HINGE || m.jnt_type[joint] == mjJNT_SLIDE;
-}
-
 std::string NameOf(const mjModel& m, mjtObj type, int id, const char* fallback) {
   const char* n = mj_id2name(&m, type, id);
   return n != nullptr && *n != '\0' ? n : fmt::format("{}{}", fallback, id);
@@ -76,27 +72,22 @@ Robot Robot::Load(const RobotDef& def, double timestep) {
     }
     throw InputError(fmt::format("{}: robot model file not found", robot.path_));
   }
-  const PreparedModel prepared = PrepareModel(robot.path_, def.motor_torque);
+  if (!(timestep > 0.0)) throw InputError("simulation.timestep must be positive");
+  const PreparedModel prepared = PrepareModel(robot.path_, def);
   robot.model_.reset(prepared.model);
   mjModel& m = *robot.model_;
-  robot.name_ = builtin ? def.model : std::filesystem::path(robot.path_).stem().string();
-  if (!(timestep > 0.0)) throw InputError("simulation.timestep must be positive");
   m.opt.timestep = timestep;
+  // the model's own name (MuJoCo keeps it first in `names`), else the file's
+  const std::string own_name = m.names;
+  robot.name_ = builtin                                          ? def.model
+                : own_name.empty() || own_name == "MuJoCo Model" ? std::filesystem::path(robot.path_).stem().string()
+                                                                 : own_name;
 
-  // measured body: named, or the free-floating root body
-  if (!def.torso.empty()) {
-    robot.torso_ = mj_name2id(&m, mjOBJ_BODY, def.torso.c_str());
-    if (robot.torso_ < 0)
-      throw InputError(fmt::format("{}: robot.torso = \"{}\": no such body", robot.path_, def.torso));
-  } else {
-    for (int b = 1; b < m.nbody && robot.torso_ < 0; ++b) {
-      if (m.body_parentid[b] == 0 && m.body_jntnum[b] > 0 && m.jnt_type[m.body_jntadr[b]] == mjJNT_FREE)
-        robot.torso_ = b;
-    }
-    if (robot.torso_ < 0)
-      throw InputError(fmt::format("{}: no movable body: the model has no free-floating root body", robot.path_));
+  // measured body: named, or the robot's root body
+  robot.torso_ = def.torso.empty() ? prepared.root : mj_name2id(&m, mjOBJ_BODY, def.torso.c_str());
+  for (int b = 1; b < m.nbody; ++b) {
+    if (m.body_rootid[b] == prepared.root) robot.mass_ += m.body_mass[b];
   }
-  for (int b = 0; b < m.nbody; ++b) robot.mass_ += m.body_mass[b];
 
   // actuators from the model
   for (int a = 0; a < m.nu; ++a) {

@@ -161,6 +161,7 @@ TEST_F(SimTest, UrdfGetsAFreeBaseAFloorAndMotors) {
   ASSERT_EQ(robot.actuators().size(), 2u);
   EXPECT_EQ(robot.actuators()[0].name, "sigel_motor_shoulder");
   EXPECT_EQ(robot.actuators()[1].name, "sigel_motor_elbow");
+  EXPECT_EQ(robot.name(), "arm");  // the URDF's robot name
   EXPECT_EQ(std::string(mj_id2name(&robot.model(), mjOBJ_BODY, robot.torso())), "base");
   EXPECT_NEAR(robot.mass(), 2.5, 1e-9);  // the base keeps its own mass
   // the continuous elbow reads over [-pi, pi]
@@ -232,6 +233,36 @@ TEST_F(SimTest, StartPoseIsTheHomeKeyframe) {
   EXPECT_DOUBLE_EQ(d2->xpos[3 * plain.torso() + 2], 0.1);
 }
 
+TEST_F(SimTest, APlanarRootKeepsItsOwnJointsAndIsTheTorso) {
+  RobotDef def;
+  def.model = DataPath("planar_walker.xml");
+  const Robot robot = Robot::Load(def, 0.002);
+  const mjModel& m = robot.model();
+  EXPECT_EQ(m.nbody, 4);  // world, torso, two legs: no body added
+  EXPECT_EQ(m.njnt, 5);   // slide x, slide z, hinge y, two hips: no free joint added
+  EXPECT_EQ(std::string(mj_id2name(&m, mjOBJ_BODY, robot.torso())), "torso");
+  EXPECT_EQ(robot.name(), "planar_walker");  // no model name: the file's
+  // it stands on its legs instead of falling through the floor
+  DataPtr d(mj_makeData(&m));
+  robot.Reset(*d);
+  for (int i = 0; i < 1000; ++i) mj_step(&m, d.get());
+  EXPECT_GT(d->xpos[3 * robot.torso() + 2], 0.15);
+}
+
+TEST_F(SimTest, OfTwoFreeBodiesTheTorsoIsTheOneWithTheActuatedJoints) {
+  RobotDef def;
+  def.model = DataPath("robot_and_ball.xml");
+  const Robot robot = Robot::Load(def, 0.002);
+  EXPECT_EQ(std::string(mj_id2name(&robot.model(), mjOBJ_BODY, robot.torso())), "robot");
+  EXPECT_EQ(robot.name(), "robot and ball");  // the model's own name
+  EXPECT_NEAR(robot.mass(), 1.1, 1e-9);       // the robot's, not the ball's
+  // of two robots, the one named
+  def.model = DataPath("broken/two_robots.xml");
+  def.torso = "right";
+  const Robot right = Robot::Load(def, 0.002);
+  EXPECT_EQ(std::string(mj_id2name(&right.model(), mjOBJ_BODY, right.torso())), "right");
+}
+
 TEST_F(SimTest, OptionalChannelsReadOrientationAndContacts) {
   RobotDef def;
   def.model = "quadruped";
@@ -289,7 +320,9 @@ INSTANTIATE_TEST_SUITE_P(
         BrokenModel{"missing_include.xml", "no_such_part.xml"},
         BrokenModel{"no_joints.xml", "no hinge or slide joints"}, BrokenModel{"world_only.xml", "no movable body"},
         BrokenModel{"nested_free_joint.xml", "free joint can only be used on top level"},
-        BrokenModel{"two_fixed_roots.xml", "2 root bodies"}, BrokenModel{"bad_number_count.xml", "too much data"},
+        BrokenModel{"two_fixed_roots.xml", "2 root bodies carry actuated joints (body 1, body 2); set robot.torso"},
+        BrokenModel{"two_robots.xml", "2 root bodies carry actuated joints (\"left\", \"right\"); set robot.torso"},
+        BrokenModel{"bad_number_count.xml", "too much data"},
         BrokenModel{"urdf_missing_link.urdf", "URDF joint parent or child missing"},
         BrokenModel{"urdf_massless_link.urdf", "mass and inertia of moving bodies"}));
 

@@ -16,7 +16,7 @@ namespace sigel::sim {
 struct RobotDef {
   std::string model = "quadruped";       // a built-in name, or a path to an MJCF file
   std::vector<std::string> lock_joints;  // joints frozen at their start angle (the stiff leg)
-  std::string torso;                     // measured body; empty = the free-floating root body
+  std::string torso;                     // measured body; empty = the robot's root body
   bool sense_orientation = false;        // add torso pitch and roll channels
   bool sense_contacts = false;           // add one ground-contact channel per foot (leaf body)
   double motor_torque = 0.0;             // of motors sigel adds to a model without actuators; 0 = auto

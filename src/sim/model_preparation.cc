@@ -6,13 +6,16 @@
 #include <unistd.h>
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -118,19 +121,26 @@ double LiftToFloor(const mjModel& m, int root) {
   return std::isfinite(lowest) ? std::max(0.0, -lowest) + 0.01 : 0.0;
 }
 
+// the bytes of a file, or nullopt when it cannot be read
+std::optional<std::string> ReadBytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::stringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
+
 std::string SaveLastXml(const std::string& shown_path) {
   const std::filesystem::path tmp =
       std::filesystem::temp_directory_path() / fmt::format("sigel-model-{}.xml", ::getpid());
   std::array<char, 1024> error{};
   const int ok = mj_saveLastXML(tmp.c_str(), nullptr, error.data(), static_cast<int>(error.size()));
-  std::ifstream in(tmp);
-  std::stringstream text;
-  text << in.rdbuf();
+  const std::string text = ReadBytes(tmp).value_or("");
   std::filesystem::remove(tmp);
-  if (ok == 0 || text.str().empty()) {
+  if (ok == 0 || text.empty()) {
     throw InputError(fmt::format("{}: MuJoCo cannot convert the model: {}", shown_path, error.data()));
   }
-  return text.str();
+  return text;
 }
 
 tinyxml2::XMLElement* FirstOrNewChild(tinyxml2::XMLElement* parent, const char* name) {
@@ -138,31 +148,35 @@ tinyxml2::XMLElement* FirstOrNewChild(tinyxml2::XMLElement* parent, const char* 
   return e != nullptr ? e : parent->InsertNewChildElement(name);
 }
 
-// an in-memory file named as if it stood beside `original`, so relative asset paths resolve
-class StagedFile {
+// files handed to MuJoCo from memory. MuJoCo's VFS keeps a file's name without its folder and
+// looks a file up by that name before it tries the disk.
+class VirtualFiles {
  public:
-  StagedFile(const std::string& original, const std::string& suffix, const std::string& text)
-      : vfs_(std::make_unique<mjVFS>()) {
-    mj_defaultVFS(vfs_.get());
-    const std::filesystem::path source(original);
-    name_ = (source.parent_path() / (source.stem().string() + suffix)).string();
-    if (mj_makeEmptyFileVFS(vfs_.get(), name_.c_str(), static_cast<int>(text.size())) != 0) {
-      throw InputError(fmt::format("{}: cannot stage the prepared model", original));
-    }
-    const int file = mj_findFileVFS(vfs_.get(), name_.c_str());
-    std::copy(text.begin(), text.end(), static_cast<char*>(vfs_->filedata[file]));
-  }
-  StagedFile(const StagedFile&) = delete;
-  StagedFile& operator=(const StagedFile&) = delete;
-  ~StagedFile() { mj_deleteVFS(vfs_.get()); }
+  VirtualFiles() : vfs_(std::make_unique<mjVFS>()) { mj_defaultVFS(vfs_.get()); }
+  VirtualFiles(const VirtualFiles&) = delete;
+  VirtualFiles& operator=(const VirtualFiles&) = delete;
+  ~VirtualFiles() { mj_deleteVFS(vfs_.get()); }
 
-  const std::string& name() const { return name_; }
+  // `shown_path` names the model in errors
+  void Add(const std::string& name, const std::string& bytes, const std::string& shown_path) {
+    if (mj_makeEmptyFileVFS(vfs_.get(), name.c_str(), static_cast<int>(bytes.size())) != 0) {
+      throw InputError(fmt::format("{}: cannot hand \"{}\" to MuJoCo in memory", shown_path, name));
+    }
+    const int file = mj_findFileVFS(vfs_.get(), name.c_str());
+    std::copy(bytes.begin(), bytes.end(), static_cast<char*>(vfs_->filedata[file]));
+  }
   const mjVFS* vfs() const { return vfs_.get(); }
 
  private:
   std::unique_ptr<mjVFS> vfs_;  // large: never on the stack
-  std::string name_;
 };
+
+// a prepared model's in-memory name, as if it stood beside `original`, so that the model's
+// relative asset paths resolve from its folder
+std::string StagedName(const std::string& original, const std::string& suffix) {
+  const std::filesystem::path source(original);
+  return (source.parent_path() / (source.stem().string() + suffix)).string();
+}
 
 std::string PrintXml(const tinyxml2::XMLDocument& doc) {
   tinyxml2::XMLPrinter printer;
@@ -171,16 +185,12 @@ std::string PrintXml(const tinyxml2::XMLDocument& doc) {
 }
 
 // a URDF robot is fixed to the world unless a floating joint frees its root link: add one.
-// Returns the edited text, or "" when the file needs no change (or is left to MuJoCo to reject).
-std::string FreeUrdfBase(const std::string& path) {
-  tinyxml2::XMLDocument doc;
-  if (doc.LoadFile(path.c_str()) != tinyxml2::XML_SUCCESS) return "";
-  tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
-  if (robot == nullptr) return "";
+// Returns whether it did (a URDF with several root links is left to MuJoCo to reject).
+bool FreeUrdfBase(tinyxml2::XMLDocument& doc, tinyxml2::XMLElement* robot) {
   std::set<std::string> children;
   for (auto* j = robot->FirstChildElement("joint"); j != nullptr; j = j->NextSiblingElement("joint")) {
     const char* type = j->Attribute("type");
-    if (type != nullptr && std::string(type) == "floating") return "";
+    if (type != nullptr && std::string(type) == "floating") return false;
     if (auto* child = j->FirstChildElement("child"); child != nullptr && child->Attribute("link") != nullptr) {
       children.insert(child->Attribute("link"));
     }
@@ -189,7 +199,7 @@ std::string FreeUrdfBase(const std::string& path) {
   for (auto* l = robot->FirstChildElement("link"); l != nullptr; l = l->NextSiblingElement("link")) {
     if (const char* name = l->Attribute("name"); name != nullptr && children.count(name) == 0) roots.emplace_back(name);
   }
-  if (roots.size() != 1) return "";
+  if (roots.size() != 1) return false;
   tinyxml2::XMLElement* world = doc.NewElement("link");
   world->SetAttribute("name", "sigel_world");
   robot->InsertFirstChild(world);
@@ -199,7 +209,142 @@ std::string FreeUrdfBase(const std::string& path) {
   joint->InsertNewChildElement("parent")->SetAttribute("link", "sigel_world");
   joint->InsertNewChildElement("child")->SetAttribute("link", roots.front().c_str());
   robot->InsertAfterChild(world, joint);
-  return PrintXml(doc);
+  return true;
+}
+
+std::string Lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+bool IsFile(const std::filesystem::path& p) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(p, ec);
+}
+
+// Finds the files that a URDF's mesh paths mean. MuJoCo 2.2.2 keeps only a mesh path's file name
+// and looks beside the URDF; URDFs write paths relative to themselves, `package://NAME/...` (ROS)
+// or paths that no longer match the folders they ship in.
+class MeshFinder {
+ public:
+  explicit MeshFinder(const std::string& urdf)
+      : urdf_(urdf), dir_(std::filesystem::absolute(urdf).lexically_normal().parent_path()) {}
+
+  // the file, or InputError naming the path and where sigel looked
+  std::filesystem::path Find(const std::string& written) {
+    std::string path = written;
+    if (path.rfind("file://", 0) == 0) path = path.substr(7);
+    std::vector<std::string> looked;
+    std::filesystem::path rest;
+    if (path.rfind("package://", 0) == 0) {
+      // NAME is a folder above the URDF, or a folder beside one of those (a ROS workspace)
+      const std::string spec = path.substr(10);
+      const std::size_t slash = spec.find('/');
+      const std::string package = spec.substr(0, slash);
+      rest = slash == std::string::npos ? "" : spec.substr(slash + 1);
+      for (std::filesystem::path d = dir_;; d = d.parent_path()) {
+        if (d.filename() == package && IsFile(d / rest)) return d / rest;
+        if (IsFile(d / package / rest)) return d / package / rest;
+        if (d == d.parent_path() || d.empty()) break;
+      }
+      looked.push_back(fmt::format("a package folder \"{}\" at or above {}", package, dir_.string()));
+    } else {
+      rest = path;
+      const std::filesystem::path as_written = rest.is_absolute() ? rest : dir_ / rest;
+      if (IsFile(as_written)) return as_written;
+      looked.push_back(as_written.lexically_normal().string());
+    }
+    const std::string name = rest.filename().string();
+    if (!name.empty()) {
+      for (const std::filesystem::path& f : Tree()) {
+        if (Lower(f.filename().string()) == Lower(name)) return f;
+      }
+    }
+    looked.push_back(fmt::format("a file named \"{}\" in {} and its sub-folders", name, dir_.string()));
+    throw InputError(
+        fmt::format("{}: mesh \"{}\" not found; looked for {}", urdf_, written, fmt::join(looked, ", then ")));
+  }
+
+ private:
+  static constexpr int kMaxDepth = 4;
+
+  // the files in the URDF's folder and its sub-folders (hidden ones skipped), nearest first,
+  // each level in name order
+  const std::vector<std::filesystem::path>& Tree() {
+    if (tree_) return *tree_;
+    tree_.emplace();
+    std::vector<std::filesystem::path> level{dir_};
+    for (int depth = 0; depth <= kMaxDepth && !level.empty(); ++depth) {
+      std::vector<std::filesystem::path> next;
+      for (const std::filesystem::path& d : level) {
+        std::vector<std::filesystem::path> files;
+        std::error_code ec;
+        for (const auto& entry : std::filesystem::directory_iterator(d, ec)) {
+          const std::string n = entry.path().filename().string();
+          if (n.empty() || n[0] == '.') continue;
+          std::error_code type_ec;
+          if (entry.is_directory(type_ec)) {
+            next.push_back(entry.path());
+          } else if (entry.is_regular_file(type_ec)) {
+            files.push_back(entry.path());
+          }
+        }
+        std::sort(files.begin(), files.end());
+        tree_->insert(tree_->end(), files.begin(), files.end());
+      }
+      std::sort(next.begin(), next.end());
+      level = std::move(next);
+    }
+    return *tree_;
+  }
+
+  std::string urdf_;
+  std::filesystem::path dir_;
+  std::optional<std::vector<std::filesystem::path>> tree_;
+};
+
+// a URDF made loadable: its edited text and the mesh files it now names
+struct UrdfEdit {
+  std::string text;
+  std::vector<std::pair<std::string, std::filesystem::path>> meshes;  // in-memory name, file
+  bool freed = false;                                                 // a floating base was added
+};
+
+// frees a fixed root link and points every mesh at a found file, under a name of its own (two
+// files of one name in different folders stay apart). nullopt: not readable as a URDF here,
+// left to MuJoCo to report.
+std::optional<UrdfEdit> EditUrdf(const std::string& path) {
+  tinyxml2::XMLDocument doc;
+  if (doc.LoadFile(path.c_str()) != tinyxml2::XML_SUCCESS) return std::nullopt;
+  tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
+  if (robot == nullptr) return std::nullopt;
+  UrdfEdit edit;
+  edit.freed = FreeUrdfBase(doc, robot);
+  MeshFinder finder(path);
+  std::map<std::filesystem::path, std::string> name_of;
+  std::set<std::string> taken;  // lower case: MuJoCo may compare names so
+  for (auto* link = robot->FirstChildElement("link"); link != nullptr; link = link->NextSiblingElement("link")) {
+    for (auto* shape = link->FirstChildElement(); shape != nullptr; shape = shape->NextSiblingElement()) {
+      auto* geometry = shape->FirstChildElement("geometry");
+      auto* mesh = geometry != nullptr ? geometry->FirstChildElement("mesh") : nullptr;
+      const char* written = mesh != nullptr ? mesh->Attribute("filename") : nullptr;
+      if (written == nullptr) continue;
+      const std::filesystem::path file = finder.Find(written).lexically_normal();
+      auto known = name_of.find(file);
+      if (known == name_of.end()) {
+        std::string name = file.filename().string();
+        for (int k = 2; taken.count(Lower(name)) > 0; ++k) {
+          name = fmt::format("{}_{}{}", file.stem().string(), k, file.extension().string());
+        }
+        taken.insert(Lower(name));
+        known = name_of.emplace(file, name).first;
+        edit.meshes.emplace_back(name, file);
+      }
+      mesh->SetAttribute("filename", known->second.c_str());
+    }
+  }
+  edit.text = PrintXml(doc);
+  return edit;
 }
 
 bool IsUrdf(const std::string& path) {
@@ -242,15 +387,22 @@ PreparedModel PrepareModel(const std::string& path, const RobotDef& def) {
   std::lock_guard<std::mutex> lock(mutex);
 
   PreparedModel out;
-  std::unique_ptr<StagedFile> urdf;
-  if (IsUrdf(path)) {
-    const std::string freed = FreeUrdfBase(path);
-    if (!freed.empty()) {
-      urdf = std::make_unique<StagedFile>(path, ".sigel.urdf", freed);
-      out.added_free_base = true;
+  VirtualFiles files;
+  ModelPtr m0;
+  std::optional<UrdfEdit> urdf = IsUrdf(path) ? EditUrdf(path) : std::nullopt;
+  if (urdf) {
+    for (const auto& [name, file] : urdf->meshes) {
+      const std::optional<std::string> bytes = ReadBytes(file);
+      if (!bytes) throw InputError(fmt::format("{}: cannot read mesh file {}", path, file.string()));
+      files.Add(name, *bytes, path);
     }
+    const std::string staged = StagedName(path, ".sigel.urdf");
+    files.Add(staged, urdf->text, path);
+    m0 = LoadXml(staged, path, files.vfs());
+    out.added_free_base = urdf->freed;
+  } else {
+    m0 = LoadXml(path, path, nullptr);
   }
-  ModelPtr m0 = urdf ? LoadXml(urdf->name(), path, urdf->vfs()) : LoadXml(path, path, nullptr);
   if (m0->nbody < 2) throw InputError(fmt::format("{}: the model has no movable body", path));
   out.added_floor = !HasPlane(*m0);
   out.added_actuators = m0->nu == 0;
@@ -324,8 +476,9 @@ PreparedModel PrepareModel(const std::string& path, const RobotDef& def) {
       motor->SetAttribute("ctrlrange", "-1 1");
     }
   }
-  const StagedFile prepared(path, ".sigel.xml", PrintXml(doc));
-  ModelPtr prepared_model = LoadXml(prepared.name(), path, prepared.vfs());
+  const std::string staged = StagedName(path, ".sigel.xml");
+  files.Add(staged, PrintXml(doc), path);
+  ModelPtr prepared_model = LoadXml(staged, path, files.vfs());
   out.root = RobotRoot(*prepared_model, def.torso, path);
   out.model = prepared_model.release();
   return out;

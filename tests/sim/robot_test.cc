@@ -176,6 +176,38 @@ TEST_F(SimTest, UrdfGetsAFreeBaseAFloorAndMotors) {
   EXPECT_NEAR(d->xpos[3 * robot.torso() + 2], 0.05, 0.01);
 }
 
+// the largest distance of a mesh's vertices from its centre (MuJoCo turns meshes to their
+// principal axes; this does not change)
+double MeshRadius(const mjModel& m, const char* mesh) {
+  const int id = mj_name2id(&m, mjOBJ_MESH, mesh);
+  EXPECT_GE(id, 0) << mesh;
+  double w = 0.0;
+  for (int v = m.mesh_vertadr[id]; id >= 0 && v < m.mesh_vertadr[id] + m.mesh_vertnum[id]; ++v) {
+    const float* p = m.mesh_vert + 3 * v;
+    w = std::max(w, std::sqrt(static_cast<double>(p[0] * p[0] + p[1] * p[1] + p[2] * p[2])));
+  }
+  return w;
+}
+
+TEST_F(SimTest, UrdfMeshesAreFoundThroughPackagesSubFoldersAndFileNames) {
+  RobotDef def;
+  def.model = DataPath("mesh_robot/urdf/mesh_robot.urdf");
+  const Robot robot = Robot::Load(def, 0.002);
+  const mjModel& m = robot.model();
+  EXPECT_EQ(robot.name(), "mesh_robot");
+  EXPECT_EQ(std::string(mj_id2name(&m, mjOBJ_BODY, robot.torso())), "base");
+  EXPECT_EQ(robot.actuators().size(), 4u);
+  // package://mesh_robot/meshes/body.stl, meshes/head.stl (in assets/), parts/leg.obj, and the
+  // two feet named foot.stl, kept apart
+  ASSERT_EQ(m.nmesh, 5);
+  // the boxes' half diagonals
+  EXPECT_NEAR(MeshRadius(m, "body"), std::sqrt(0.15 * 0.15 + 0.1 * 0.1 + 0.03 * 0.03), 1e-6);
+  EXPECT_NEAR(MeshRadius(m, "head"), std::sqrt(3 * 0.04 * 0.04), 1e-6);
+  EXPECT_NEAR(MeshRadius(m, "leg"), std::sqrt(2 * 0.015 * 0.015 + 0.05 * 0.05), 1e-6);
+  EXPECT_NEAR(MeshRadius(m, "foot"), std::sqrt(2 * 0.03 * 0.03 + 0.01 * 0.01), 1e-6);
+  EXPECT_NEAR(MeshRadius(m, "foot_2"), std::sqrt(2 * 0.04 * 0.04 + 0.01 * 0.01), 1e-6);
+}
+
 TEST_F(SimTest, MjcfWithoutActuatorsGetsAMotorPerHinge) {
   RobotDef def;
   def.model = DataPath("no_actuators.xml");
@@ -324,7 +356,10 @@ INSTANTIATE_TEST_SUITE_P(
         BrokenModel{"two_robots.xml", "2 root bodies carry actuated joints (\"left\", \"right\"); set robot.torso"},
         BrokenModel{"bad_number_count.xml", "too much data"},
         BrokenModel{"urdf_missing_link.urdf", "URDF joint parent or child missing"},
-        BrokenModel{"urdf_massless_link.urdf", "mass and inertia of moving bodies"}));
+        BrokenModel{"urdf_massless_link.urdf", "mass and inertia of moving bodies"},
+        BrokenModel{"urdf_missing_mesh.urdf",
+                    "mesh \"package://nowhere/meshes/no_such_base.stl\" not found; looked for a package folder "
+                    "\"nowhere\" at or above "}));
 
 TEST_F(SimTest, BadRobotSettingsNameTheirKey) {
   RobotDef def;

@@ -3,13 +3,21 @@
 
 #include <CLI/CLI.hpp>
 
+namespace sigel::sim {
+class Robot;
+}  // namespace sigel::sim
+
 namespace sigel::app {
 
 // sigel vm run | analyse | generate
 void AddVmCommands(CLI::App& app);
 
-// sigel robots, sigel eval
+// sigel robots, sigel eval, sigel check
 void AddSimCommands(CLI::App& app);
+
+// "  start: ..." (how the robot came to rest, sim::DescribeSettle); a robot that did not come to
+// rest is also a warning on stderr
+void PrintStart(const sim::Robot& robot);
 
 // sigel run, status, export
 void AddRunCommands(CLI::App& app);

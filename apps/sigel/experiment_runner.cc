@@ -16,6 +16,7 @@
 
 #include <fmt/format.h>
 
+#include "apps/sigel/commands.h"
 #include "sigel/common/error.h"
 #include "sigel/eval/thread_evaluator.h"
 #include "sigel/evo/evolution.h"
@@ -159,6 +160,7 @@ bool RunExperiment(const config::Experiment& e, store::Store& store, const std::
   fmt::print("experiment {}: {} run(s) x {} generations, population {}, robot {}, {} s episodes, {} workers -> {}\n",
              e.name, e.runs, e.evolution.generations, e.evolution.population, e.robot.model, e.simulation.duration,
              evaluator.workers(), out);
+  if (robot) PrintStart(*robot);
   std::fflush(stdout);
 
   interrupted = 0;

@@ -78,15 +78,6 @@ void Eval(const EvalOptions& o) {
   if (trajectory) fmt::print("trajectory: {} ({} frames)\n", o.trajectory, trajectory->frames());
 }
 
-// torso height after 2 s at rest under zero torque
-double StandingHeight(const sim::Robot& robot) {
-  std::unique_ptr<mjData, void (*)(mjData*)> d(mj_makeData(&robot.model()), mj_deleteData);
-  robot.Reset(*d);
-  const auto steps = static_cast<int>(2.0 / robot.model().opt.timestep);
-  for (int i = 0; i < steps; ++i) mj_step(&robot.model(), d.get());
-  return d->xpos[3 * robot.torso() + 2];
-}
-
 void ListRobots() {
   for (const std::string& name : sim::BuiltinRobotNames()) {
     sim::RobotDef def;
@@ -103,7 +94,7 @@ void ListRobots() {
     fmt::print("  sensor channels: {} joint angles, {} with orientation and foot contacts\n", plain.channels().size(),
                full.channels().size());
     fmt::print("  mass: {:.3f} kg\n", plain.mass());
-    fmt::print("  standing torso height: {:.4f} m\n", StandingHeight(plain));
+    PrintStart(plain);
   }
 }
 
@@ -113,9 +104,17 @@ void CheckExperiment(const std::string& path) {
   fmt::print("{}: ok: experiment \"{}\", {} run(s), robot {} ({} actuators, {} sensor channels), fitness {}\n", path,
              e.name, e.runs, robot.name(), robot.actuators().size(), robot.channels().size(),
              sim::FitnessName(e.fitness.function));
+  PrintStart(robot);
 }
 
 }  // namespace
+
+void PrintStart(const sim::Robot& robot) {
+  const std::string start = sim::DescribeSettle(robot.settle());
+  fmt::print("  start: {}\n", start);
+  std::fflush(stdout);
+  if (robot.settle().warning()) fmt::print(stderr, "sigel: warning: robot {}: {}\n", robot.name(), start);
+}
 
 void AddSimCommands(CLI::App& app) {
   CLI::App* robots_cmd = app.add_subcommand("robots", "list the built-in robots");

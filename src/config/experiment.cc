@@ -160,6 +160,8 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
   robot.Read("model", e.robot.model);
   robot.Read("lock_joints", e.robot.lock_joints);
   robot.Read("torso", e.robot.torso);
+  robot.Read("keyframe", e.robot.keyframe);
+  robot.Read("settle_time", e.robot.settle_time);
   robot.Read("sense_orientation", e.robot.sense_orientation);
   robot.Read("sense_contacts", e.robot.sense_contacts);
   robot.Read("motor_torque", e.robot.motor_torque);
@@ -211,6 +213,10 @@ void Validate(const Experiment& e, const std::string& source) {
   if (e.name.empty()) Bad(source, "name", "must not be empty");
   if (e.robot.model.empty()) Bad(source, "robot.model", "must name a built-in robot or a model file");
   if (e.robot.motor_torque < 0.0) Bad(source, "robot.motor_torque", "must be 0 (automatic) or positive");
+  if (!(e.robot.settle_time >= 0.0 && e.robot.settle_time <= sim::kMaxSettleTime)) {
+    Bad(source, "robot.settle_time",
+        fmt::format("= {}: must be in [0, {}] s (0 = no settling)", e.robot.settle_time, sim::kMaxSettleTime));
+  }
   if (!(e.simulation.timestep > 0.0 && e.simulation.timestep <= 0.1)) {
     Bad(source, "simulation.timestep", fmt::format("= {}: must be in (0, 0.1] s", e.simulation.timestep));
   }
@@ -254,10 +260,10 @@ std::string FormatExperiment(const Experiment& e) {
   std::string out;
   out += fmt::format("name = {}\nseed = {}\nruns = {}\n", str(e.name), e.seed, e.runs);
   out += fmt::format(
-      "\n[robot]\nmodel = {}\nlock_joints = [{}]\ntorso = {}\nsense_orientation = {}\nsense_contacts = {}\n"
-      "motor_torque = {}\n",
-      str(e.robot.model), locks, str(e.robot.torso), e.robot.sense_orientation, e.robot.sense_contacts,
-      e.robot.motor_torque);
+      "\n[robot]\nmodel = {}\nlock_joints = [{}]\ntorso = {}\nkeyframe = {}\nsettle_time = {}\n"
+      "sense_orientation = {}\nsense_contacts = {}\nmotor_torque = {}\n",
+      str(e.robot.model), locks, str(e.robot.torso), str(e.robot.keyframe), e.robot.settle_time,
+      e.robot.sense_orientation, e.robot.sense_contacts, e.robot.motor_torque);
   out += fmt::format("\n[simulation]\ntimestep = {}\nduration = {}\n", e.simulation.timestep, e.simulation.duration);
   const vm::ControllerDef& c = e.controller;
   out += fmt::format(

@@ -10,17 +10,6 @@
 
 namespace sigel::sim {
 
-namespace {
-
-bool AnyWarning(const mjData& d) {
-  for (const mjWarningStat& w : d.warning) {
-    if (w.number > 0) return true;
-  }
-  return false;
-}
-
-}  // namespace
-
 Episode::Episode(const Robot& robot)
     : data_(mj_makeData(&robot.model())), sensors_(robot.channels().size()), hold_until_(robot.actuators().size(), 0) {
   if (!data_) throw InputError(robot.path() + ": MuJoCo could not allocate simulation data");
@@ -68,7 +57,7 @@ EpisodeResult Episode::Run(const Robot& robot, const vm::DecodedProgram& program
       mj_step(&m, &d);
       ++result.steps;
       if (record != nullptr) record->Record(d, sensors_);
-      if (AnyWarning(d)) {
+      if (AnyMujocoWarning(d)) {
         result.end_reason = EndReason::kMujocoWarning;
         valid = false;
         break;

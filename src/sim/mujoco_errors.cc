@@ -31,4 +31,11 @@ std::string TakeMujocoWarning() {
   return w;
 }
 
+bool AnyMujocoWarning(const mjData& d) {
+  for (const mjWarningStat& w : d.warning) {
+    if (w.number > 0) return true;
+  }
+  return false;
+}
+
 }  // namespace sigel::sim

@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -94,7 +96,8 @@ Robot Robot::Load(const RobotDef& def, double timestep) {
     ActuatorInfo info;
     info.name = NameOf(m, mjOBJ_ACTUATOR, a, "actuator");
     info.kind = m.actuator_biastype[a] == mjBIAS_AFFINE ? ActuatorKind::kPosition : ActuatorKind::kForce;
-    if (m.actuator_trntype[a] == mjTRN_JOINT) info.joint = m.actuator_trnid[2 * a];
+    const int trn = m.actuator_trntype[a];
+    if (trn == mjTRN_JOINT || trn == mjTRN_JOINTINPARENT) info.joint = m.actuator_trnid[2 * a];
     if (m.actuator_ctrllimited[a]) {
       info.lo = m.actuator_ctrlrange[2 * a];
       info.hi = m.actuator_ctrlrange[2 * a + 1];
@@ -102,8 +105,6 @@ Robot Robot::Load(const RobotDef& def, double timestep) {
       info.lo = m.jnt_range[2 * info.joint];
       info.hi = m.jnt_range[2 * info.joint + 1];
     }
-    info.rest = info.kind == ActuatorKind::kPosition && info.joint >= 0 ? m.qpos0[m.jnt_qposadr[info.joint]]
-                                                                        : std::clamp(0.0, info.lo, info.hi);
     robot.actuators_.push_back(info);
   }
   if (robot.actuators_.empty()) {
@@ -135,6 +136,19 @@ Robot Robot::Load(const RobotDef& def, double timestep) {
     }
   }
 
+  // the start pose: the keyframe named, else "home", else qpos0
+  const int key = mj_name2id(&m, mjOBJ_KEY, def.keyframe.empty() ? "home" : def.keyframe.c_str());
+  if (!def.keyframe.empty() && key < 0) {
+    std::vector<std::string> keys;
+    for (int k = 0; k < m.nkey; ++k) {
+      if (const char* n = mj_id2name(&m, mjOBJ_KEY, k); n != nullptr && *n != '\0') keys.push_back(n);
+    }
+    throw InputError(
+        fmt::format("{}: robot.keyframe = \"{}\": no such keyframe ({})", robot.path_, def.keyframe,
+                    keys.empty() ? "the model names none" : fmt::format("keyframes: {}", fmt::join(keys, ", "))));
+  }
+  const mjtNum* start_qpos = key >= 0 ? m.key_qpos + static_cast<std::ptrdiff_t>(key) * m.nq : m.qpos0;
+
   // the stiff leg: zero range at the start angle, and no drive on those joints
   for (const std::string& joint : def.lock_joints) {
     const int j = mj_name2id(&m, mjOBJ_JOINT, joint.c_str());
@@ -142,7 +156,7 @@ Robot Robot::Load(const RobotDef& def, double timestep) {
       throw InputError(
           fmt::format("{}: robot.lock_joints: \"{}\" is no hinge or slide joint of the model", robot.path_, joint));
     }
-    const double q0 = m.qpos0[m.jnt_qposadr[j]];
+    const double q0 = start_qpos[m.jnt_qposadr[j]];
     m.jnt_limited[j] = 1;
     m.jnt_range[2 * j] = q0;
     m.jnt_range[2 * j + 1] = q0;
@@ -156,14 +170,123 @@ Robot Robot::Load(const RobotDef& def, double timestep) {
     }
     robot.locked_joints_.push_back(j);
   }
-  robot.home_key_ = mj_name2id(&m, mjOBJ_KEY, "home");
+  robot.ComputeStartState(key, def.settle_time);
   return robot;
+}
+
+void Robot::ComputeStartState(int key, double settle_time) {
+  const mjModel& m = *model_;
+  std::unique_ptr<mjData, void (*)(mjData*)> owned(mj_makeData(&m), mj_deleteData);
+  if (!owned) throw InputError(path_ + ": MuJoCo could not allocate simulation data");
+  mjData& d = *owned;
+  settle_ = SettleReport{};
+  settle_.pose = key >= 0 ? fmt::format("keyframe \"{}\"", mj_id2name(&m, mjOBJ_KEY, key)) : "qpos0";
+  try {
+    mj_resetData(&m, &d);
+    if (key >= 0) mj_resetDataKeyframe(&m, &d, key);
+    mj_forward(&m, &d);
+  } catch (const MujocoError& e) {
+    throw InputError(fmt::format("{}: MuJoCo cannot compute the start pose: {}", path_, e.what()));
+  }
+
+  // idle controls: a force actuator rests at 0, a position actuator holds the start pose (the
+  // keyframe's ctrl where it gives one; MuJoCo stores an absent ctrl as zeros)
+  bool key_ctrl = false;
+  for (int a = 0; key >= 0 && a < m.nu; ++a) key_ctrl = key_ctrl || m.key_ctrl[key * m.nu + a] != 0.0;
+  for (int a = 0; a < m.nu; ++a) {
+    ActuatorInfo& info = actuators_[static_cast<std::size_t>(a)];
+    double rest = 0.0;
+    if (info.kind == ActuatorKind::kPosition) {
+      // the control at which gain * ctrl + bias0 + bias1 * length is no force
+      const double gain = m.actuator_gainprm[a * mjNGAIN];
+      const double* bias = m.actuator_biasprm + a * mjNBIAS;
+      if (key_ctrl) {
+        rest = m.key_ctrl[key * m.nu + a];
+      } else if (gain != 0.0) {
+        rest = -(bias[0] + bias[1] * d.actuator_length[a]) / gain;
+      }
+    }
+    info.rest = std::clamp(rest, std::min(info.lo, info.hi), std::max(info.lo, info.hi));
+    d.ctrl[a] = info.rest;
+    // a filtered actuator starts at its rest output
+    if (m.actuator_dyntype[a] == mjDYN_FILTER && a - (m.nu - m.na) >= 0) d.act[a - (m.nu - m.na)] = info.rest;
+  }
+  auto keep = [&] {
+    start_qpos_.assign(d.qpos, d.qpos + m.nq);
+    start_qvel_.assign(d.qvel, d.qvel + m.nv);
+    start_act_.assign(d.act, d.act + m.na);
+    start_mocap_pos_.assign(d.mocap_pos, d.mocap_pos + 3 * m.nmocap);
+    start_mocap_quat_.assign(d.mocap_quat, d.mocap_quat + 4 * m.nmocap);
+  };
+  keep();
+
+  // settle: idle until every degree of freedom of the robot has been slow for kRestSeconds
+  settle_.ran = settle_time > 0.0;
+  const int root = m.body_rootid[torso_];
+  const auto steps = static_cast<std::int64_t>(std::llround(settle_time / m.opt.timestep));
+  const auto calm_steps = std::max<std::int64_t>(1, std::llround(kRestSeconds / m.opt.timestep));
+  std::int64_t calm = 0;
+  TakeMujocoWarning();
+  try {
+    for (std::int64_t k = 0; k < steps && !settle_.at_rest; ++k) {
+      mj_step(&m, &d);
+      if (AnyMujocoWarning(d)) {
+        settle_.failure = "MuJoCo warned: " + TakeMujocoWarning();
+        break;
+      }
+      const mjtNum* p = d.xpos + 3 * torso_;
+      if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
+        settle_.failure = "the state became non-finite";
+        break;
+      }
+      settle_.max_speed = 0.0;
+      int fastest = -1;
+      for (int v = 0; v < m.nv; ++v) {
+        if (m.body_rootid[m.dof_bodyid[v]] != root || std::abs(d.qvel[v]) <= settle_.max_speed) continue;
+        settle_.max_speed = std::abs(d.qvel[v]);
+        fastest = v;
+      }
+      if (fastest >= 0) {
+        const int j = m.dof_jntid[fastest];
+        settle_.fastest = fmt::format("joint {}", NameOf(m, mjOBJ_JOINT, j, "joint"));
+        settle_.fastest_linear =
+            m.jnt_type[j] == mjJNT_SLIDE || (m.jnt_type[j] == mjJNT_FREE && fastest - m.jnt_dofadr[j] < 3);
+      }
+      calm = settle_.max_speed < kRestSpeed ? calm + 1 : 0;
+      settle_.at_rest = calm >= calm_steps;
+    }
+  } catch (const MujocoError& e) {
+    settle_.failure = e.what();
+  }
+  TakeMujocoWarning();
+  settle_.seconds = d.time;
+  if (settle_.failure.empty()) keep();
+  Reset(d);
+  settle_.torso_height = d.xpos[3 * torso_ + 2];
+}
+
+std::string DescribeSettle(const SettleReport& r) {
+  const std::string height = fmt::format("torso height {:.3f} m", r.torso_height);
+  if (!r.ran) return fmt::format("{}, not settled (robot.settle_time = 0), {}", r.pose, height);
+  if (!r.failure.empty()) {
+    return fmt::format("{}, could not settle after {:.2f} s ({}), so starts unsettled at {}", r.pose, r.seconds,
+                       r.failure, height);
+  }
+  if (!r.at_rest) {
+    return fmt::format("{}, did not come to rest in {:.3g} s (max speed {:.3g} {} at {}), {}", r.pose, r.seconds,
+                       r.max_speed, r.fastest_linear ? "m/s" : "rad/s", r.fastest, height);
+  }
+  return fmt::format("{}, settled in {:.2f} s at {}", r.pose, r.seconds, height);
 }
 
 void Robot::Reset(mjData& data) const {
   const mjModel& m = *model_;
   mj_resetData(&m, &data);
-  if (home_key_ >= 0) mj_resetDataKeyframe(&m, &data, home_key_);
+  std::copy(start_qpos_.begin(), start_qpos_.end(), data.qpos);
+  std::copy(start_qvel_.begin(), start_qvel_.end(), data.qvel);
+  std::copy(start_act_.begin(), start_act_.end(), data.act);
+  std::copy(start_mocap_pos_.begin(), start_mocap_pos_.end(), data.mocap_pos);
+  std::copy(start_mocap_quat_.begin(), start_mocap_quat_.end(), data.mocap_quat);
   for (std::size_t a = 0; a < actuators_.size(); ++a) data.ctrl[a] = actuators_[a].rest;
   mj_forward(&m, &data);
 }

@@ -52,7 +52,7 @@ check "bad controller names key" grep -q "controller.register_bits = 17" "$tmp/e
 for r in hopper caterpillar biped tripod quadruped hexapod; do
   check "robots lists $r" grep -q "^$r$" "$tmp/robots.txt"
 done
-check "robots shows standing height" grep -q "standing torso height: 0.18" "$tmp/robots.txt"
+check "robots shows the settled start" grep -q "start: qpos0, settled in [0-9.]* s at torso height 0.18" "$tmp/robots.txt"
 "$sigel" eval quadruped "$src/experiments/programs/oscillator.txt" --duration 10 --json >"$tmp/eval.json"
 check "eval exits 0" test $? -eq 0
 distance=$(sed -E 's/.*"distance":([0-9.e+-]+).*/\1/' "$tmp/eval.json")
@@ -70,6 +70,11 @@ check "unknown fitness exits 1" test $? -eq 1
 printf '[robot]\nmodel = "tripod"\n[evolution]\npopulation = 20\n' >"$tmp/exp.toml"
 "$sigel" check "$tmp/exp.toml" >"$tmp/check.txt"
 check "check accepts a valid experiment" grep -q "ok: .*robot tripod" "$tmp/check.txt"
+check "check reports the settle" grep -q "^  start: qpos0, settled in [0-9.]* s at torso height 0.18" "$tmp/check.txt"
+printf '[robot]\nmodel = "%s"\nsettle_time = 0.5\n' "$src/tests/data/swinging.xml" >"$tmp/swing.toml"
+"$sigel" check "$tmp/swing.toml" >"$tmp/check.txt" 2>"$tmp/err.txt"
+check "a robot that does not come to rest passes check" test $? -eq 0
+check "... with a warning" grep -q "^sigel: warning: robot swinging: qpos0, did not come to rest in 0.5 s" "$tmp/err.txt"
 printf '[robot]\nmodel = "tripod"\nlegs = 3\n' >"$tmp/bad.toml"
 "$sigel" check "$tmp/bad.toml" 2>"$tmp/err.txt"
 check "check rejects an unknown key" grep -q "bad.toml:3: robot.legs: unknown key" "$tmp/err.txt"

@@ -73,6 +73,8 @@ TEST(Experiment, FormattingRoundTripsEveryParameter) {
   Experiment e = ParseExperiment(kDesignExample, "exp.toml");
   e.robot.lock_joints = {"leg1_knee", "a \"quoted\" name"};
   e.robot.sense_contacts = true;
+  e.robot.keyframe = "standing";
+  e.robot.settle_time = 0.75;
   e.simulation.timestep = 0.01 + 0.02;  // not a short decimal
   e.evolution.segment_swap = 0.25;
   e.fitness.function = sim::FitnessFunction::kAdaptive;
@@ -82,6 +84,8 @@ TEST(Experiment, FormattingRoundTripsEveryParameter) {
   const Experiment back = ParseExperiment(text, "resolved.toml");
   EXPECT_EQ(FormatExperiment(back), text);
   EXPECT_EQ(back.robot.lock_joints, e.robot.lock_joints);
+  EXPECT_EQ(back.robot.keyframe, "standing");
+  EXPECT_EQ(back.robot.settle_time, 0.75);
   EXPECT_EQ(back.simulation.timestep, e.simulation.timestep);
   EXPECT_EQ(back.controller.language, e.controller.language);
   EXPECT_EQ(back.fitness.function, sim::FitnessFunction::kAdaptive);
@@ -90,6 +94,8 @@ TEST(Experiment, FormattingRoundTripsEveryParameter) {
 TEST(Experiment, EmptyFileGivesTheDefaults) {
   const Experiment e = ParseExperiment("", "exp.toml");
   EXPECT_EQ(e.robot.model, "quadruped");
+  EXPECT_EQ(e.robot.keyframe, "");
+  EXPECT_EQ(e.robot.settle_time, 2.0);
   EXPECT_EQ(e.evolution.population, 100);
   EXPECT_TRUE(e.controller.language.Allows(vm::Opcode::kJmp));  // no table: every instruction
 }
@@ -117,6 +123,10 @@ TEST(Experiment, BadValuesNameTheKey) {
   EXPECT_NE(ErrorOf("[init]\nimport_fraction = 0.5\n").find("init.import"), std::string::npos);
   EXPECT_NE(ErrorOf("[robot]\nlock_joints = [1, 2]\n").find("robot.lock_joints: expected an array of strings"),
             std::string::npos);
+  EXPECT_EQ(ErrorOf("[robot]\nsettle_time = -1\n"),
+            "exp.toml: robot.settle_time: = -1: must be in [0, 600] s (0 = no settling)");
+  EXPECT_EQ(ErrorOf("[robot]\nsettle_time = \"long\"\n"), "exp.toml:2: robot.settle_time: expected a number");
+  EXPECT_EQ(ErrorOf("[robot]\nkeyframe = 1\n"), "exp.toml:2: robot.keyframe: expected a string");
   EXPECT_NE(ErrorOf("name = \"x\"\nname = \"y\"\n").find("exp.toml: TOML syntax error"), std::string::npos);
   EXPECT_NE(ErrorOf("[controller]\nmove_time = 0\n").find("controller.move_time"), std::string::npos);
 }

@@ -1,4 +1,5 @@
-<!-- a robot whose keyframe "home" places it higher and bends its joint: the start pose -->
+<!-- a robot whose keyframe "home" places it in the air and bends its joint: the start pose, from
+     which it settles on the floor; "crouch" is another pose -->
 <mujoco model="keyframe_home">
   <compiler angle="radian"/>
   <worldbody>
@@ -14,6 +15,7 @@
   </worldbody>
   <keyframe>
     <key name="home" qpos="0 0 0.3 1 0 0 0 0.5"/>
+    <key name="crouch" qpos="0 0 0.2 1 0 0 0 -0.5"/>
   </keyframe>
   <actuator>
     <motor joint="flap" ctrllimited="true" ctrlrange="-1 1"/>

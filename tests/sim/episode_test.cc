@@ -127,6 +127,9 @@ TEST(Episode, BlowUpsEndWithAFlagNeverACrash) {
   EXPECT_LT(r1.steps, 200);
   def.model = DataPath("tiny_stack.xml");
   const Robot tiny = Robot::Load(def, 0.002);
+  // MuJoCo gave up while settling, so the unsettled pose is the start
+  EXPECT_NE(tiny.settle().failure.find("MuJoCo"), std::string::npos) << tiny.settle().failure;
+  EXPECT_TRUE(tiny.settle().warning());
   Episode e2(tiny);
   const EpisodeResult r2 = e2.Run(tiny, DecodeText("LOAD 0,127\nMOVE 1\n"), sim, FitnessDef{});
   EXPECT_EQ(r2.end_reason, EndReason::kMujocoError);
@@ -144,8 +147,8 @@ TEST_F(SimTest, TrajectoryRecordsPosesAtItsFrameRate) {
   EXPECT_EQ(frames.frames(), 51u);  // t = 0, 0.04, ..., 2.0
   EXPECT_EQ(frames.traced_steps(), 0u);
   EXPECT_EQ(frames.poses().size(), 51u * 2 * 7);
-  EXPECT_NEAR(frames.poses()[2], 0.026, 1e-9);  // torso z at the start pose
-  EXPECT_NEAR(frames.poses()[3], 1.0, 1e-9);    // quaternion w
+  EXPECT_DOUBLE_EQ(frames.poses()[2], robot.settle().torso_height);  // torso z of the (settled) start
+  EXPECT_NEAR(frames.poses()[3], 1.0, 1e-9);                         // quaternion w
 }
 
 }  // namespace

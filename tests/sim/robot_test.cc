@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "sigel/common/error.h"
@@ -246,23 +247,123 @@ TEST_F(SimTest, PositionAndMotorActuatorsBothFollowMove) {
   EXPECT_NEAR(trace.sensors()[last * 2], 0.9, 0.02);
 }
 
-TEST_F(SimTest, StartPoseIsTheHomeKeyframe) {
+// the start state Reset gives
+struct Start {
+  std::vector<double> qpos, qvel;
+  double torso_z = 0.0;
+};
+
+Start StartOf(const Robot& robot) {
+  DataPtr d(mj_makeData(&robot.model()));
+  robot.Reset(*d);
+  return {{d->qpos, d->qpos + robot.model().nq}, {d->qvel, d->qvel + robot.model().nv}, d->xpos[3 * robot.torso() + 2]};
+}
+
+TEST_F(SimTest, StartPoseIsTheKeyframeNamedElseHomeElseQpos0) {
+  RobotDef def;
+  def.model = DataPath("keyframe_home.xml");
+  def.settle_time = 0.0;  // the pose itself
+  const Robot home = Robot::Load(def, 0.002);
+  EXPECT_EQ(home.settle().pose, "keyframe \"home\"");
+  EXPECT_FALSE(home.settle().ran);
+  EXPECT_DOUBLE_EQ(StartOf(home).torso_z, 0.3);
+  EXPECT_DOUBLE_EQ(StartOf(home).qpos[7], 0.5);
+  DataPtr d(mj_makeData(&home.model()));
+  home.Reset(*d);
+  std::vector<double> s(home.channels().size());
+  home.ReadSensors(*d, s);
+  EXPECT_DOUBLE_EQ(s[0], 0.75);  // (0.5 + 1) / 2
+  def.keyframe = "crouch";
+  const Robot crouch = Robot::Load(def, 0.002);
+  EXPECT_EQ(crouch.settle().pose, "keyframe \"crouch\"");
+  EXPECT_DOUBLE_EQ(StartOf(crouch).qpos[7], -0.5);
+  def.keyframe = "jump";
+  try {
+    Robot::Load(def, 0.002);
+    FAIL() << "loaded";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              def.model + ": robot.keyframe = \"jump\": no such keyframe (keyframes: home, crouch)");
+  }
+  // without a keyframe, qpos0
+  def.model = DataPath("no_actuators.xml");
+  def.keyframe = "";
+  const Robot plain = Robot::Load(def, 0.002);
+  EXPECT_EQ(plain.settle().pose, "qpos0");
+  EXPECT_DOUBLE_EQ(StartOf(plain).torso_z, 0.1);
+}
+
+TEST_F(SimTest, ARobotInTheAirSettlesOnTheFloorBeforeItsFirstEpisode) {
   RobotDef def;
   def.model = DataPath("keyframe_home.xml");
   const Robot robot = Robot::Load(def, 0.002);
-  DataPtr d(mj_makeData(&robot.model()));
-  robot.Reset(*d);
-  EXPECT_DOUBLE_EQ(d->xpos[3 * robot.torso() + 2], 0.3);
-  EXPECT_DOUBLE_EQ(d->qpos[7], 0.5);
-  std::vector<double> s(robot.channels().size());
-  robot.ReadSensors(*d, s);
-  EXPECT_DOUBLE_EQ(s[0], 0.75);  // (0.5 + 1) / 2
-  // without the keyframe, qpos0
-  def.model = DataPath("no_actuators.xml");
-  const Robot plain = Robot::Load(def, 0.002);
-  DataPtr d2(mj_makeData(&plain.model()));
-  plain.Reset(*d2);
-  EXPECT_DOUBLE_EQ(d2->xpos[3 * plain.torso() + 2], 0.1);
+  const SettleReport& r = robot.settle();
+  EXPECT_TRUE(r.ran);
+  EXPECT_TRUE(r.at_rest);
+  EXPECT_FALSE(r.warning());
+  EXPECT_GT(r.seconds, 0.2);  // falling 0.25 m takes that long
+  EXPECT_LT(r.seconds, 2.0);
+  const Start start = StartOf(robot);
+  EXPECT_NEAR(start.torso_z, 0.05, 0.005);  // the box rests on its half height
+  EXPECT_DOUBLE_EQ(r.torso_height, start.torso_z);
+  for (double v : start.qvel) EXPECT_LT(std::abs(v), kRestSpeed);
+  EXPECT_EQ(
+      DescribeSettle(r).rfind(fmt::format("keyframe \"home\", settled in {:.2f} s at torso height 0.05", r.seconds), 0),
+      0u)
+      << DescribeSettle(r);
+  // the settled height is the reference of the height band: standing still stays inside it
+  Episode episode(robot);
+  SimulationDef sim;
+  sim.duration = 3.0;
+  FitnessDef fitness;
+  fitness.height_band = 0.01;
+  EXPECT_EQ(episode.Run(robot, DecodeText("LOAD 0,0\n"), sim, fitness).end_reason, EndReason::kDuration);
+}
+
+TEST_F(SimTest, TheSettledStartIsThePureResultOfModelAndSettings) {
+  RobotDef def;
+  def.model = DataPath("keyframe_home.xml");
+  const Start a = StartOf(Robot::Load(def, 0.002));
+  const Start b = StartOf(Robot::Load(def, 0.002));
+  EXPECT_EQ(a.qpos, b.qpos);  // bit for bit
+  EXPECT_EQ(a.qvel, b.qvel);
+  def.settle_time = 0.1;  // a shorter settle ends elsewhere
+  EXPECT_NE(StartOf(Robot::Load(def, 0.002)).qpos, a.qpos);
+}
+
+TEST_F(SimTest, PositionActuatorsIdleAtTheStartPoseOrTheKeyframesCtrl) {
+  RobotDef def;
+  def.model = DataPath("servo_pose.xml");
+  const Robot home = Robot::Load(def, 0.002);
+  ASSERT_EQ(home.actuators().size(), 2u);
+  EXPECT_DOUBLE_EQ(home.actuators()[0].rest, 0.4);
+  EXPECT_DOUBLE_EQ(home.actuators()[1].rest, -0.3);
+  EXPECT_TRUE(home.settle().at_rest);
+  EXPECT_NEAR(StartOf(home).qpos[7], 0.4, 0.01);  // held, not pulled back to qpos0
+  EXPECT_NEAR(StartOf(home).qpos[8], -0.3, 0.01);
+  def.keyframe = "reach";
+  const Robot reach = Robot::Load(def, 0.002);
+  EXPECT_DOUBLE_EQ(reach.actuators()[0].rest, 0.2);
+  EXPECT_DOUBLE_EQ(reach.actuators()[1].rest, 0.7);
+  EXPECT_NEAR(StartOf(reach).qpos[8], 0.7, 0.01);  // settled at the keyframe's ctrl
+  // a force actuator idles at 0
+  def.model = DataPath("position_servo.xml");
+  def.keyframe = "";
+  EXPECT_DOUBLE_EQ(Robot::Load(def, 0.002).actuators()[1].rest, 0.0);
+}
+
+TEST_F(SimTest, ARobotThatDoesNotComeToRestIsAWarningNotAnError) {
+  RobotDef def;
+  def.model = DataPath("swinging.xml");
+  def.settle_time = 0.5;
+  const Robot robot = Robot::Load(def, 0.002);
+  EXPECT_FALSE(robot.settle().at_rest);
+  EXPECT_TRUE(robot.settle().warning());
+  EXPECT_DOUBLE_EQ(robot.settle().seconds, 0.5);
+  EXPECT_NE(DescribeSettle(robot.settle()).find("qpos0, did not come to rest in 0.5 s (max speed "), std::string::npos)
+      << DescribeSettle(robot.settle());
+  EXPECT_NE(DescribeSettle(robot.settle()).find(" rad/s at joint swing), torso height 1.000 m"), std::string::npos)
+      << DescribeSettle(robot.settle());
 }
 
 TEST_F(SimTest, APlanarRootKeepsItsOwnJointsAndIsTheTorso) {
@@ -279,6 +380,17 @@ TEST_F(SimTest, APlanarRootKeepsItsOwnJointsAndIsTheTorso) {
   robot.Reset(*d);
   for (int i = 0; i < 1000; ++i) mj_step(&m, d.get());
   EXPECT_GT(d->xpos[3 * robot.torso() + 2], 0.15);
+}
+
+TEST_F(SimTest, ARootWithoutJointsIsFreedAndSettlesOnTheFloor) {
+  RobotDef def;
+  def.model = DataPath("fixed_base.xml");
+  const Robot robot = Robot::Load(def, 0.002);
+  const mjModel& m = robot.model();
+  EXPECT_EQ(std::string(mj_id2name(&m, mjOBJ_JOINT, m.body_jntadr[robot.torso()])), "sigel_base");
+  EXPECT_EQ(m.jnt_type[m.body_jntadr[robot.torso()]], mjJNT_FREE);
+  EXPECT_TRUE(robot.settle().at_rest);
+  EXPECT_NEAR(robot.settle().torso_height, 0.1, 0.005);  // on its legs: 0.1 m long, hinged at the chassis
 }
 
 TEST_F(SimTest, OfTwoFreeBodiesTheTorsoIsTheOneWithTheActuatedJoints) {

@@ -1,6 +1,8 @@
 // MuJoCo must never end the process: its error and warning callbacks are routed here.
 #pragma once
 
+#include <mujoco/mujoco.h>
+
 #include <stdexcept>
 #include <string>
 
@@ -18,5 +20,8 @@ void InstallMujocoHandlers();
 
 // the last MuJoCo warning issued on this thread since the last call, then cleared
 std::string TakeMujocoWarning();
+
+// MuJoCo counted a warning in `d` (e.g. it reset a diverging state)
+bool AnyMujocoWarning(const mjData& d);
 
 }  // namespace sigel::sim

@@ -17,10 +17,15 @@ struct RobotDef {
   std::string model = "quadruped";       // a built-in name, or a path to an MJCF file
   std::vector<std::string> lock_joints;  // joints frozen at their start angle (the stiff leg)
   std::string torso;                     // measured body; empty = the robot's root body
+  std::string keyframe;                  // start pose; empty = the keyframe "home" if any, else qpos0
+  double settle_time = 2.0;              // s of idle simulation to come to rest before the start; 0 = off
   bool sense_orientation = false;        // add torso pitch and roll channels
   bool sense_contacts = false;           // add one ground-contact channel per foot (leaf body)
   double motor_torque = 0.0;             // of motors sigel adds to a model without actuators; 0 = auto
 };
+
+// largest settle_time accepted, s
+inline constexpr double kMaxSettleTime = 600.0;
 
 // --- what the controller sees and drives -------------------------------------
 
@@ -31,7 +36,7 @@ struct ActuatorInfo {
   ActuatorKind kind = ActuatorKind::kForce;
   double lo = -1.0;  // control range that MOVE's [-1, 1] maps onto
   double hi = 1.0;
-  double rest = 0.0;  // control when idle: 0 for force, the start angle for position
+  double rest = 0.0;  // control when idle: 0 for force; for position, the start angle (or keyframe ctrl)
   int joint = -1;     // transmission joint, -1 if none
 };
 
@@ -44,6 +49,33 @@ struct SensorChannel {
   double lo = 0.0;
   double hi = 0.0;
 };
+
+// --- the start state ---------------------------------------------------------
+
+// At rest: every degree of freedom of the robot slower than kRestSpeed (rad/s or m/s) for
+// kRestSeconds of simulated time.
+inline constexpr double kRestSpeed = 0.05;
+inline constexpr double kRestSeconds = 0.2;
+
+// how the start state came about: the start pose, then idle simulation until the robot is at
+// rest or settle_time runs out (computed once, when the robot is loaded)
+struct SettleReport {
+  std::string pose;             // "keyframe \"home\"" or "qpos0"
+  bool ran = false;             // settle_time > 0
+  bool at_rest = false;         // it came to rest in time
+  double seconds = 0.0;         // simulated
+  double torso_height = 0.0;    // of the start state, m
+  double max_speed = 0.0;       // of the fastest degree of freedom at the end
+  std::string fastest;          // that degree of freedom: "joint NAME" or "the free root"
+  bool fastest_linear = false;  // m/s, not rad/s
+  std::string failure;          // MuJoCo gave up while settling: the unsettled pose is the start
+
+  // did not come to rest, or could not settle
+  bool warning() const { return ran && (!at_rest || !failure.empty()); }
+};
+
+// one line: `keyframe "home", settled in 0.62 s at torso height 0.310 m`, or what went wrong
+std::string DescribeSettle(const SettleReport& r);
 
 // --- the robot --------------------------------------------------------------
 
@@ -61,7 +93,9 @@ class Robot {
   std::span<const SensorChannel> channels() const { return channels_; }
   std::span<const int> locked_joints() const { return locked_joints_; }
 
-  // mj_resetData, start pose (keyframe "home" if present), idle controls, mj_forward
+  const SettleReport& settle() const { return settle_; }
+
+  // mj_resetData, the start state (settled), idle controls, mj_forward; allocates nothing
   void Reset(mjData& data) const;
 
   // one reading in [0, 1] per channel
@@ -75,15 +109,20 @@ class Robot {
     void operator()(mjModel* m) const { mj_deleteModel(m); }
   };
 
+  // idle controls at the start pose, then the settle; fills settle_ and start_*
+  void ComputeStartState(int key, double settle_time);
+
   std::unique_ptr<mjModel, ModelDeleter> model_;
   std::string name_;
   std::string path_;
   int torso_ = -1;
-  int home_key_ = -1;
   double mass_ = 0.0;
   std::vector<ActuatorInfo> actuators_;
   std::vector<SensorChannel> channels_;
   std::vector<int> locked_joints_;
+  SettleReport settle_;
+  // the start state of every episode
+  std::vector<mjtNum> start_qpos_, start_qvel_, start_act_, start_mocap_pos_, start_mocap_quat_;
 };
 
 // --- built-in robots --------------------------------------------------------

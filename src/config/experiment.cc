@@ -164,6 +164,13 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
   robot.Read("settle_time", e.robot.settle_time);
   robot.Read("sense_orientation", e.robot.sense_orientation);
   robot.Read("sense_contacts", e.robot.sense_contacts);
+  std::string added{sim::AddedActuatorsName(e.robot.add_actuators)};
+  robot.Read("add_actuators", added);
+  try {
+    e.robot.add_actuators = sim::ParseAddedActuators(added);
+  } catch (const InputError&) {
+    robot.Fail("add_actuators", fmt::format("\"{}\" is unknown; one of torque, position", added));
+  }
   robot.Read("motor_torque", e.robot.motor_torque);
   robot.RejectUnknown();
 
@@ -261,9 +268,10 @@ std::string FormatExperiment(const Experiment& e) {
   out += fmt::format("name = {}\nseed = {}\nruns = {}\n", str(e.name), e.seed, e.runs);
   out += fmt::format(
       "\n[robot]\nmodel = {}\nlock_joints = [{}]\ntorso = {}\nkeyframe = {}\nsettle_time = {}\n"
-      "sense_orientation = {}\nsense_contacts = {}\nmotor_torque = {}\n",
+      "sense_orientation = {}\nsense_contacts = {}\nadd_actuators = {}\nmotor_torque = {}\n",
       str(e.robot.model), locks, str(e.robot.torso), str(e.robot.keyframe), e.robot.settle_time,
-      e.robot.sense_orientation, e.robot.sense_contacts, e.robot.motor_torque);
+      e.robot.sense_orientation, e.robot.sense_contacts,
+      str(std::string(sim::AddedActuatorsName(e.robot.add_actuators))), e.robot.motor_torque);
   out += fmt::format("\n[simulation]\ntimestep = {}\nduration = {}\n", e.simulation.timestep, e.simulation.duration);
   const vm::ControllerDef& c = e.controller;
   out += fmt::format(

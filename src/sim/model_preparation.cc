@@ -15,6 +15,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <numbers>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -119,6 +120,24 @@ double LiftToFloor(const mjModel& m, int root) {
     lowest = std::min(lowest, d->geom_xpos[3 * g + 2] - m.geom_rbound[g]);
   }
   return std::isfinite(lowest) ? std::max(0.0, -lowest) + 0.01 : 0.0;
+}
+
+// An added position servo reaches its force limit at this error (rad, or m for a slide).
+constexpr double kServoError = 0.25;
+
+struct ServoGains {
+  double kp = 0.0;  // N·m/rad (N/m)
+  double kv = 0.0;  // N·m·s/rad (N·s/m)
+};
+
+// the gains of a servo of force limit `force` on joint j: full force at kServoError, but no
+// stiffer than the timestep integrates stably for the joint's own inertia (at qpos0, armature
+// included: omega h <= 0.5), and critically damped for that inertia
+ServoGains ServoGainsFor(const mjModel& m, int j, double force, double timestep) {
+  const double inertia = m.dof_M0[m.jnt_dofadr[j]];
+  const double stable = inertia * (0.5 / timestep) * (0.5 / timestep);
+  const double kp = inertia > 0.0 ? std::min(force / kServoError, stable) : force / kServoError;
+  return {kp, 2.0 * std::sqrt(kp * std::max(inertia, 0.0))};
 }
 
 // the bytes of a file, or nullopt when it cannot be read
@@ -380,7 +399,7 @@ int RobotRoot(const mjModel& m, const std::string& torso, const std::string& pat
   return *roots.begin();
 }
 
-PreparedModel PrepareModel(const std::string& path, const RobotDef& def) {
+PreparedModel PrepareModel(const std::string& path, const RobotDef& def, double timestep) {
   InstallMujocoHandlers();
   // mj_saveLastXML reads MuJoCo's global copy of the last parsed file
   static std::mutex mutex;
@@ -413,14 +432,14 @@ PreparedModel PrepareModel(const std::string& path, const RobotDef& def) {
   }
   out.root = RobotRoot(*m0, def.torso, path);
   // the robot's hinge and slide joints, which get the added actuators
-  std::vector<std::string> joints;
+  std::vector<int> joints;
   for (int j = 0; j < m0->njnt && out.added_actuators; ++j) {
     if (!IsHingeOrSlide(*m0, j) || m0->body_rootid[m0->jnt_bodyid[j]] != out.root) continue;
     const char* name = mj_id2name(m0.get(), mjOBJ_JOINT, j);
     if (name == nullptr || *name == '\0') {
       throw InputError(fmt::format("{}: joint {} has no name, so sigel cannot attach a motor to it", path, j));
     }
-    joints.emplace_back(name);
+    joints.push_back(j);
   }
   // only a root without any degree of freedom is welded to the world: free it
   const bool free_in_mjcf = m0->body_jntnum[out.root] == 0;
@@ -467,13 +486,33 @@ PreparedModel PrepareModel(const std::string& path, const RobotDef& def) {
   }
   if (out.added_actuators) {
     tinyxml2::XMLElement* actuators = FirstOrNewChild(root, "actuator");
-    for (const std::string& joint : joints) {
-      tinyxml2::XMLElement* motor = actuators->InsertNewChildElement("motor");
-      motor->SetAttribute("name", ("sigel_motor_" + joint).c_str());
-      motor->SetAttribute("joint", joint.c_str());
-      motor->SetAttribute("gear", fmt::format("{}", torque).c_str());
-      motor->SetAttribute("ctrllimited", "true");
-      motor->SetAttribute("ctrlrange", "-1 1");
+    for (int j : joints) {
+      const std::string joint = mj_id2name(m0.get(), mjOBJ_JOINT, j);
+      if (def.add_actuators == AddedActuators::kTorque) {
+        tinyxml2::XMLElement* motor = actuators->InsertNewChildElement("motor");
+        motor->SetAttribute("name", ("sigel_motor_" + joint).c_str());
+        motor->SetAttribute("joint", joint.c_str());
+        motor->SetAttribute("gear", fmt::format("{}", torque).c_str());
+        motor->SetAttribute("ctrllimited", "true");
+        motor->SetAttribute("ctrlrange", "-1 1");
+        continue;
+      }
+      // a PD servo: force = kp (ctrl - q) - kv qdot, within +-torque; ctrl spans the joint's range
+      const ServoGains g = ServoGainsFor(*m0, j, torque, timestep);
+      const bool limited = m0->jnt_limited[j] && m0->jnt_range[2 * j] < m0->jnt_range[2 * j + 1];
+      const double reach = m0->jnt_type[j] == mjJNT_HINGE ? std::numbers::pi : m0->stat.extent;
+      tinyxml2::XMLElement* servo = actuators->InsertNewChildElement("general");
+      servo->SetAttribute("name", ("sigel_servo_" + joint).c_str());
+      servo->SetAttribute("joint", joint.c_str());
+      servo->SetAttribute("ctrllimited", "true");
+      servo->SetAttribute("ctrlrange",
+                          limited ? fmt::format("{} {}", m0->jnt_range[2 * j], m0->jnt_range[2 * j + 1]).c_str()
+                                  : fmt::format("{} {}", -reach, reach).c_str());
+      servo->SetAttribute("forcelimited", "true");
+      servo->SetAttribute("forcerange", fmt::format("{} {}", -torque, torque).c_str());
+      servo->SetAttribute("gainprm", fmt::format("{}", g.kp).c_str());
+      servo->SetAttribute("biastype", "affine");
+      servo->SetAttribute("biasprm", fmt::format("0 {} {}", -g.kp, -g.kv).c_str());
     }
   }
   const std::string staged = StagedName(path, ".sigel.xml");

@@ -1,7 +1,8 @@
 // Loading any MJCF or URDF file so that sigel can drive it (private to sim): a model without
-// actuators gets a torque motor on every hinge and slide joint of the robot, a robot whose
-// root body has no degrees of freedom gets a free joint (lifted to stand on the floor), a model
-// without a plane gets a floor.
+// actuators gets a torque motor or a position servo on every hinge and slide joint of the robot,
+// a robot whose root body has no degrees of freedom gets a free joint (lifted to stand on the
+// floor), a model without a plane gets a floor, and a URDF's meshes are found wherever its paths
+// point.
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -20,9 +21,9 @@ struct PreparedModel {
   bool added_floor = false;
 };
 
-// uses def.motor_torque and def.torso. Throws InputError naming the file and quoting MuJoCo's
-// message.
-PreparedModel PrepareModel(const std::string& path, const RobotDef& def);
+// uses def.torso, def.add_actuators and def.motor_torque; `timestep` bounds the added servos'
+// stiffness. Throws InputError naming the file and quoting MuJoCo's message.
+PreparedModel PrepareModel(const std::string& path, const RobotDef& def, double timestep);
 
 bool IsHingeOrSlide(const mjModel& m, int joint);
 

@@ -11,6 +11,7 @@
 #include <memory>
 #include <numbers>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <fmt/format.h>
@@ -43,7 +44,19 @@ std::array<double, 2> PitchRoll(const mjtNum* q) {
   return {pitch * 180.0 / std::numbers::pi, roll * 180.0 / std::numbers::pi};
 }
 
+constexpr std::array<std::string_view, 2> kAddedActuatorNames = {"torque", "position"};
+
 }  // namespace
+
+std::string_view AddedActuatorsName(AddedActuators a) { return kAddedActuatorNames[static_cast<std::size_t>(a)]; }
+
+AddedActuators ParseAddedActuators(std::string_view name) {
+  for (std::size_t i = 0; i < kAddedActuatorNames.size(); ++i) {
+    if (kAddedActuatorNames[i] == name) return static_cast<AddedActuators>(i);
+  }
+  throw InputError(
+      fmt::format("robot.add_actuators = \"{}\": unknown; one of {}", name, fmt::join(kAddedActuatorNames, ", ")));
+}
 
 std::vector<std::string> BuiltinRobotNames() {
   std::vector<std::string> names;
@@ -75,7 +88,7 @@ Robot Robot::Load(const RobotDef& def, double timestep) {
     throw InputError(fmt::format("{}: robot model file not found", robot.path_));
   }
   if (!(timestep > 0.0)) throw InputError("simulation.timestep must be positive");
-  const PreparedModel prepared = PrepareModel(robot.path_, def);
+  const PreparedModel prepared = PrepareModel(robot.path_, def, timestep);
   robot.model_.reset(prepared.model);
   mjModel& m = *robot.model_;
   m.opt.timestep = timestep;

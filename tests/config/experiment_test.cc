@@ -75,6 +75,7 @@ TEST(Experiment, FormattingRoundTripsEveryParameter) {
   e.robot.sense_contacts = true;
   e.robot.keyframe = "standing";
   e.robot.settle_time = 0.75;
+  e.robot.add_actuators = sim::AddedActuators::kPosition;
   e.simulation.timestep = 0.01 + 0.02;  // not a short decimal
   e.evolution.segment_swap = 0.25;
   e.fitness.function = sim::FitnessFunction::kAdaptive;
@@ -86,6 +87,7 @@ TEST(Experiment, FormattingRoundTripsEveryParameter) {
   EXPECT_EQ(back.robot.lock_joints, e.robot.lock_joints);
   EXPECT_EQ(back.robot.keyframe, "standing");
   EXPECT_EQ(back.robot.settle_time, 0.75);
+  EXPECT_EQ(back.robot.add_actuators, sim::AddedActuators::kPosition);
   EXPECT_EQ(back.simulation.timestep, e.simulation.timestep);
   EXPECT_EQ(back.controller.language, e.controller.language);
   EXPECT_EQ(back.fitness.function, sim::FitnessFunction::kAdaptive);
@@ -127,6 +129,8 @@ TEST(Experiment, BadValuesNameTheKey) {
             "exp.toml: robot.settle_time: = -1: must be in [0, 600] s (0 = no settling)");
   EXPECT_EQ(ErrorOf("[robot]\nsettle_time = \"long\"\n"), "exp.toml:2: robot.settle_time: expected a number");
   EXPECT_EQ(ErrorOf("[robot]\nkeyframe = 1\n"), "exp.toml:2: robot.keyframe: expected a string");
+  EXPECT_EQ(ErrorOf("[robot]\nadd_actuators = \"velocity\"\n"),
+            "exp.toml:2: robot.add_actuators: \"velocity\" is unknown; one of torque, position");
   EXPECT_NE(ErrorOf("name = \"x\"\nname = \"y\"\n").find("exp.toml: TOML syntax error"), std::string::npos);
   EXPECT_NE(ErrorOf("[controller]\nmove_time = 0\n").find("controller.move_time"), std::string::npos);
 }

@@ -209,6 +209,34 @@ TEST_F(SimTest, UrdfMeshesAreFoundThroughPackagesSubFoldersAndFileNames) {
   EXPECT_NEAR(MeshRadius(m, "foot_2"), std::sqrt(2 * 0.04 * 0.04 + 0.01 * 0.01), 1e-6);
 }
 
+TEST_F(SimTest, AddedPositionServosHoldTheStartPoseAndFollowMove) {
+  RobotDef def;
+  def.model = DataPath("mesh_robot/urdf/mesh_robot.urdf");
+  def.add_actuators = AddedActuators::kPosition;
+  const Robot robot = Robot::Load(def, 0.002);
+  ASSERT_EQ(robot.actuators().size(), 4u);
+  for (const ActuatorInfo& a : robot.actuators()) {
+    EXPECT_EQ(a.kind, ActuatorKind::kPosition) << a.name;
+    EXPECT_DOUBLE_EQ(a.lo, -0.8);  // the joint's range
+    EXPECT_DOUBLE_EQ(a.hi, 0.8);
+    EXPECT_DOUBLE_EQ(a.rest, 0.0);  // the start angle
+  }
+  EXPECT_EQ(robot.actuators()[0].name, "sigel_servo_front_left_hip");
+  EXPECT_TRUE(robot.settle().at_rest);
+  EXPECT_NEAR(robot.settle().torso_height, 0.12, 0.01);  // standing on its legs
+  // one MOVE to about +0.4 rad on the front left hip, then nothing but time
+  Episode episode(robot);
+  Trajectory trace(robot, 0.0, true);
+  SimulationDef sim;
+  sim.duration = 2.0;
+  episode.Run(robot, DecodeText("CMP 0,0\nLOAD 0,64\nLOAD 1,0\nMOVE 1\nLOAD 3,127\nDELAY 3\nJMP -2\n"), sim,
+              FitnessDef{}, &trace);
+  const double target = robot.Control(0, 64.0 / 127.0);
+  const std::size_t last = trace.traced_steps() - 1;
+  EXPECT_DOUBLE_EQ(trace.controls()[last * 4], target);
+  EXPECT_NEAR(episode.data().qpos[robot.model().jnt_qposadr[robot.channels()[0].id]], target, 0.05);
+}
+
 TEST_F(SimTest, MjcfWithoutActuatorsGetsAMotorPerHinge) {
   RobotDef def;
   def.model = DataPath("no_actuators.xml");

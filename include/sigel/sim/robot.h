@@ -7,11 +7,18 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace sigel::sim {
 
 // --- definition (the [robot] table of an experiment) ------------------------
+
+// what sigel adds to a model without actuators, on every hinge and slide joint of the robot
+enum class AddedActuators { kTorque, kPosition };
+std::string_view AddedActuatorsName(AddedActuators a);
+// throws InputError naming robot.add_actuators and the valid names
+AddedActuators ParseAddedActuators(std::string_view name);
 
 struct RobotDef {
   std::string model = "quadruped";       // a built-in name, or a path to an MJCF file
@@ -21,7 +28,8 @@ struct RobotDef {
   double settle_time = 2.0;              // s of idle simulation to come to rest before the start; 0 = off
   bool sense_orientation = false;        // add torso pitch and roll channels
   bool sense_contacts = false;           // add one ground-contact channel per foot (leaf body)
-  double motor_torque = 0.0;             // of motors sigel adds to a model without actuators; 0 = auto
+  AddedActuators add_actuators = AddedActuators::kTorque;  // for a model without actuators
+  double motor_torque = 0.0;  // force limit of the actuators sigel adds, N·m or N; 0 = auto
 };
 
 // largest settle_time accepted, s

@@ -13,6 +13,7 @@ add_executable(sigel_tests
   sim/robot_test.cc
   sim/episode_test.cc
   sim/fitness_test.cc
+  sim/shared_models_test.cc
   config/experiment_test.cc
   evo/variation_test.cc
   evo/tournament_test.cc
@@ -34,6 +35,11 @@ gtest_discover_tests(sigel_alloc_tests DISCOVERY_TIMEOUT 60)
 
 add_test(NAME sigel_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/sigel_cli_test.sh $<TARGET_FILE:sigel>
                                      ${PROJECT_SOURCE_DIR})
+
+# real models from ../shared/models; skipped (77) where that folder is absent
+add_test(NAME sigel_shared_models COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/shared_models_test.sh
+                                         $<TARGET_FILE:sigel> ${PROJECT_SOURCE_DIR})
+set_tests_properties(sigel_shared_models PROPERTIES SKIP_RETURN_CODE 77)
 
 add_test(NAME sigel_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/resume_test.sh $<TARGET_FILE:sigel>)
 set_tests_properties(sigel_resume PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)

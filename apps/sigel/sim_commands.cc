@@ -70,6 +70,7 @@ void Eval(const EvalOptions& o) {
   }
   fmt::print("robot {}: program {} ({} lines), {} s simulated in steps of {} s\n", robot.name(), o.program,
              program.size(), e.simulation.duration, e.simulation.timestep);
+  PrintStart(robot);
   fmt::print("fitness ({}): {:.6f}\n", sim::FitnessName(e.fitness.function), r.fitness);
   fmt::print("distance: {:.4f} m\n", r.distance);
   fmt::print("ended: {} after {} steps ({:.3f} s simulated)\n", sim::EndReasonName(r.end_reason), r.steps,

@@ -437,7 +437,7 @@ PreparedModel PrepareModel(const std::string& path, const RobotDef& def, double 
     if (!IsHingeOrSlide(*m0, j) || m0->body_rootid[m0->jnt_bodyid[j]] != out.root) continue;
     const char* name = mj_id2name(m0.get(), mjOBJ_JOINT, j);
     if (name == nullptr || *name == '\0') {
-      throw InputError(fmt::format("{}: joint {} has no name, so sigel cannot attach a motor to it", path, j));
+      throw InputError(fmt::format("{}: joint {} has no name, so sigel cannot attach an actuator to it", path, j));
     }
     joints.push_back(j);
   }
@@ -449,8 +449,8 @@ PreparedModel PrepareModel(const std::string& path, const RobotDef& def, double 
     return out;
   }
 
-  double total_mass = 0.0;
-  for (int b = 0; b < m0->nbody; ++b) total_mass += m0->body_mass[b];
+  double total_mass = 0.0;  // the robot's
+  for (int b = 1; b < m0->nbody; ++b) total_mass += m0->body_rootid[b] == out.root ? m0->body_mass[b] : 0.0;
   const double torque = def.motor_torque > 0.0 ? def.motor_torque : 0.5 * total_mass * 9.81 * m0->stat.extent;
   const double lift = free_in_mjcf ? LiftToFloor(*m0, out.root) : 0.0;
   // the root's place among the world's children, which the saved file lists in body order

@@ -239,6 +239,7 @@ void Robot::ComputeStartState(int key, double settle_time) {
   const auto steps = static_cast<std::int64_t>(std::llround(settle_time / m.opt.timestep));
   const auto calm_steps = std::max<std::int64_t>(1, std::llround(kRestSeconds / m.opt.timestep));
   std::int64_t calm = 0;
+  int fastest = -1;  // the fastest degree of freedom at the last step
   TakeMujocoWarning();
   try {
     for (std::int64_t k = 0; k < steps && !settle_.at_rest; ++k) {
@@ -253,17 +254,11 @@ void Robot::ComputeStartState(int key, double settle_time) {
         break;
       }
       settle_.max_speed = 0.0;
-      int fastest = -1;
+      fastest = -1;
       for (int v = 0; v < m.nv; ++v) {
         if (m.body_rootid[m.dof_bodyid[v]] != root || std::abs(d.qvel[v]) <= settle_.max_speed) continue;
         settle_.max_speed = std::abs(d.qvel[v]);
         fastest = v;
-      }
-      if (fastest >= 0) {
-        const int j = m.dof_jntid[fastest];
-        settle_.fastest = fmt::format("joint {}", NameOf(m, mjOBJ_JOINT, j, "joint"));
-        settle_.fastest_linear =
-            m.jnt_type[j] == mjJNT_SLIDE || (m.jnt_type[j] == mjJNT_FREE && fastest - m.jnt_dofadr[j] < 3);
       }
       calm = settle_.max_speed < kRestSpeed ? calm + 1 : 0;
       settle_.at_rest = calm >= calm_steps;
@@ -272,6 +267,15 @@ void Robot::ComputeStartState(int key, double settle_time) {
     settle_.failure = e.what();
   }
   TakeMujocoWarning();
+  if (fastest >= 0) {
+    const int j = m.dof_jntid[fastest];
+    const char* name = mj_id2name(&m, mjOBJ_JOINT, j);
+    settle_.fastest = name != nullptr && *name != '\0' ? fmt::format("joint {}", name)
+                      : m.jnt_type[j] == mjJNT_FREE    ? "the free root"
+                                                       : fmt::format("joint {}", j);
+    settle_.fastest_linear =
+        m.jnt_type[j] == mjJNT_SLIDE || (m.jnt_type[j] == mjJNT_FREE && fastest - m.jnt_dofadr[j] < 3);
+  }
   settle_.seconds = d.time;
   if (settle_.failure.empty()) keep();
   Reset(d);

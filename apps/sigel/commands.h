@@ -3,6 +3,10 @@
 
 #include <CLI/CLI.hpp>
 
+namespace sigel::sim {
+class Robot;
+}  // namespace sigel::sim
+
 namespace sigel::app {
 
 // sigel vm run | analyse | generate
@@ -10,6 +14,10 @@ void AddVmCommands(CLI::App& app);
 
 // sigel robots, check, eval
 void AddSimCommands(CLI::App& app);
+
+// "  start: ..." (how the robot came to rest, sim::DescribeSettle); a robot that did not come to
+// rest is also a warning on stderr
+void PrintStart(const sim::Robot& robot);
 
 // sigel run, resume, status, export
 void AddRunCommands(CLI::App& app);

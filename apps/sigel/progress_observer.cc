@@ -28,7 +28,9 @@ void ProgressObserver::ExperimentStarted(const experiment::ExperimentStart& s) {
   began_ = std::chrono::steady_clock::now();
   fmt::print("experiment {}: {} run(s) x {} generations, population {}, robot {}, {} s episodes, {} workers -> {}\n",
              s.name, s.runs, s.generations, s.population, experiment_.robot.model, s.duration, s.workers, s.dir);
+  if (!s.start.empty()) fmt::print("  start: {}\n", s.start);
   std::fflush(stdout);
+  if (s.start_warning) fmt::print(stderr, "sigel: warning: robot {}: {}\n", s.robot, s.start);
 }
 
 void ProgressObserver::GenerationDone(int run, const evo::GenerationStats& s) {

@@ -70,21 +70,13 @@ void Eval(const EvalOptions& o) {
   }
   fmt::print("robot {}: program {} ({} lines), {} s simulated in steps of {} s\n", robot.name(), o.program,
              program.size(), e.simulation.duration, e.simulation.timestep);
+  PrintStart(robot);
   fmt::print("fitness ({}): {:.6f}\n", sim::FitnessName(e.fitness.function), r.fitness);
   fmt::print("distance: {:.4f} m\n", r.distance);
   fmt::print("ended: {} after {} steps ({:.3f} s simulated)\n", sim::EndReasonName(r.end_reason), r.steps,
              r.simulated_seconds);
   fmt::print("wall: {:.3f} s ({:.0f} steps/s)\n", wall, static_cast<double>(r.steps) / wall);
   if (trajectory) fmt::print("trajectory: {} ({} frames)\n", o.trajectory, trajectory->frames());
-}
-
-// torso height after 2 s at rest under zero torque
-double StandingHeight(const sim::Robot& robot) {
-  std::unique_ptr<mjData, void (*)(mjData*)> d(mj_makeData(&robot.model()), mj_deleteData);
-  robot.Reset(*d);
-  const auto steps = static_cast<int>(2.0 / robot.model().opt.timestep);
-  for (int i = 0; i < steps; ++i) mj_step(&robot.model(), d.get());
-  return d->xpos[3 * robot.torso() + 2];
 }
 
 void ListRobots() {
@@ -103,7 +95,7 @@ void ListRobots() {
     fmt::print("  sensor channels: {} joint angles, {} with orientation and foot contacts\n", plain.channels().size(),
                full.channels().size());
     fmt::print("  mass: {:.3f} kg\n", plain.mass());
-    fmt::print("  standing torso height: {:.4f} m\n", StandingHeight(plain));
+    PrintStart(plain);
   }
 }
 
@@ -113,9 +105,17 @@ void CheckExperiment(const std::string& path) {
   fmt::print("{}: ok: experiment \"{}\", {} run(s), robot {} ({} actuators, {} sensor channels), fitness {}\n", path,
              e.name, e.runs, robot.name(), robot.actuators().size(), robot.channels().size(),
              sim::FitnessName(e.fitness.function));
+  PrintStart(robot);
 }
 
 }  // namespace
+
+void PrintStart(const sim::Robot& robot) {
+  const std::string start = sim::DescribeSettle(robot.settle());
+  fmt::print("  start: {}\n", start);
+  std::fflush(stdout);
+  if (robot.settle().warning()) fmt::print(stderr, "sigel: warning: robot {}: {}\n", robot.name(), start);
+}
 
 void AddSimCommands(CLI::App& app) {
   CLI::App* robots_cmd = app.add_subcommand("robots", "list the built-in robots");

@@ -97,7 +97,8 @@ ExperimentSummary OutputFolder::Run(const RunOptions& options, Observer& observe
   }
   eval::Evaluator& evaluator = options.evaluator != nullptr ? *options.evaluator : *threads;
   observer.ExperimentStarted({e.name, dir_, robot_name, e.runs, e.evolution.generations, e.evolution.population,
-                              e.simulation.duration, evaluator.workers(), remaining});
+                              e.simulation.duration, evaluator.workers(), remaining,
+                              robot ? sim::DescribeSettle(robot->settle()) : "", robot && robot->settle().warning()});
 
   const auto began = std::chrono::steady_clock::now();
   ExperimentSummary summary;

@@ -90,6 +90,12 @@ TEST_F(EvolutionTest, SameFinalPopulationForOneTwoAndFourThreadsAndShuffledResul
 }
 
 TEST_F(EvolutionTest, TheEvaluationCacheChangesNoBit) {
+  // mostly mutation of short programs, so that repeats of a behaviour are common
+  def_.generations = 6;
+  def_.max_length = 20;
+  def_.reproduction = 10;
+  def_.mutation = 70;
+  def_.crossover = 20;
   eval::SerialEvaluator serial(setup_);
   const Outcome reference = Run(serial);
   std::int64_t hits = -1;

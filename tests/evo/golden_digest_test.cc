@@ -25,13 +25,13 @@ struct Golden {
 };
 
 constexpr Golden kGolden[] = {
-    {"nice_walking", sim::FitnessFunction::kNiceWalking, 20, 40, 40, "05ba5e9c2afb0395"},
-    {"distance", sim::FitnessFunction::kDistance, 20, 40, 40, "f4a3f34f1f14b76f"},
-    {"real_speed", sim::FitnessFunction::kRealSpeed, 20, 40, 40, "90ef2936448a977c"},
-    {"force", sim::FitnessFunction::kForce, 20, 40, 40, "c8c3dd4f25456c5c"},
-    {"adaptive", sim::FitnessFunction::kAdaptive, 20, 40, 40, "c87413d2c8c982a5"},
-    {"two_players_only", sim::FitnessFunction::kNiceWalking, 0, 1, 0, "77f3bdf1fd190724"},
-    {"four_players_only", sim::FitnessFunction::kNiceWalking, 0, 0, 1, "f22d321856cf9ddd"},
+    {"nice_walking", sim::FitnessFunction::kNiceWalking, 20, 40, 40, "61672080ff530a63"},
+    {"distance", sim::FitnessFunction::kDistance, 20, 40, 40, "947923cc5f2b16e4"},
+    {"real_speed", sim::FitnessFunction::kRealSpeed, 20, 40, 40, "ff0d56267bfcf7ab"},
+    {"force", sim::FitnessFunction::kForce, 20, 40, 40, "91400ed8c272c5da"},
+    {"adaptive", sim::FitnessFunction::kAdaptive, 20, 40, 40, "eb102acbcd0a646e"},
+    {"two_players_only", sim::FitnessFunction::kNiceWalking, 0, 1, 0, "b027b8340af7e2e6"},
+    {"four_players_only", sim::FitnessFunction::kNiceWalking, 0, 0, 1, "9970f5baed31b4f6"},
 };
 
 void PrintTo(const Golden& g, std::ostream* os) { *os << g.name; }

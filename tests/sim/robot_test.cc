@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "sigel/common/error.h"
@@ -161,6 +162,7 @@ TEST_F(SimTest, UrdfGetsAFreeBaseAFloorAndMotors) {
   ASSERT_EQ(robot.actuators().size(), 2u);
   EXPECT_EQ(robot.actuators()[0].name, "sigel_motor_shoulder");
   EXPECT_EQ(robot.actuators()[1].name, "sigel_motor_elbow");
+  EXPECT_EQ(robot.name(), "arm");  // the URDF's robot name
   EXPECT_EQ(std::string(mj_id2name(&robot.model(), mjOBJ_BODY, robot.torso())), "base");
   EXPECT_NEAR(robot.mass(), 2.5, 1e-9);  // the base keeps its own mass
   // the continuous elbow reads over [-pi, pi]
@@ -173,6 +175,66 @@ TEST_F(SimTest, UrdfGetsAFreeBaseAFloorAndMotors) {
   robot.Reset(*d);
   for (int i = 0; i < 1000; ++i) mj_step(&robot.model(), d.get());
   EXPECT_NEAR(d->xpos[3 * robot.torso() + 2], 0.05, 0.01);
+}
+
+// the largest distance of a mesh's vertices from its centre (MuJoCo turns meshes to their
+// principal axes; this does not change)
+double MeshRadius(const mjModel& m, const char* mesh) {
+  const int id = mj_name2id(&m, mjOBJ_MESH, mesh);
+  EXPECT_GE(id, 0) << mesh;
+  double w = 0.0;
+  for (int v = m.mesh_vertadr[id]; id >= 0 && v < m.mesh_vertadr[id] + m.mesh_vertnum[id]; ++v) {
+    const float* p = m.mesh_vert + 3 * v;
+    w = std::max(w, std::sqrt(static_cast<double>(p[0] * p[0] + p[1] * p[1] + p[2] * p[2])));
+  }
+  return w;
+}
+
+TEST_F(SimTest, UrdfMeshesAreFoundThroughPackagesSubFoldersAndFileNames) {
+  RobotDef def;
+  def.model = DataPath("mesh_robot/urdf/mesh_robot.urdf");
+  const Robot robot = Robot::Load(def, 0.002);
+  const mjModel& m = robot.model();
+  EXPECT_EQ(robot.name(), "mesh_robot");
+  EXPECT_EQ(std::string(mj_id2name(&m, mjOBJ_BODY, robot.torso())), "base");
+  EXPECT_EQ(robot.actuators().size(), 4u);
+  // package://mesh_robot/meshes/body.stl, meshes/head.stl (in assets/), parts/leg.obj, and the
+  // two feet named foot.stl, kept apart
+  ASSERT_EQ(m.nmesh, 5);
+  // the boxes' half diagonals
+  EXPECT_NEAR(MeshRadius(m, "body"), std::sqrt(0.15 * 0.15 + 0.1 * 0.1 + 0.03 * 0.03), 1e-6);
+  EXPECT_NEAR(MeshRadius(m, "head"), std::sqrt(3 * 0.04 * 0.04), 1e-6);
+  EXPECT_NEAR(MeshRadius(m, "leg"), std::sqrt(2 * 0.015 * 0.015 + 0.05 * 0.05), 1e-6);
+  EXPECT_NEAR(MeshRadius(m, "foot"), std::sqrt(2 * 0.03 * 0.03 + 0.01 * 0.01), 1e-6);
+  EXPECT_NEAR(MeshRadius(m, "foot_2"), std::sqrt(2 * 0.04 * 0.04 + 0.01 * 0.01), 1e-6);
+}
+
+TEST_F(SimTest, AddedPositionServosHoldTheStartPoseAndFollowMove) {
+  RobotDef def;
+  def.model = DataPath("mesh_robot/urdf/mesh_robot.urdf");
+  def.add_actuators = AddedActuators::kPosition;
+  const Robot robot = Robot::Load(def, 0.002);
+  ASSERT_EQ(robot.actuators().size(), 4u);
+  for (const ActuatorInfo& a : robot.actuators()) {
+    EXPECT_EQ(a.kind, ActuatorKind::kPosition) << a.name;
+    EXPECT_DOUBLE_EQ(a.lo, -0.8);  // the joint's range
+    EXPECT_DOUBLE_EQ(a.hi, 0.8);
+    EXPECT_DOUBLE_EQ(a.rest, 0.0);  // the start angle
+  }
+  EXPECT_EQ(robot.actuators()[0].name, "sigel_servo_front_left_hip");
+  EXPECT_TRUE(robot.settle().at_rest);
+  EXPECT_NEAR(robot.settle().torso_height, 0.12, 0.01);  // standing on its legs
+  // one MOVE to about +0.4 rad on the front left hip, then nothing but time
+  Episode episode(robot);
+  Trajectory trace(robot, 0.0, true);
+  SimulationDef sim;
+  sim.duration = 2.0;
+  episode.Run(robot, DecodeText("CMP 0,0\nLOAD 0,64\nLOAD 1,0\nMOVE 1\nLOAD 3,127\nDELAY 3\nJMP -2\n"), sim,
+              FitnessDef{}, &trace);
+  const double target = robot.Control(0, 64.0 / 127.0);
+  const std::size_t last = trace.traced_steps() - 1;
+  EXPECT_DOUBLE_EQ(trace.controls()[last * 4], target);
+  EXPECT_NEAR(episode.data().qpos[robot.model().jnt_qposadr[robot.channels()[0].id]], target, 0.05);
 }
 
 TEST_F(SimTest, MjcfWithoutActuatorsGetsAMotorPerHinge) {
@@ -213,23 +275,164 @@ TEST_F(SimTest, PositionAndMotorActuatorsBothFollowMove) {
   EXPECT_NEAR(trace.sensors()[last * 2], 0.9, 0.02);
 }
 
-TEST_F(SimTest, StartPoseIsTheHomeKeyframe) {
+// the start state Reset gives
+struct Start {
+  std::vector<double> qpos, qvel;
+  double torso_z = 0.0;
+};
+
+Start StartOf(const Robot& robot) {
+  DataPtr d(mj_makeData(&robot.model()));
+  robot.Reset(*d);
+  return {{d->qpos, d->qpos + robot.model().nq}, {d->qvel, d->qvel + robot.model().nv}, d->xpos[3 * robot.torso() + 2]};
+}
+
+TEST_F(SimTest, StartPoseIsTheKeyframeNamedElseHomeElseQpos0) {
+  RobotDef def;
+  def.model = DataPath("keyframe_home.xml");
+  def.settle_time = 0.0;  // the pose itself
+  const Robot home = Robot::Load(def, 0.002);
+  EXPECT_EQ(home.settle().pose, "keyframe \"home\"");
+  EXPECT_FALSE(home.settle().ran);
+  EXPECT_DOUBLE_EQ(StartOf(home).torso_z, 0.3);
+  EXPECT_DOUBLE_EQ(StartOf(home).qpos[7], 0.5);
+  DataPtr d(mj_makeData(&home.model()));
+  home.Reset(*d);
+  std::vector<double> s(home.channels().size());
+  home.ReadSensors(*d, s);
+  EXPECT_DOUBLE_EQ(s[0], 0.75);  // (0.5 + 1) / 2
+  def.keyframe = "crouch";
+  const Robot crouch = Robot::Load(def, 0.002);
+  EXPECT_EQ(crouch.settle().pose, "keyframe \"crouch\"");
+  EXPECT_DOUBLE_EQ(StartOf(crouch).qpos[7], -0.5);
+  def.keyframe = "jump";
+  try {
+    Robot::Load(def, 0.002);
+    FAIL() << "loaded";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              def.model + ": robot.keyframe = \"jump\": no such keyframe (keyframes: home, crouch)");
+  }
+  // without a keyframe, qpos0
+  def.model = DataPath("no_actuators.xml");
+  def.keyframe = "";
+  const Robot plain = Robot::Load(def, 0.002);
+  EXPECT_EQ(plain.settle().pose, "qpos0");
+  EXPECT_DOUBLE_EQ(StartOf(plain).torso_z, 0.1);
+}
+
+TEST_F(SimTest, ARobotInTheAirSettlesOnTheFloorBeforeItsFirstEpisode) {
   RobotDef def;
   def.model = DataPath("keyframe_home.xml");
   const Robot robot = Robot::Load(def, 0.002);
-  DataPtr d(mj_makeData(&robot.model()));
+  const SettleReport& r = robot.settle();
+  EXPECT_TRUE(r.ran);
+  EXPECT_TRUE(r.at_rest);
+  EXPECT_FALSE(r.warning());
+  EXPECT_GT(r.seconds, 0.2);  // falling 0.25 m takes that long
+  EXPECT_LT(r.seconds, 2.0);
+  const Start start = StartOf(robot);
+  EXPECT_NEAR(start.torso_z, 0.05, 0.005);  // the box rests on its half height
+  EXPECT_DOUBLE_EQ(r.torso_height, start.torso_z);
+  for (double v : start.qvel) EXPECT_LT(std::abs(v), kRestSpeed);
+  EXPECT_EQ(
+      DescribeSettle(r).rfind(fmt::format("keyframe \"home\", settled in {:.2f} s at torso height 0.05", r.seconds), 0),
+      0u)
+      << DescribeSettle(r);
+  // the settled height is the reference of the height band: standing still stays inside it
+  Episode episode(robot);
+  SimulationDef sim;
+  sim.duration = 3.0;
+  FitnessDef fitness;
+  fitness.height_band = 0.01;
+  EXPECT_EQ(episode.Run(robot, DecodeText("LOAD 0,0\n"), sim, fitness).end_reason, EndReason::kDuration);
+}
+
+TEST_F(SimTest, TheSettledStartIsThePureResultOfModelAndSettings) {
+  RobotDef def;
+  def.model = DataPath("keyframe_home.xml");
+  const Start a = StartOf(Robot::Load(def, 0.002));
+  const Start b = StartOf(Robot::Load(def, 0.002));
+  EXPECT_EQ(a.qpos, b.qpos);  // bit for bit
+  EXPECT_EQ(a.qvel, b.qvel);
+  def.settle_time = 0.1;  // a shorter settle ends elsewhere
+  EXPECT_NE(StartOf(Robot::Load(def, 0.002)).qpos, a.qpos);
+}
+
+TEST_F(SimTest, PositionActuatorsIdleAtTheStartPoseOrTheKeyframesCtrl) {
+  RobotDef def;
+  def.model = DataPath("servo_pose.xml");
+  const Robot home = Robot::Load(def, 0.002);
+  ASSERT_EQ(home.actuators().size(), 2u);
+  EXPECT_DOUBLE_EQ(home.actuators()[0].rest, 0.4);
+  EXPECT_DOUBLE_EQ(home.actuators()[1].rest, -0.3);
+  EXPECT_TRUE(home.settle().at_rest);
+  EXPECT_NEAR(StartOf(home).qpos[7], 0.4, 0.01);  // held, not pulled back to qpos0
+  EXPECT_NEAR(StartOf(home).qpos[8], -0.3, 0.01);
+  def.keyframe = "reach";
+  const Robot reach = Robot::Load(def, 0.002);
+  EXPECT_DOUBLE_EQ(reach.actuators()[0].rest, 0.2);
+  EXPECT_DOUBLE_EQ(reach.actuators()[1].rest, 0.7);
+  EXPECT_NEAR(StartOf(reach).qpos[8], 0.7, 0.01);  // settled at the keyframe's ctrl
+  // a force actuator idles at 0
+  def.model = DataPath("position_servo.xml");
+  def.keyframe = "";
+  EXPECT_DOUBLE_EQ(Robot::Load(def, 0.002).actuators()[1].rest, 0.0);
+}
+
+TEST_F(SimTest, ARobotThatDoesNotComeToRestIsAWarningNotAnError) {
+  RobotDef def;
+  def.model = DataPath("swinging.xml");
+  def.settle_time = 0.5;
+  const Robot robot = Robot::Load(def, 0.002);
+  EXPECT_FALSE(robot.settle().at_rest);
+  EXPECT_TRUE(robot.settle().warning());
+  EXPECT_DOUBLE_EQ(robot.settle().seconds, 0.5);
+  EXPECT_NE(DescribeSettle(robot.settle()).find("qpos0, did not come to rest in 0.5 s (max speed "), std::string::npos)
+      << DescribeSettle(robot.settle());
+  EXPECT_NE(DescribeSettle(robot.settle()).find(" rad/s at joint swing), torso height 1.000 m"), std::string::npos)
+      << DescribeSettle(robot.settle());
+}
+
+TEST_F(SimTest, APlanarRootKeepsItsOwnJointsAndIsTheTorso) {
+  RobotDef def;
+  def.model = DataPath("planar_walker.xml");
+  const Robot robot = Robot::Load(def, 0.002);
+  const mjModel& m = robot.model();
+  EXPECT_EQ(m.nbody, 4);  // world, torso, two legs: no body added
+  EXPECT_EQ(m.njnt, 5);   // slide x, slide z, hinge y, two hips: no free joint added
+  EXPECT_EQ(std::string(mj_id2name(&m, mjOBJ_BODY, robot.torso())), "torso");
+  EXPECT_EQ(robot.name(), "planar_walker");  // no model name: the file's
+  // it stands on its legs instead of falling through the floor
+  DataPtr d(mj_makeData(&m));
   robot.Reset(*d);
-  EXPECT_DOUBLE_EQ(d->xpos[3 * robot.torso() + 2], 0.3);
-  EXPECT_DOUBLE_EQ(d->qpos[7], 0.5);
-  std::vector<double> s(robot.channels().size());
-  robot.ReadSensors(*d, s);
-  EXPECT_DOUBLE_EQ(s[0], 0.75);  // (0.5 + 1) / 2
-  // without the keyframe, qpos0
-  def.model = DataPath("no_actuators.xml");
-  const Robot plain = Robot::Load(def, 0.002);
-  DataPtr d2(mj_makeData(&plain.model()));
-  plain.Reset(*d2);
-  EXPECT_DOUBLE_EQ(d2->xpos[3 * plain.torso() + 2], 0.1);
+  for (int i = 0; i < 1000; ++i) mj_step(&m, d.get());
+  EXPECT_GT(d->xpos[3 * robot.torso() + 2], 0.15);
+}
+
+TEST_F(SimTest, ARootWithoutJointsIsFreedAndSettlesOnTheFloor) {
+  RobotDef def;
+  def.model = DataPath("fixed_base.xml");
+  const Robot robot = Robot::Load(def, 0.002);
+  const mjModel& m = robot.model();
+  EXPECT_EQ(std::string(mj_id2name(&m, mjOBJ_JOINT, m.body_jntadr[robot.torso()])), "sigel_base");
+  EXPECT_EQ(m.jnt_type[m.body_jntadr[robot.torso()]], mjJNT_FREE);
+  EXPECT_TRUE(robot.settle().at_rest);
+  EXPECT_NEAR(robot.settle().torso_height, 0.1, 0.005);  // on its legs: 0.1 m long, hinged at the chassis
+}
+
+TEST_F(SimTest, OfTwoFreeBodiesTheTorsoIsTheOneWithTheActuatedJoints) {
+  RobotDef def;
+  def.model = DataPath("robot_and_ball.xml");
+  const Robot robot = Robot::Load(def, 0.002);
+  EXPECT_EQ(std::string(mj_id2name(&robot.model(), mjOBJ_BODY, robot.torso())), "robot");
+  EXPECT_EQ(robot.name(), "robot and ball");  // the model's own name
+  EXPECT_NEAR(robot.mass(), 1.1, 1e-9);       // the robot's, not the ball's
+  // of two robots, the one named
+  def.model = DataPath("broken/two_robots.xml");
+  def.torso = "right";
+  const Robot right = Robot::Load(def, 0.002);
+  EXPECT_EQ(std::string(mj_id2name(&right.model(), mjOBJ_BODY, right.torso())), "right");
 }
 
 TEST_F(SimTest, OptionalChannelsReadOrientationAndContacts) {
@@ -289,9 +492,14 @@ INSTANTIATE_TEST_SUITE_P(
         BrokenModel{"missing_include.xml", "no_such_part.xml"},
         BrokenModel{"no_joints.xml", "no hinge or slide joints"}, BrokenModel{"world_only.xml", "no movable body"},
         BrokenModel{"nested_free_joint.xml", "free joint can only be used on top level"},
-        BrokenModel{"two_fixed_roots.xml", "2 root bodies"}, BrokenModel{"bad_number_count.xml", "too much data"},
+        BrokenModel{"two_fixed_roots.xml", "2 root bodies carry actuated joints (body 1, body 2); set robot.torso"},
+        BrokenModel{"two_robots.xml", "2 root bodies carry actuated joints (\"left\", \"right\"); set robot.torso"},
+        BrokenModel{"bad_number_count.xml", "too much data"},
         BrokenModel{"urdf_missing_link.urdf", "URDF joint parent or child missing"},
-        BrokenModel{"urdf_massless_link.urdf", "mass and inertia of moving bodies"}));
+        BrokenModel{"urdf_massless_link.urdf", "mass and inertia of moving bodies"},
+        BrokenModel{"urdf_missing_mesh.urdf",
+                    "mesh \"package://nowhere/meshes/no_such_base.stl\" not found; looked for a package folder "
+                    "\"nowhere\" at or above "}));
 
 TEST_F(SimTest, BadRobotSettingsNameTheirKey) {
   RobotDef def;

@@ -26,6 +26,9 @@ struct ExperimentStart {
   double duration = 0.0;  // simulated seconds per evaluation
   int workers = 0;
   int remaining_generations = 0;  // over every unfinished run
+  // how the robot's start state came about (sim::DescribeSettle), when it was loaded here
+  std::string start;
+  bool start_warning = false;  // it did not come to rest
 };
 
 struct ExperimentSummary {

@@ -1,5 +1,7 @@
 // sigel robots, sigel eval, sigel check: the built-in robots, one program evaluated on a robot,
 // and an experiment file validated.
+#include <mujoco/mujoco.h>
+
 #include <chrono>
 #include <cstdio>
 #include <memory>

@@ -12,6 +12,7 @@
 #include <numbers>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include <fmt/format.h>
@@ -47,6 +48,11 @@ std::array<double, 2> PitchRoll(const mjtNum* q) {
 constexpr std::array<std::string_view, 2> kAddedActuatorNames = {"torque", "position"};
 
 }  // namespace
+
+// robot.h keeps the start state in doubles without seeing MuJoCo
+static_assert(std::is_same_v<mjtNum, double>);
+
+void Robot::ModelDeleter::operator()(mjModel* m) const { mj_deleteModel(m); }
 
 std::string_view AddedActuatorsName(AddedActuators a) { return kAddedActuatorNames[static_cast<std::size_t>(a)]; }
 

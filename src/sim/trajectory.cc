@@ -1,5 +1,7 @@
 #include "sigel/sim/trajectory.h"
 
+#include <mujoco/mujoco.h>
+
 #include <fstream>
 #include <string>
 

@@ -3,13 +3,12 @@
 // state (mjData, VM, buffers), reused across evaluations; nothing is allocated inside the loop.
 #pragma once
 
-#include <mujoco/mujoco.h>
-
 #include <cstdint>
 #include <memory>
 #include <vector>
 
 #include "sigel/sim/fitness.h"
+#include "sigel/sim/mujoco_types.h"
 #include "sigel/sim/robot.h"
 #include "sigel/sim/trajectory.h"
 #include "sigel/vm/decoded_program.h"
@@ -43,7 +42,7 @@ class Episode {
 
  private:
   struct DataDeleter {
-    void operator()(mjData* d) const { mj_deleteData(d); }
+    void operator()(mjData* d) const;
   };
 
   std::unique_ptr<mjData, DataDeleter> data_;

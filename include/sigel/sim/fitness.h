@@ -10,11 +10,11 @@
 // SIGEL measured 3-D distance; sigel measures on the ground plane, so sinking is no progress.
 #pragma once
 
-#include <mujoco/mujoco.h>
-
 #include <cstdint>
 #include <string>
 #include <string_view>
+
+#include "sigel/sim/mujoco_types.h"
 
 namespace sigel::sim {
 

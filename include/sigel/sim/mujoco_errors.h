@@ -1,10 +1,10 @@
 // MuJoCo must never end the process: its error and warning callbacks are routed here.
 #pragma once
 
-#include <mujoco/mujoco.h>
-
 #include <stdexcept>
 #include <string>
+
+#include "sigel/sim/mujoco_types.h"
 
 namespace sigel::sim {
 

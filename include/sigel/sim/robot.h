@@ -2,13 +2,13 @@
 // controller sees of it (sensor channels) and drives (actuators), in a fixed numbering.
 #pragma once
 
-#include <mujoco/mujoco.h>
-
 #include <memory>
 #include <span>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "sigel/sim/mujoco_types.h"
 
 namespace sigel::sim {
 
@@ -114,7 +114,7 @@ class Robot {
 
  private:
   struct ModelDeleter {
-    void operator()(mjModel* m) const { mj_deleteModel(m); }
+    void operator()(mjModel* m) const;
   };
 
   // idle controls at the start pose, then the settle; fills settle_ and start_*
@@ -130,7 +130,7 @@ class Robot {
   std::vector<int> locked_joints_;
   SettleReport settle_;
   // the start state of every episode
-  std::vector<mjtNum> start_qpos_, start_qvel_, start_act_, start_mocap_pos_, start_mocap_quat_;
+  std::vector<double> start_qpos_, start_qvel_, start_act_, start_mocap_pos_, start_mocap_quat_;
 };
 
 // --- built-in robots --------------------------------------------------------

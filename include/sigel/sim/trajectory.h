@@ -2,12 +2,11 @@
 // frame rate, and optionally the per-step sensor readings and actuator controls.
 #pragma once
 
-#include <mujoco/mujoco.h>
-
 #include <span>
 #include <string>
 #include <vector>
 
+#include "sigel/sim/mujoco_types.h"
 #include "sigel/sim/robot.h"
 
 namespace sigel::sim {

@@ -1,0 +1,38 @@
+// Header hygiene: a caller of the experiment engine, the store, the evolution or the evaluators
+// includes our public headers without getting <mujoco/mujoco.h> or <sqlite3.h>. This file
+// includes them all first; it fails to compile if either came along.
+#include "sigel/config/experiment.h"
+#include "sigel/eval/cached_evaluator.h"
+#include "sigel/eval/evaluator.h"
+#include "sigel/eval/thread_evaluator.h"
+#include "sigel/evo/evolution.h"
+#include "sigel/experiment/observer.h"
+#include "sigel/experiment/output_folder.h"
+#include "sigel/experiment/run_set.h"
+#include "sigel/experiment/stop_token.h"
+#include "sigel/sim/episode.h"
+#include "sigel/sim/fitness.h"
+#include "sigel/sim/mujoco_errors.h"
+#include "sigel/sim/robot.h"
+#include "sigel/sim/trajectory.h"
+#include "sigel/store/store.h"
+
+#ifdef mjVERSION_HEADER
+#error "a public header includes <mujoco/mujoco.h>"
+#endif
+#ifdef SQLITE_VERSION
+#error "a public header includes <sqlite3.h>"
+#endif
+
+#include <gtest/gtest.h>
+
+namespace sigel {
+namespace {
+
+TEST(HeaderHygiene, PublicHeadersLeaveMujocoAndSqliteOut) {
+  // the check is the compilation above; this records that it ran
+  SUCCEED();
+}
+
+}  // namespace
+}  // namespace sigel

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include <fmt/format.h>
+
 #include "sigel/common/error.h"
 #include "sigel/sim/mujoco_errors.h"
 
@@ -21,6 +23,12 @@ EpisodeResult Episode::Run(const Robot& robot, const vm::DecodedProgram& program
                            const FitnessDef& fitness, Trajectory* record) {
   const mjModel& m = robot.model();
   mjData& d = *data_;
+  // the timestep lives in the robot's model, set when it was loaded; a different one here would
+  // otherwise be ignored silently
+  if (sim.timestep != m.opt.timestep) {
+    throw InputError(fmt::format("simulation.timestep = {} s, but robot {} was loaded for {} s", sim.timestep,
+                                 robot.name(), m.opt.timestep));
+  }
   const vm::Ticks step = vm::SecondsToTicks(m.opt.timestep);
   const auto steps = static_cast<std::int64_t>(std::llround(sim.duration / m.opt.timestep));
   commands_.resize(program.MaxCommandsPerRun(step));  // allocates only when a longer MOVE table is needed

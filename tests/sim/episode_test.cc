@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "sigel/common/error.h"
+
 #include "sigel/common/rng.h"
 #include "sigel/sim/trajectory.h"
 #include "sigel/vm/program_generator.h"
@@ -120,6 +122,7 @@ TEST(Episode, BlowUpsEndWithAFlagNeverACrash) {
   RobotDef def;
   def.model = DataPath("unstable.xml");
   const Robot unstable = Robot::Load(def, 0.01);
+  sim.timestep = 0.01;
   Episode e1(unstable);
   const EpisodeResult r1 = e1.Run(unstable, DecodeText("LOAD 0,127\nMOVE 1\n"), sim, FitnessDef{});
   EXPECT_EQ(r1.end_reason, EndReason::kMujocoWarning);
@@ -127,6 +130,7 @@ TEST(Episode, BlowUpsEndWithAFlagNeverACrash) {
   EXPECT_LT(r1.steps, 200);
   def.model = DataPath("tiny_stack.xml");
   const Robot tiny = Robot::Load(def, 0.002);
+  sim.timestep = 0.002;
   // MuJoCo gave up while settling, so the unsettled pose is the start
   EXPECT_NE(tiny.settle().failure.find("MuJoCo"), std::string::npos) << tiny.settle().failure;
   EXPECT_TRUE(tiny.settle().warning());
@@ -135,6 +139,25 @@ TEST(Episode, BlowUpsEndWithAFlagNeverACrash) {
   EXPECT_EQ(r2.end_reason, EndReason::kMujocoError);
   EXPECT_EQ(r2.fitness, 0.0);
   TakeMujocoWarning();
+}
+
+TEST(Episode, ATimestepOtherThanTheRobotsIsAnError) {
+  RobotDef def;
+  def.model = "hopper";
+  const Robot robot = Robot::Load(def, 0.004);
+  Episode episode(robot);
+  SimulationDef sim;  // 0.002 s
+  sim.duration = 0.1;
+  try {
+    episode.Run(robot, DecodeText("MOVE 0\n"), sim, FitnessDef{});
+    FAIL() << "a different timestep was ignored";
+  } catch (const sigel::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("simulation.timestep = 0.002 s, but robot hopper was loaded for 0.004 s"),
+              std::string::npos)
+        << e.what();
+  }
+  sim.timestep = 0.004;
+  EXPECT_EQ(episode.Run(robot, DecodeText("MOVE 0\n"), sim, FitnessDef{}).steps, 25);
 }
 
 TEST_F(SimTest, TrajectoryRecordsPosesAtItsFrameRate) {

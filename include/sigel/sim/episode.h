@@ -34,7 +34,8 @@ class Episode {
   explicit Episode(const Robot& robot);
 
   // the robot must be the one this episode was made for; `program` decoded for its controller;
-  // `record` (optional) receives the state after the reset and after every step
+  // `record` (optional) receives the state after the reset and after every step. Throws
+  // InputError if sim.timestep is not the one the robot was loaded for.
   EpisodeResult Run(const Robot& robot, const vm::DecodedProgram& program, const SimulationDef& sim,
                     const FitnessDef& fitness, Trajectory* record = nullptr);
 

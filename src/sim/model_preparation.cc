@@ -61,7 +61,7 @@ ModelPtr LoadXml(const std::string& path, const std::string& shown_path, const m
 }
 
 // the bodies that the actuators move (through joints, tendons' joints, sites or bodies); in a
-// model without actuators, those of every hinge and slide joint, which get motors
+// model without actuators, those of every hinge and slide joint, which get actuators
 std::vector<int> DrivenBodies(const mjModel& m) {
   std::vector<int> bodies;
   if (m.nu == 0) {

@@ -35,6 +35,15 @@ std::string NameOf(const mjModel& m, mjtObj type, int id, const char* fallback) 
   return n != nullptr && *n != '\0' ? n : fmt::format("{}{}", fallback, id);
 }
 
+// the model's named keyframes, in order
+std::vector<std::string> KeyframeNames(const mjModel& m) {
+  std::vector<std::string> names;
+  for (int k = 0; k < m.nkey; ++k) {
+    if (const char* n = mj_id2name(&m, mjOBJ_KEY, k); n != nullptr && *n != '\0') names.push_back(n);
+  }
+  return names;
+}
+
 double Clamp01(double s) { return s > 0.0 ? (s < 1.0 ? s : 1.0) : 0.0; }
 
 // torso pitch and roll in degrees from its orientation quaternion (z up)
@@ -158,10 +167,7 @@ Robot Robot::Load(const RobotDef& def, double timestep) {
   // the start pose: the keyframe named, else "home", else qpos0
   const int key = mj_name2id(&m, mjOBJ_KEY, def.keyframe.empty() ? "home" : def.keyframe.c_str());
   if (!def.keyframe.empty() && key < 0) {
-    std::vector<std::string> keys;
-    for (int k = 0; k < m.nkey; ++k) {
-      if (const char* n = mj_id2name(&m, mjOBJ_KEY, k); n != nullptr && *n != '\0') keys.push_back(n);
-    }
+    const std::vector<std::string> keys = KeyframeNames(m);
     throw InputError(
         fmt::format("{}: robot.keyframe = \"{}\": no such keyframe ({})", robot.path_, def.keyframe,
                     keys.empty() ? "the model names none" : fmt::format("keyframes: {}", fmt::join(keys, ", "))));
@@ -200,6 +206,7 @@ void Robot::ComputeStartState(int key, double settle_time) {
   mjData& d = *owned;
   settle_ = SettleReport{};
   settle_.pose = key >= 0 ? fmt::format("keyframe \"{}\"", mj_id2name(&m, mjOBJ_KEY, key)) : "qpos0";
+  settle_.keyframes = KeyframeNames(m);
   try {
     mj_resetData(&m, &d);
     if (key >= 0) mj_resetDataKeyframe(&m, &d, key);
@@ -289,7 +296,12 @@ void Robot::ComputeStartState(int key, double settle_time) {
 }
 
 std::string DescribeSettle(const SettleReport& r) {
-  const std::string height = fmt::format("torso height {:.3f} m", r.torso_height);
+  // a model that names keyframes but none "home" starts from qpos0, often lying down: say so
+  const std::string height = fmt::format(
+      "torso height {:.3f} m{}", r.torso_height,
+      r.pose == "qpos0" && !r.keyframes.empty()
+          ? fmt::format(" (the model's keyframes: {}; robot.keyframe starts from one)", fmt::join(r.keyframes, ", "))
+          : "");
   if (!r.ran) return fmt::format("{}, not settled (robot.settle_time = 0), {}", r.pose, height);
   if (!r.failure.empty()) {
     return fmt::format("{}, could not settle after {:.2f} s ({}), so starts unsettled at {}", r.pose, r.seconds,

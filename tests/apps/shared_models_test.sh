@@ -21,7 +21,7 @@ while IFS='|' read -r file keyframe name; do
   check "$file $keyframe: check exits 0" test $? -eq 0
   check "$file $keyframe: named $name" grep -q "ok: .*, robot $name (" "$tmp/check.txt"
   check "$file $keyframe: the settle is reported" \
-    grep -Eq "^  start: (qpos0|keyframe \"${keyframe:-home}\"), (settled in [0-9.]+ s at|did not come to rest in 2 s \(max speed .*\),) torso height [0-9.]+ m$" \
+    grep -Eq "^  start: (qpos0|keyframe \"${keyframe:-home}\"), (settled in [0-9.]+ s at|did not come to rest in 2 s \(max speed .*\),) torso height [0-9.]+ m( \\(the model.s keyframes: [a-z_, ]+; robot.keyframe starts from one\\))?$" \
     "$tmp/check.txt"
 done <<'LIST'
 menagerie_unitree_a1/scene.xml||a1 scene

@@ -319,6 +319,14 @@ TEST_F(SimTest, StartPoseIsTheKeyframeNamedElseHomeElseQpos0) {
   const Robot plain = Robot::Load(def, 0.002);
   EXPECT_EQ(plain.settle().pose, "qpos0");
   EXPECT_DOUBLE_EQ(StartOf(plain).torso_z, 0.1);
+  EXPECT_EQ(DescribeSettle(plain.settle()).find("keyframes"), std::string::npos);
+  // keyframes, none "home": qpos0, and the description names them
+  def.model = DataPath("named_keyframes.xml");
+  const Robot unnamed = Robot::Load(def, 0.002);
+  EXPECT_EQ(unnamed.settle().pose, "qpos0");
+  EXPECT_NE(DescribeSettle(unnamed.settle()).find("(the model's keyframes: lying, up; robot.keyframe starts from one)"),
+            std::string::npos)
+      << DescribeSettle(unnamed.settle());
 }
 
 TEST_F(SimTest, ARobotInTheAirSettlesOnTheFloorBeforeItsFirstEpisode) {

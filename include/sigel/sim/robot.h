@@ -68,15 +68,16 @@ inline constexpr double kRestSeconds = 0.2;
 // how the start state came about: the start pose, then idle simulation until the robot is at
 // rest or settle_time runs out (computed once, when the robot is loaded)
 struct SettleReport {
-  std::string pose;             // "keyframe \"home\"" or "qpos0"
-  bool ran = false;             // settle_time > 0
-  bool at_rest = false;         // it came to rest in time
-  double seconds = 0.0;         // simulated
-  double torso_height = 0.0;    // of the start state, m
-  double max_speed = 0.0;       // of the fastest degree of freedom at the end
-  std::string fastest;          // that degree of freedom: "joint NAME" or "the free root"
-  bool fastest_linear = false;  // m/s, not rad/s
-  std::string failure;          // MuJoCo gave up while settling: the unsettled pose is the start
+  std::string pose;                    // "keyframe \"home\"" or "qpos0"
+  std::vector<std::string> keyframes;  // the model's named keyframes (a hint when starting from qpos0)
+  bool ran = false;                    // settle_time > 0
+  bool at_rest = false;                // it came to rest in time
+  double seconds = 0.0;                // simulated
+  double torso_height = 0.0;           // of the start state, m
+  double max_speed = 0.0;              // of the fastest degree of freedom at the end
+  std::string fastest;                 // that degree of freedom: "joint NAME" or "the free root"
+  bool fastest_linear = false;         // m/s, not rad/s
+  std::string failure;                 // MuJoCo gave up while settling: the unsettled pose is the start
 
   // did not come to rest, or could not settle
   bool warning() const { return ran && (!at_rest || !failure.empty()); }

@@ -12,6 +12,7 @@
 #include <numeric>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <utility>
 
 #include <fmt/format.h>
@@ -21,6 +22,7 @@
 #include "bench/eval_workload.h"
 #include "bench/vm_workload.h"
 #include "sigel/common/error.h"
+#include "sigel/common/hash.h"
 #include "sigel/common/rng.h"
 #include "sigel/config/experiment.h"
 #include "sigel/eval/cached_evaluator.h"
@@ -32,6 +34,7 @@
 #include "sigel/sim/episode.h"
 #include "sigel/vm/controller_def.h"
 #include "sigel/vm/machine.h"
+#include "sigel/vm/program_binary.h"
 #include "sigel/vm/program_generator.h"
 
 namespace sigel::app {
@@ -254,28 +257,41 @@ struct ScheduleBenchOptions {
   bool check = false;     // also run the experiment for real on --workers threads
 };
 
-// W workers on a virtual clock: a job starts when a worker is free, takes the time `length`
-// gives it, and results come back in the order they finish; fitness is a fixed function of the
-// job, so that the real scheduler (evolution, run set, cache) plays as it would
+// a job of the virtual clock: (its id, its program's hash) -> its wall time and its result
+using JobModel = std::function<eval::EvalOutcome(std::uint64_t id, const Hash128& program)>;
+
+// the synthetic model: a fitness that is a fixed function of the job, and a wall time drawn
+// from `samples` by the job
+eval::EvalOutcome SyntheticJob(std::uint64_t id, const std::vector<double>& samples) {
+  eval::EvalOutcome out;
+  std::uint64_t s = id ^ 0x5eedULL;
+  out.result.fitness = static_cast<double>(SplitMix64(s) % 1000) / 1000.0;
+  out.result.steps = 1;
+  s = id * 0x9e3779b97f4a7c15ULL;
+  out.seconds = samples[SplitMix64(s) % samples.size()];
+  return out;
+}
+
+Hash128 ProgramHash(const vm::Program& program) { return Hash128Of(vm::EncodeProgram(program)); }
+
+// W workers on a virtual clock: a job starts when a worker is free, takes the time the model
+// gives its program, and results come back in the order they finish, so that the real
+// scheduler (evolution, run set, cache) plays as it would
 class VirtualClock final : public eval::Evaluator {
  public:
-  VirtualClock(int workers, std::function<double(std::uint64_t)> length)
-      : workers_(workers), length_(std::move(length)) {}
-  void Submit(std::uint64_t id, const vm::Program& /*program*/) override {
-    waiting_.push_back(id);
+  VirtualClock(int workers, JobModel model) : workers_(workers), model_(std::move(model)) {}
+  void Submit(std::uint64_t id, const vm::Program& program) override {
+    eval::EvalOutcome job = model_(id, ProgramHash(program));
+    job.id = id;
+    waiting_.push_back(job);
     Dispatch();
   }
   eval::EvalOutcome Receive() override {
-    std::pop_heap(running_.begin(), running_.end(), std::greater<>{});
-    const auto [end, id] = running_.back();
+    std::pop_heap(running_.begin(), running_.end(), Later);
+    eval::EvalOutcome out = running_.back().second;
+    now_ = running_.back().first;
     running_.pop_back();
-    now_ = end;
     Dispatch();
-    eval::EvalOutcome out;
-    out.id = id;
-    std::uint64_t s = id ^ 0x5eedULL;
-    out.result.fitness = static_cast<double>(SplitMix64(s) % 1000) / 1000.0;
-    out.result.steps = 1;
     return out;
   }
   int workers() const override { return workers_; }
@@ -283,20 +299,25 @@ class VirtualClock final : public eval::Evaluator {
   double busy() const { return busy_; }
 
  private:
+  using Running = std::pair<double, eval::EvalOutcome>;  // (end, job)
+  // heap order: the earliest end first, then the lowest id
+  static bool Later(const Running& x, const Running& y) {
+    return x.first != y.first ? x.first > y.first : x.second.id > y.second.id;
+  }
   void Dispatch() {
     while (!waiting_.empty() && static_cast<int>(running_.size()) < workers_) {
-      const double length = length_(waiting_.front());
+      const double length = waiting_.front().seconds;
       busy_ += length;
       running_.emplace_back(now_ + length, waiting_.front());
-      std::push_heap(running_.begin(), running_.end(), std::greater<>{});
+      std::push_heap(running_.begin(), running_.end(), Later);
       waiting_.pop_front();
     }
   }
 
   int workers_;
-  std::function<double(std::uint64_t)> length_;
-  std::deque<std::uint64_t> waiting_;
-  std::vector<std::pair<double, std::uint64_t>> running_;  // (end, id), a min-heap
+  JobModel model_;
+  std::deque<eval::EvalOutcome> waiting_;
+  std::vector<Running> running_;  // a min-heap by end
   double now_ = 0.0;
   double busy_ = 0.0;
 };
@@ -308,15 +329,14 @@ struct VirtualPlay {
   std::vector<double> generation_spans;  // of lane 0, generations 1..
 };
 
-// plays `runs` runs of `def` on the virtual clock, side by side or one after another
-VirtualPlay PlayVirtual(const evo::EvolutionDef& def, const vm::ControllerDef& controller, int runs, int workers,
-                        std::size_t cache_entries, bool side_by_side,
-                        const std::function<double(std::uint64_t)>& length) {
-  VirtualClock clock(workers, length);
+// plays `runs` runs of `def` (seeds from `seed`) on the virtual clock, side by side or one after another
+VirtualPlay PlayVirtual(const evo::EvolutionDef& def, const vm::ControllerDef& controller, std::uint64_t seed, int runs,
+                        int workers, std::size_t cache_entries, bool side_by_side, const JobModel& model) {
+  VirtualClock clock(workers, model);
   std::vector<std::unique_ptr<evo::Evolution>> evolutions;
   experiment::RunSet set(clock);
   for (int r = 0; r < runs; ++r) {
-    evolutions.push_back(std::make_unique<evo::Evolution>(def, controller.language, evo::RunSeed(1, r)));
+    evolutions.push_back(std::make_unique<evo::Evolution>(def, controller.language, evo::RunSeed(seed, r)));
     set.Add(*evolutions.back(), def.generations, controller, cache_entries);
   }
   VirtualPlay play;
@@ -353,6 +373,83 @@ std::vector<double> MeasureEpisodes(const config::Experiment& e, const sim::Robo
   return seconds;
 }
 
+// the local threads backend, keeping every evaluation's result and wall time by program
+class RecordingEvaluator final : public eval::Evaluator {
+ public:
+  struct Seen {
+    sim::EpisodeResult result;
+    double seconds = 0.0;  // summed over its evaluations
+    int count = 0;
+  };
+  RecordingEvaluator(const eval::EvalSetup& setup, int threads) : inner_(setup, threads) {}
+  void Submit(std::uint64_t id, const vm::Program& program) override {
+    programs_[id] = ProgramHash(program);
+    inner_.Submit(id, program);
+  }
+  eval::EvalOutcome Receive() override {
+    eval::EvalOutcome out = inner_.Receive();
+    const auto it = programs_.find(out.id);
+    Seen& seen = seen_[it->second];
+    seen.result = out.result;
+    seen.seconds += out.seconds;
+    ++seen.count;
+    programs_.erase(it);
+    return out;
+  }
+  int workers() const override { return inner_.workers(); }
+  const std::unordered_map<Hash128, Seen, Hash128Hasher>& seen() const { return seen_; }
+
+ private:
+  eval::ThreadEvaluator inner_;
+  std::unordered_map<std::uint64_t, Hash128> programs_;
+  std::unordered_map<Hash128, Seen, Hash128Hasher> seen_;
+};
+
+// runs the experiment for real, side by side on --workers threads (into a scratch folder), and
+// replays it on the virtual clock with the wall time and result each program had for real: the
+// same evolution, so the replay's makespan tests the clock's model of the scheduler itself
+void CheckAgainstRealRun(const ScheduleBenchOptions& o, const config::Experiment& e, const sim::Robot& robot,
+                         const evo::EvolutionDef& def, const vm::ControllerDef& controller, std::size_t cache_entries,
+                         double predicted) {
+  if (e.init.import_fraction > 0.0) {
+    throw InputError("bench schedule --check: the experiment imports programs; the check plays random starts only");
+  }
+  config::Experiment real = e;
+  real.runs = o.runs;
+  real.evolution.generations = o.generations;
+  const std::string dir = (std::filesystem::temp_directory_path() / fmt::format("sigel-bench-{}", ::getpid())).string();
+  std::filesystem::remove_all(dir);
+  RecordingEvaluator recording(eval::EvalSetup{&robot, e.controller, e.simulation, e.fitness}, o.workers);
+  experiment::Observer silent;
+  double measured = 0.0;
+  {
+    experiment::OutputFolder folder = experiment::OutputFolder::Create(dir, real, o.experiment, true);
+    measured = folder.Run({o.workers, &recording}, silent).wall_seconds;
+  }
+  std::filesystem::remove_all(dir);
+  int unknown = 0;
+  double work = 0.0;
+  for (const auto& [hash, seen] : recording.seen()) work += seen.seconds;
+  const JobModel replayed = [&](std::uint64_t id, const Hash128& program) {
+    eval::EvalOutcome out;
+    const auto it = recording.seen().find(program);
+    if (it == recording.seen().end()) {
+      ++unknown;  // cannot happen while the replay is the same evolution
+      return SyntheticJob(id, {0.0});
+    }
+    out.result = it->second.result;
+    out.seconds = it->second.seconds / it->second.count;
+    return out;
+  };
+  const VirtualPlay replay = PlayVirtual(def, controller, e.seed, o.runs, o.workers, cache_entries, true, replayed);
+  fmt::print("side_by_side_measured_seconds: {:.2f} ({:+.1f}% from the prediction)\n", measured,
+             100.0 * (measured - predicted) / predicted);
+  fmt::print("evaluations_measured: {} programs, {:.2f} s of work on {} workers ({} not replayed)\n",
+             recording.seen().size(), work, o.workers, unknown);
+  fmt::print("replay_predicted_seconds: {:.2f} (the measured episode times on the virtual clock; measured {:+.1f}%)\n",
+             replay.makespan, 100.0 * (measured - replay.makespan) / replay.makespan);
+}
+
 // The real scheduler (evolution, dependency schedule, run set, cache) on a virtual clock. Without
 // --workers: one run, unit episodes, unlimited workers, so a generation takes its critical path
 // (in evaluations); a lower bound of its time on P workers is max(critical path, work / P).
@@ -386,7 +483,8 @@ void BenchSchedule(const ScheduleBenchOptions& o) {
     // programs of one line and no cache: the schedule depends on fitness only, and every child
     // must be evaluated for the critical path to count it
     def.min_length = def.max_length = 1;
-    const VirtualPlay play = PlayVirtual(def, controller, 1, 1 << 30, 0, true, [](std::uint64_t) { return 1.0; });
+    const VirtualPlay play = PlayVirtual(def, controller, 1, 1, 1 << 30, 0, true,
+                                         [](std::uint64_t id, const Hash128&) { return SyntheticJob(id, {1.0}); });
     double depth = 0.0;
     double deepest = 0.0;
     for (double span : play.generation_spans) {
@@ -419,36 +517,17 @@ void BenchSchedule(const ScheduleBenchOptions& o) {
                *std::max_element(samples.begin(), samples.end()));
   }
   // each job draws one measured time, as a fixed function of its id
-  const auto length = [&samples](std::uint64_t id) {
-    std::uint64_t s = id * 0x9e3779b97f4a7c15ULL;
-    return samples[SplitMix64(s) % samples.size()];
-  };
+  const JobModel synthetic = [&samples](std::uint64_t id, const Hash128&) { return SyntheticJob(id, samples); };
   fmt::print("workload: {} runs x {} generations, population {}, {} tournaments per generation, {} workers\n", o.runs,
              o.generations, def.population, evo::TournamentsPerGeneration(def), o.workers);
-  const VirtualPlay alone = PlayVirtual(def, controller, o.runs, o.workers, cache_entries, false, length);
-  const VirtualPlay together = PlayVirtual(def, controller, o.runs, o.workers, cache_entries, true, length);
+  const VirtualPlay alone = PlayVirtual(def, controller, 1, o.runs, o.workers, cache_entries, false, synthetic);
+  const VirtualPlay together = PlayVirtual(def, controller, 1, o.runs, o.workers, cache_entries, true, synthetic);
   const auto utilisation = [&o](const VirtualPlay& p) { return p.busy / (o.workers * p.makespan); };
   fmt::print("one_after_another_predicted_seconds: {:.2f}\n", alone.makespan);
   fmt::print("side_by_side_predicted_seconds: {:.2f}\n", together.makespan);
   fmt::print("one_after_another_utilisation: {:.3f}\n", utilisation(alone));
   fmt::print("side_by_side_speedup: {:.3f}\n", alone.makespan / together.makespan);
-  if (o.check && e) {
-    // the same experiment for real, side by side on --workers threads, into a scratch folder
-    config::Experiment real = *e;
-    real.runs = o.runs;
-    real.evolution.generations = o.generations;
-    const std::string dir =
-        (std::filesystem::temp_directory_path() / fmt::format("sigel-bench-{}", ::getpid())).string();
-    std::filesystem::remove_all(dir);
-    experiment::Observer silent;
-    {
-      experiment::OutputFolder folder = experiment::OutputFolder::Create(dir, real, o.experiment, true);
-      const experiment::ExperimentSummary s = folder.Run({o.workers, nullptr}, silent);
-      fmt::print("side_by_side_measured_seconds: {:.2f} ({:+.1f}% from the prediction)\n", s.wall_seconds,
-                 100.0 * (s.wall_seconds - together.makespan) / together.makespan);
-    }
-    std::filesystem::remove_all(dir);
-  }
+  if (o.check && e) CheckAgainstRealRun(o, *e, *robot, def, controller, cache_entries, together.makespan);
   fmt::print("side_by_side_utilisation: {:.3f}\n", utilisation(together));
 }
 

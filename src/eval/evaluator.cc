@@ -1,6 +1,7 @@
 #include "sigel/eval/evaluator.h"
 
 #include <cassert>
+#include <chrono>
 
 #include "sigel/vm/decoded_program.h"
 
@@ -18,7 +19,9 @@ void SerialEvaluator::Submit(std::uint64_t id, const vm::Program& program) { que
 EvalOutcome SerialEvaluator::Receive() {
   assert(next_ < queue_.size() && "Receive without an outstanding job");
   const auto& [id, program] = queue_[next_++];
+  const auto start = std::chrono::steady_clock::now();
   EvalOutcome out{id, Evaluate(setup_, episode_, program)};
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (next_ == queue_.size()) {
     queue_.clear();
     next_ = 0;

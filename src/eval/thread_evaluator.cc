@@ -6,6 +6,7 @@
 #include <oneapi/tbb/task_arena.h>
 
 #include <algorithm>
+#include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <exception>
@@ -59,7 +60,9 @@ void ThreadEvaluator::Submit(std::uint64_t id, const vm::Program& program) {
     try {
       std::unique_ptr<sim::Episode>& episode = impl_->episodes.local();
       if (!episode) episode = std::make_unique<sim::Episode>(*setup_.robot);
+      const auto start = std::chrono::steady_clock::now();
       outcome = EvalOutcome{id, Evaluate(setup_, *episode, program)};
+      outcome->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     } catch (...) {
       failure = std::current_exception();
     }

@@ -172,6 +172,11 @@ check "a larger population can use more workers ($small < $large)" awk -v a="$sm
 # the virtual machine room: runs side by side keep more of 40 workers busy than one after another
 "$sigel" bench schedule --runs 4 --workers 40 --generations 30 >"$tmp/room.txt"
 check "bench schedule --workers last line" grep -Eq "^side_by_side_utilisation: [0-9.]+$" <(tail -n 1 "$tmp/room.txt")
+# the check replays the real run's own evolution: every program it evaluated is met again
+"$sigel" bench schedule --experiment "$src/experiments/quickstart.toml" --runs 2 --workers 2 --generations 2 \
+  --sample 5 --duration 0.3 --check >"$tmp/sched-check.txt"
+check "bench schedule --check replays every program" grep -Eq "^evaluations_measured: [1-9][0-9]* programs, .* \(0 not replayed\)$" "$tmp/sched-check.txt"
+check "bench schedule --check predicts from the replay" grep -Eq "^replay_predicted_seconds: [0-9.]+ " "$tmp/sched-check.txt"
 alone=$(sed -n 's/^one_after_another_utilisation: //p' "$tmp/room.txt")
 together=$(sed -n 's/^side_by_side_utilisation: //p' "$tmp/room.txt")
 check "side by side uses the workers better ($alone < $together)" awk -v a="$alone" -v b="$together" 'BEGIN { exit !(a < b && b <= 1) }'

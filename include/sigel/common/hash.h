@@ -3,6 +3,7 @@
 // silently reuse a wrong result.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <span>
 #include <string_view>
@@ -19,6 +20,11 @@ struct Hash128 {
   std::uint64_t hi = 0;
   std::uint64_t lo = 0;
   bool operator==(const Hash128&) const = default;
+};
+
+// for unordered containers keyed by a Hash128 (its lanes are already well mixed)
+struct Hash128Hasher {
+  std::size_t operator()(const Hash128& k) const { return static_cast<std::size_t>(k.lo ^ (k.hi * 31)); }
 };
 
 // two independent 64-bit lanes over the little-endian 8-byte words of `bytes` and its length,

@@ -44,9 +44,6 @@ class CachedEvaluator final : public Evaluator {
   std::size_t size() const { return index_.size(); }
 
  private:
-  struct KeyHash {
-    std::size_t operator()(const Hash128& k) const { return static_cast<std::size_t>(k.lo ^ (k.hi * 31)); }
-  };
   using Entry = std::pair<Hash128, sim::EpisodeResult>;
 
   void Store(const Hash128& key, const sim::EpisodeResult& result);
@@ -56,10 +53,10 @@ class CachedEvaluator final : public Evaluator {
   vm::ControllerDef controller_;
   std::size_t capacity_;
   std::list<Entry> entries_;  // most recently used first
-  std::unordered_map<Hash128, std::list<Entry>::iterator, KeyHash> index_;
+  std::unordered_map<Hash128, std::list<Entry>::iterator, Hash128Hasher> index_;
   // jobs sent to `inner`: id -> key; and the later jobs of the same key that wait for it
   std::unordered_map<std::uint64_t, Hash128> running_;
-  std::unordered_map<Hash128, std::vector<std::uint64_t>, KeyHash> waiting_;
+  std::unordered_map<Hash128, std::vector<std::uint64_t>, Hash128Hasher> waiting_;
   std::deque<EvalOutcome> ready_;  // answered without the inner evaluator
   std::int64_t hits_ = 0;
 };

@@ -30,6 +30,7 @@ sim::EpisodeResult Evaluate(const EvalSetup& setup, sim::Episode& episode, const
 struct EvalOutcome {
   std::uint64_t id = 0;
   sim::EpisodeResult result;
+  double seconds = 0.0;  // wall time on the worker (local backends; 0 from MPI and for a cache hit)
 };
 
 class Evaluator {

@@ -39,9 +39,10 @@ add_library(sigel_common
   src/common/error.cc
   src/common/rng.cc
   src/common/hash.cc
+  src/common/text_file.cc
   src/common/version.cc)
 target_include_directories(sigel_common PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(sigel_common PRIVATE sigel_options)
+target_link_libraries(sigel_common PRIVATE sigel_options fmt::fmt)
 set_source_files_properties(src/common/version.cc PROPERTIES COMPILE_DEFINITIONS SIGEL_VERSION="${PROJECT_VERSION}")
 
 # --- vm: the controller register machine (no physics) -----------------------
@@ -109,6 +110,11 @@ add_library(sigel_experiment src/experiment/output_folder.cc src/experiment/run_
 target_include_directories(sigel_experiment PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(sigel_experiment PUBLIC sigel_config sigel_store sigel_evo sigel_eval PRIVATE sigel_options fmt::fmt)
 
+# --- export: evolved programs as standalone C for real robots --------------------------
+add_library(sigel_export src/export/c_controller.cc)
+target_include_directories(sigel_export PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(sigel_export PUBLIC sigel_vm PRIVATE sigel_sim sigel_common sigel_options fmt::fmt)
+
 # --- bench workloads: shared by `sigel bench` and the Google Benchmark suite ----
 add_library(sigel_bench_workload bench/vm_workload.cc bench/eval_workload.cc)
 target_include_directories(sigel_bench_workload PUBLIC ${PROJECT_SOURCE_DIR})
@@ -124,7 +130,7 @@ add_executable(sigel
   apps/sigel/report_command.cc
   apps/sigel/bench_commands.cc)
 target_include_directories(sigel PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(sigel PRIVATE sigel_vm sigel_sim sigel_eval sigel_evo sigel_store sigel_config sigel_experiment nlohmann_json::nlohmann_json sigel_bench_workload sigel_options fmt::fmt CLI11::CLI11)
+target_link_libraries(sigel PRIVATE sigel_vm sigel_sim sigel_eval sigel_evo sigel_store sigel_config sigel_experiment sigel_export nlohmann_json::nlohmann_json sigel_bench_workload sigel_options fmt::fmt CLI11::CLI11)
 
 if(SIGEL_BUILD_TESTS)
   enable_testing()

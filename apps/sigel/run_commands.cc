@@ -1,4 +1,5 @@
 // sigel run, resume, status, export: experiments and their stores.
+#include <cctype>
 #include <csignal>
 #include <filesystem>
 #include <memory>
@@ -13,6 +14,7 @@
 #include "apps/sigel/commands.h"
 #include "apps/sigel/progress_observer.h"
 #include "sigel/common/error.h"
+#include "sigel/common/text_file.h"
 #include "sigel/config/experiment.h"
 #include "sigel/eval/evaluator.h"
 #ifdef SIGEL_HAVE_MPI
@@ -21,7 +23,10 @@
 #include "sigel/evo/evolution.h"
 #include "sigel/experiment/output_folder.h"
 #include "sigel/experiment/stop_token.h"
+#include "sigel/export/c_controller.h"
+#include "sigel/sim/robot.h"
 #include "sigel/store/store.h"
+#include "sigel/vm/decoded_program.h"
 #include "sigel/vm/program_text.h"
 
 namespace sigel::app {
@@ -175,16 +180,77 @@ void Status(const std::string& out, bool json) {
 }
 
 struct ExportOptions {
-  std::string dir;
+  std::string dir;  // an output folder, or (with --format c) a program file
   bool best = false;
   bool population = false;
   std::optional<int> run;
   std::optional<int> generation;
   std::string format = "text";
+  std::string experiment;  // for a program file: the experiment whose robot and controller it runs on
+  std::string out;         // --format c: the source file; its header goes beside it
 };
 
+// a C identifier from a file stem: other characters become '_'
+std::string CNameOf(const std::filesystem::path& out) {
+  std::string name = out.stem().string();
+  for (char& c : name) {
+    if (std::isalnum(static_cast<unsigned char>(c)) == 0) c = '_';
+  }
+  if (name.empty() || std::isdigit(static_cast<unsigned char>(name[0])) != 0) name = "c_" + name;
+  return name;
+}
+
+// one program as a C controller for the experiment's robot: NAME.c and NAME.h
+void ExportAsC(const vm::Program& program, const config::Experiment& e, std::vector<std::string> provenance,
+               const std::string& out) {
+  const sim::Robot robot = sim::Robot::Load(e.robot, e.simulation.timestep);
+  exporter::CExportDef def = exporter::DescribeRobot(robot, e.controller, e.simulation.timestep);
+  const std::filesystem::path source = out.empty() ? "controller.c" : out;
+  if (source.extension() != ".c") throw InputError(fmt::format("--out {}: the C source must end in .c", out));
+  def.name = CNameOf(source);
+  provenance.push_back(fmt::format("robot {} ({}), fitness function {}", robot.name(), e.robot.model,
+                                   sim::FitnessName(e.fitness.function)));
+  def.provenance = std::move(provenance);
+  const exporter::CController c = exporter::ExportC(program, def);
+  const std::filesystem::path header = source.parent_path() / c.header_name;
+  WriteTextFile(header.string(), c.header);
+  WriteTextFile(source.string(), c.source);
+  fmt::print("wrote {} and {}: {}_init, {}_step every {} s ({} sensors, {} actuators; docs/export.md)\n",
+             source.string(), header.string(), def.name, def.name, e.simulation.timestep, def.sensors.size(),
+             def.actuators.size());
+}
+
 void Export(const ExportOptions& o) {
+  if (o.format == "c" && !std::filesystem::is_directory(o.dir)) {
+    // a program file on the robot of --experiment
+    if (o.experiment.empty()) throw InputError(fmt::format("{}: a program file needs --experiment EXP", o.dir));
+    if (o.population || o.run || o.generation) {
+      throw InputError("--population, --run and --generation choose programs of an output folder, not of a file");
+    }
+    const config::Experiment e = config::LoadExperiment(o.experiment);
+    const vm::Program program = vm::LoadProgramFile(o.dir);
+    try {
+      vm::Decode(program, e.controller);  // the experiment's language allows every line
+    } catch (const InputError& error) {
+      throw InputError(fmt::format("{}: {} of {}", o.dir, error.what(), o.experiment));
+    }
+    ExportAsC(program, e, {fmt::format("program {}, experiment \"{}\" ({})", o.dir, e.name, o.experiment)}, o.out);
+    return;
+  }
+  if (!o.experiment.empty()) throw InputError("--experiment is for a program file; an output folder has its own");
   const experiment::OutputFolder folder = experiment::OutputFolder::Open(o.dir, false);
+  if (o.format == "c") {
+    if (o.population) throw InputError("--format c exports one program: --best (of all runs, or of --run)");
+    const std::optional<experiment::Found> found = folder.Best(o.run, o.generation);
+    if (!found) throw InputError(fmt::format("{}: no stored population yet", o.dir));
+    const evo::Individual& best = found->individual;
+    ExportAsC(best.program, folder.experiment(),
+              {fmt::format("experiment \"{}\" in {}: run {}, generation {}, individual {}, fitness {:.17g}",
+                           folder.experiment().name, o.dir, found->run, found->generation, best.id, best.fitness)},
+              o.out);
+    return;
+  }
+  if (!o.out.empty()) throw InputError("--out is for --format c; text goes to standard output");
   if (o.best || (!o.population && !o.run)) {
     const std::optional<experiment::Found> found = folder.Best(o.run, o.generation);
     if (!found) throw InputError(fmt::format("{}: no stored population yet", o.dir));
@@ -242,14 +308,18 @@ void AddRunCommands(CLI::App& app) {
 
   auto ex = std::make_shared<ExportOptions>();
   CLI::App* export_cmd = app.add_subcommand("export", "print programs of an output folder (default: --best)");
-  export_cmd->add_option("dir", ex->dir, "output folder of sigel run")->required();
+  export_cmd->add_option("source", ex->dir, "output folder of sigel run (or, with --format c, a program file)")
+      ->required();
   export_cmd->add_flag("--best", ex->best, "the best program of all runs (or of --run)");
   export_cmd->add_flag("--population", ex->population, "every individual of the latest (or --generation) population");
   export_cmd->add_option("--run", ex->run, "only this run");
   export_cmd->add_option("--generation", ex->generation, "the population after this generation");
-  export_cmd->add_option("--format", ex->format, "text (SIGEL-style lines with a header)")
-      ->check(CLI::IsMember({"text"}))
+  export_cmd->add_option("--format", ex->format, "text (SIGEL-style lines with a header) or c (docs/export.md)")
+      ->check(CLI::IsMember({"text", "c"}))
       ->capture_default_str();
+  export_cmd->add_option("--out", ex->out,
+                         "--format c: the C source to write, its header beside (default controller.c)");
+  export_cmd->add_option("--experiment", ex->experiment, "--format c of a program file: the experiment it runs in");
   export_cmd->callback([ex] { Export(*ex); });
 }
 

@@ -4,9 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <optional>
-#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -14,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "sigel/common/error.h"
+#include "sigel/common/text_file.h"
 #include "sigel/eval/cached_evaluator.h"
 #include "sigel/eval/thread_evaluator.h"
 #include "sigel/experiment/run_set.h"
@@ -27,16 +26,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 // the resolved experiment beside the database, for sigel eval --experiment
 void WriteResolved(const std::string& dir, const std::string& source, const std::string& resolved) {
-  std::ofstream(fs::path(dir) / "experiment.toml") << "# as resolved by sigel run from " << source << "\n" << resolved;
+  WriteTextFile((fs::path(dir) / "experiment.toml").string(),
+                fmt::format("# as resolved by sigel run from {}\n{}", source, resolved));
 }
 
 }  // namespace
@@ -60,7 +53,7 @@ OutputFolder OutputFolder::Create(const std::string& dir, const config::Experime
     runs.push_back(record);
   }
   store::Store store =
-      store::Store::Create(dir, {e.name, fs::absolute(source).string(), ReadText(source), resolved}, runs, replace);
+      store::Store::Create(dir, {e.name, fs::absolute(source).string(), ReadTextFile(source), resolved}, runs, replace);
   WriteResolved(dir, source, resolved);
   return OutputFolder(dir, e, std::move(store));
 }

@@ -112,6 +112,24 @@ check "status text" grep -q "^run 0: generation 2/2 (finished), best fitness" "$
 check "export names the best" grep -q "^# sigel best program of" "$tmp/best.txt"
 "$sigel" vm analyse "$tmp/best.txt" >/dev/null
 check "the exported program parses" test $? -eq 0
+# the best as a C controller: it compiles as strict C99, from an output folder and from a file
+"$sigel" export "$tmp/t1" --best --format c --out "$tmp/c/hop.c" >"$tmp/cexport.txt" 2>&1
+check "export --format c needs an existing folder for --out" grep -q "c/hop.h: cannot write: No such file or directory" "$tmp/cexport.txt"
+mkdir -p "$tmp/c"
+"$sigel" export "$tmp/t1" --best --format c --out "$tmp/c/hop.c" >"$tmp/cexport.txt"
+check "export --format c says what it wrote" grep -q "^wrote .*/hop.c and .*/hop.h: hop_init, hop_step every 0.002 s" "$tmp/cexport.txt"
+check "the C names its origin" grep -q "experiment \"tiny\" in .*: run [01], generation 2, individual" "$tmp/c/hop.h"
+check "the C compiles as C99" gcc -std=c99 -Wall -Wextra -Werror -pedantic -c "$tmp/c/hop.c" -o "$tmp/c/hop.o"
+grep -v '^#' "$tmp/best.txt" >"$tmp/c/best.txt"
+mkdir -p "$tmp/c/file"
+"$sigel" export "$tmp/c/best.txt" --experiment "$tmp/tiny.toml" --format c --out "$tmp/c/file/hop.c" >/dev/null
+check "a program file exports the same code" cmp -s "$tmp/c/hop.c" "$tmp/c/file/hop.c"
+"$sigel" export "$tmp/c/best.txt" --format c 2>"$tmp/err.txt"
+check "a program file needs --experiment" grep -q "best.txt: a program file needs --experiment EXP" "$tmp/err.txt"
+"$sigel" export "$tmp/t1" --format c --out "$tmp/c/hop.cc" 2>"$tmp/err.txt"
+check "--out must be a .c file" grep -q "the C source must end in .c" "$tmp/err.txt"
+"$sigel" export "$tmp/t1" --population --format c 2>"$tmp/err.txt"
+check "--format c exports one program" grep -q "exports one program" "$tmp/err.txt"
 "$sigel" run "$tmp/tiny.toml" --out "$tmp/t1" --quiet 2>"$tmp/err.txt"
 check "an used output folder is refused" grep -q "already holds an experiment's results" "$tmp/err.txt"
 "$sigel" run "$tmp/tiny.toml" --out "$tmp/t1" --quiet --force --generations 1 >/dev/null

@@ -30,25 +30,29 @@ enum Access : std::uint8_t { kNoAccess = 0, kRegA = 1, kRegB = 2, kRegR0 = 4, kC
 enum class Timing : std::uint8_t { kInstruction, kMove };
 
 // Rows in the binary encoding's order, which is the paper's: never reorder, only append.
-// X(enumerator, mnemonic, operands, reads, writes, may_write, effect, timing)
+// X(enumerator, mnemonic, operands, reads, writes, may_write, effect, timing, c)
 //   may_write: possibly written (SENSE leaves R0 alone when there are no sensors)
 //   effect: acts beyond the registers: a command (MOVE), time (DELAY) or control flow (JMP)
-#define SIGEL_OPCODES(X)                                                                 \
-  X(kAdd, "ADD", kRegisterRegister, kRegA | kRegB, kRegA, 0, false, kInstruction)        \
-  X(kSub, "SUB", kRegisterRegister, kRegA | kRegB, kRegA, 0, false, kInstruction)        \
-  X(kMul, "MUL", kRegisterRegister, kRegA | kRegB, kRegA, 0, false, kInstruction)        \
-  X(kDiv, "DIV", kRegisterRegister, kRegA | kRegB, kRegA, 0, false, kInstruction)        \
-  X(kMod, "MOD", kRegisterRegister, kRegA | kRegB, kRegA, 0, false, kInstruction)        \
-  X(kCopy, "COPY", kRegisterRegister, kRegB, kRegA, 0, false, kInstruction)              \
-  X(kLoad, "LOAD", kRegisterImmediate, 0, kRegA, 0, false, kInstruction)                 \
-  X(kCmp, "CMP", kRegisterRegister, kRegA | kRegB, kCompareFlag, 0, false, kInstruction) \
-  X(kJmp, "JMP", kOffset, kCompareFlag, 0, 0, true, kInstruction)                        \
-  X(kDelay, "DELAY", kRegister, kRegA, 0, 0, true, kInstruction)                         \
-  X(kNop, "NOP", kNone, 0, 0, 0, false, kInstruction)                                    \
-  X(kSense, "SENSE", kRegister, kRegA, 0, kRegR0, false, kInstruction)                   \
-  X(kMove, "MOVE", kRegister, kRegA | kRegR0, 0, 0, true, kMove)                         \
-  X(kMax, "MAX", kRegisterRegister, kRegA | kRegB, kRegA, 0, false, kInstruction)        \
-  X(kMin, "MIN", kRegisterRegister, kRegA | kRegB, kRegA, 0, false, kInstruction)
+//   c: the instruction as a C99 statement for the exporter (export/c_controller.h): $a $b are
+//      its registers, $v LOAD's immediate, $f the compare flag, $t the time, $jump a taken jump;
+//      W, MODULO, MAXIMUM, MINIMUM, NOT_ABOVE, DELAY, SENSE and MOVE are the exported file's
+//      helpers (functions, so that `MAX 3,3` is no self-comparison to a C compiler)
+#define SIGEL_OPCODES(X)                                                                                            \
+  X(kAdd, "ADD", kRegisterRegister, kRegA | kRegB, kRegA, 0, false, kInstruction, "$a = W($a + $b);")               \
+  X(kSub, "SUB", kRegisterRegister, kRegA | kRegB, kRegA, 0, false, kInstruction, "$a = W($a - $b);")               \
+  X(kMul, "MUL", kRegisterRegister, kRegA | kRegB, kRegA, 0, false, kInstruction, "$a = W($a * $b);")               \
+  X(kDiv, "DIV", kRegisterRegister, kRegA | kRegB, kRegA, 0, false, kInstruction, "$a = $b == 0 ? 0 : W($a / $b);") \
+  X(kMod, "MOD", kRegisterRegister, kRegA | kRegB, kRegA, 0, false, kInstruction, "$a = MODULO($a, $b);")           \
+  X(kCopy, "COPY", kRegisterRegister, kRegB, kRegA, 0, false, kInstruction, "$a = $b;")                             \
+  X(kLoad, "LOAD", kRegisterImmediate, 0, kRegA, 0, false, kInstruction, "$a = $v;")                                \
+  X(kCmp, "CMP", kRegisterRegister, kRegA | kRegB, kCompareFlag, 0, false, kInstruction, "$f = NOT_ABOVE($a, $b);") \
+  X(kJmp, "JMP", kOffset, kCompareFlag, 0, 0, true, kInstruction, "if ($f) $jump")                                  \
+  X(kDelay, "DELAY", kRegister, kRegA, 0, 0, true, kInstruction, "$t += DELAY($a);")                                \
+  X(kNop, "NOP", kNone, 0, 0, 0, false, kInstruction, "")                                                           \
+  X(kSense, "SENSE", kRegister, kRegA, 0, kRegR0, false, kInstruction, "SENSE($a);")                                \
+  X(kMove, "MOVE", kRegister, kRegA | kRegR0, 0, 0, true, kMove, "MOVE($a);")                                       \
+  X(kMax, "MAX", kRegisterRegister, kRegA | kRegB, kRegA, 0, false, kInstruction, "$a = MAXIMUM($a, $b);")          \
+  X(kMin, "MIN", kRegisterRegister, kRegA | kRegB, kRegA, 0, false, kInstruction, "$a = MINIMUM($a, $b);")
 
 enum class Opcode : std::uint8_t {
 #define SIGEL_OPCODE_ENUMERATOR(name, ...) name,
@@ -64,17 +68,19 @@ struct OpcodeInfo {
   std::uint8_t may_write;
   bool effect;
   Timing timing;
+  std::string_view c;
 };
 
 inline constexpr std::array kOpcodeTable = {
-#define SIGEL_OPCODE_INFO(name, mnemonic, operands, reads, writes, may_write, effect, timing) \
-  OpcodeInfo{mnemonic,                                                                        \
-             Operands::operands,                                                              \
-             static_cast<std::uint8_t>(reads),                                                \
-             static_cast<std::uint8_t>(writes),                                               \
-             static_cast<std::uint8_t>(may_write),                                            \
-             effect,                                                                          \
-             Timing::timing},
+#define SIGEL_OPCODE_INFO(name, mnemonic, operands, reads, writes, may_write, effect, timing, c) \
+  OpcodeInfo{mnemonic,                                                                           \
+             Operands::operands,                                                                 \
+             static_cast<std::uint8_t>(reads),                                                   \
+             static_cast<std::uint8_t>(writes),                                                  \
+             static_cast<std::uint8_t>(may_write),                                               \
+             effect,                                                                             \
+             Timing::timing,                                                                     \
+             c},
     SIGEL_OPCODES(SIGEL_OPCODE_INFO)
 #undef SIGEL_OPCODE_INFO
 };

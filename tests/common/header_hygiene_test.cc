@@ -1,6 +1,7 @@
 // Header hygiene: a caller of the experiment engine, the store, the evolution or the evaluators
 // includes our public headers without getting <mujoco/mujoco.h> or <sqlite3.h>. This file
 // includes them all first; it fails to compile if either came along.
+#include "sigel/common/text_file.h"
 #include "sigel/config/experiment.h"
 #include "sigel/eval/cached_evaluator.h"
 #include "sigel/eval/evaluator.h"
@@ -10,6 +11,7 @@
 #include "sigel/experiment/output_folder.h"
 #include "sigel/experiment/run_set.h"
 #include "sigel/experiment/stop_token.h"
+#include "sigel/export/c_controller.h"
 #include "sigel/sim/episode.h"
 #include "sigel/sim/fitness.h"
 #include "sigel/sim/mujoco_errors.h"

@@ -49,6 +49,8 @@ add_test(NAME sigel_shared_models COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/
                                          $<TARGET_FILE:sigel> ${PROJECT_SOURCE_DIR})
 set_tests_properties(sigel_shared_models PROPERTIES SKIP_RETURN_CODE 77)
 
+add_test(NAME sigel_bad_inputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/bad_input_test.sh $<TARGET_FILE:sigel>
+                                         ${PROJECT_SOURCE_DIR})
 add_test(NAME sigel_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/resume_test.sh $<TARGET_FILE:sigel>)
 set_tests_properties(sigel_resume PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 

@@ -42,6 +42,10 @@ class Interrupted : public std::runtime_error {
 };
 
 // what `run` and `resume` share
+// worker threads on one machine: 0 is every core
+constexpr int kMaxThreads = 1024;
+constexpr const char* kThreadsHelp = "worker threads, 1..1024 (default 0: every core)";
+
 struct RunnerOptions {
   int threads = 0;  // 0: every core
   bool quiet = false;
@@ -281,7 +285,7 @@ void AddRunCommands(CLI::App& app) {
   CLI::App* run_cmd = app.add_subcommand("run", "run every run of an experiment into an output folder");
   run_cmd->add_option("experiment", run->experiment, "experiment file (TOML)")->required();
   run_cmd->add_option("--out", run->out, "output folder (default out/NAME)");
-  run_cmd->add_option("--threads", run->runner.threads, "worker threads (default: every core)");
+  run_cmd->add_option("--threads", run->runner.threads, kThreadsHelp)->check(CLI::Range(0, kMaxThreads));
   run_cmd->add_option("--runs", run->runs, "override: independent runs");
   run_cmd->add_option("--generations", run->generations, "override: generations per run");
   run_cmd->add_option("--population", run->population, "override: population size");
@@ -295,7 +299,7 @@ void AddRunCommands(CLI::App& app) {
   auto resume = std::make_shared<RunnerOptions>();
   CLI::App* resume_cmd = app.add_subcommand("resume", "continue every unfinished run of an output folder");
   resume_cmd->add_option("dir", *resume_dir, "output folder of sigel run")->required();
-  resume_cmd->add_option("--threads", resume->threads, "worker threads (default: every core)");
+  resume_cmd->add_option("--threads", resume->threads, kThreadsHelp)->check(CLI::Range(0, kMaxThreads));
   resume_cmd->add_flag("--quiet", resume->quiet, "no progress output");
   resume_cmd->callback([resume_dir, resume] { Resume(*resume_dir, *resume); });
 
@@ -312,8 +316,9 @@ void AddRunCommands(CLI::App& app) {
       ->required();
   export_cmd->add_flag("--best", ex->best, "the best program of all runs (or of --run)");
   export_cmd->add_flag("--population", ex->population, "every individual of the latest (or --generation) population");
-  export_cmd->add_option("--run", ex->run, "only this run");
-  export_cmd->add_option("--generation", ex->generation, "the population after this generation");
+  export_cmd->add_option("--run", ex->run, "only this run (0..runs - 1)")->check(CLI::Range(0, 10000));
+  export_cmd->add_option("--generation", ex->generation, "the population after this generation (0..)")
+      ->check(CLI::Range(0, 10'000'000));
   export_cmd->add_option("--format", ex->format, "text (SIGEL-style lines with a header) or c (docs/export.md)")
       ->check(CLI::IsMember({"text", "c"}))
       ->capture_default_str();

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,7 +31,7 @@ struct EvalOptions {
   std::string robot;
   std::string program;
   std::string experiment;
-  double duration = 0.0;
+  std::optional<double> duration;
   std::string fitness;
   bool json = false;
   std::string trajectory;
@@ -43,7 +44,7 @@ void Eval(const EvalOptions& o) {
   config::Experiment e;
   if (!o.experiment.empty()) e = config::LoadExperiment(o.experiment);
   e.robot.model = o.robot;
-  if (o.duration > 0.0) e.simulation.duration = o.duration;
+  if (o.duration) e.simulation.duration = *o.duration;  // Validate refuses 0 and below
   if (!o.fitness.empty()) e.fitness.function = sim::ParseFitnessName(o.fitness);
   config::Validate(e, o.experiment.empty() ? "command line" : o.experiment);
 
@@ -132,7 +133,8 @@ void AddSimCommands(CLI::App& app) {
   eval_cmd->add_option("--fitness", eval->fitness, "nice_walking, distance, real_speed, force or adaptive");
   eval_cmd->add_flag("--json", eval->json, "print one JSON object");
   eval_cmd->add_option("--trajectory", eval->trajectory, "write body poses (JSON) to this file");
-  eval_cmd->add_option("--frame-rate", eval->frame_rate, "trajectory frames per simulated second")
+  eval_cmd->add_option("--frame-rate", eval->frame_rate, "trajectory frames per simulated second, in (0, 1000]")
+      ->check(CLI::Range(1e-3, 1000.0))
       ->capture_default_str();
   eval_cmd->add_flag("--trace", eval->trace, "also write every step's sensor readings and controls");
   eval_cmd->callback([eval] { Eval(*eval); });

@@ -14,7 +14,26 @@
 
 namespace sigel {
 
-std::string ReadTextFile(const std::string& path) {
+void CheckInputFile(const std::string& path, std::string_view what, std::uintmax_t max_bytes) {
+  namespace fs = std::filesystem;
+  const char* a = std::string_view("aeiou").find(what.empty() ? 'x' : what[0]) != std::string_view::npos ? "an" : "a";
+  std::error_code error;
+  const fs::file_status status = fs::status(path, error);
+  if (!fs::exists(status)) throw InputError(fmt::format("{}: {} file not found", path, what));
+  if (fs::is_directory(status)) throw InputError(fmt::format("{}: is a directory, not {} {} file", path, a, what));
+  if (!fs::is_regular_file(status)) {
+    throw InputError(
+        fmt::format("{}: is not a regular file (a device, FIFO or socket), not {} {} file", path, a, what));
+  }
+  const std::uintmax_t size = fs::file_size(path, error);
+  if (!error && size > max_bytes) {
+    throw InputError(
+        fmt::format("{}: {} bytes is too large for {} {} file (at most {} MiB)", path, size, a, what, max_bytes >> 20));
+  }
+}
+
+std::string ReadTextFile(const std::string& path, std::string_view what) {
+  CheckInputFile(path, what);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(fmt::format("{}: cannot read: {}", path, std::strerror(errno)));
   std::stringstream text;

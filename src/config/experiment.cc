@@ -15,6 +15,7 @@
 #include <toml.hpp>
 
 #include "sigel/common/error.h"
+#include "sigel/common/text_file.h"
 #include "sigel/vm/opcode.h"
 
 namespace sigel::config {
@@ -22,6 +23,23 @@ namespace sigel::config {
 namespace {
 
 // one TOML table: typed reads that name the key and line on error, and a check for unknown keys
+// the integer keys' ranges: read with the key's line, and checked again by Validate, which also
+// sees the command line's overrides
+struct IntRange {
+  std::int64_t lo, hi;
+};
+constexpr IntRange kRuns{1, 10'000};
+constexpr IntRange kPopulation{2, 1'000'000};
+constexpr IntRange kGenerations{0, 10'000'000};
+constexpr IntRange kLength{1, 100'000};
+constexpr IntRange kWeight{0, 1'000'000};
+constexpr IntRange kCacheEntries{0, 100'000'000};
+// memory: every slot's program at its longest (6 bytes a line, a few copies while breeding)
+constexpr std::int64_t kMaxPopulationLines = 100'000'000;
+// time: physics steps of one evaluation
+constexpr double kMaxStepsPerEpisode = 50'000'000;
+constexpr double kMinTimestep = 1e-5;
+
 class Table {
  public:
   Table(const toml::value* value, std::string prefix, const std::string& source)
@@ -71,6 +89,9 @@ class Table {
     std::int64_t wide = out;
     Read(key, wide, lo, hi);
     out = static_cast<int>(wide);
+  }
+  void Read(const std::string& key, int& out, IntRange r) {
+    Read(key, out, static_cast<int>(r.lo), static_cast<int>(r.hi));
   }
   void Read(const std::string& key, std::vector<std::string>& out) {
     if (!Take(key)) return;
@@ -141,7 +162,42 @@ void ReadController(Table t, vm::ControllerDef& c) {
 
 }  // namespace
 
+// The TOML reader recurses once per nested array or inline table: refuse deep nesting before
+// it runs out of stack. A small lexer skips strings and comments, where brackets are text.
+constexpr int kMaxNesting = 64;
+
+void CheckNesting(const std::string& text, const std::string& source) {
+  int depth = 0;
+  int line = 1;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\n') {
+      ++line;
+    } else if (c == '#') {
+      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
+    } else if (c == '"' || c == '\'') {
+      const bool multi = text.compare(i, 3, std::string(3, c)) == 0;
+      const std::string close = multi ? std::string(3, c) : std::string(1, c);
+      i += close.size();
+      while (i < text.size() && text.compare(i, close.size(), close) != 0) {
+        if (text[i] == '\n') ++line;
+        if (c == '"' && text[i] == '\\') ++i;  // an escape: the next character is text
+        ++i;
+      }
+      i += close.size() - 1;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxNesting) {
+        throw InputError(
+            fmt::format("{}:{}: arrays and tables nested deeper than {} levels", source, line, kMaxNesting));
+      }
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+}
+
 Experiment ParseExperiment(const std::string& text, const std::string& source) {
+  CheckNesting(text, source);
   toml::value root;
   try {
     std::istringstream in(text);
@@ -155,7 +211,7 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
   std::int64_t seed = 1;
   top.Read("seed", seed, 0, std::numeric_limits<std::int64_t>::max());
   e.seed = static_cast<std::uint64_t>(seed);
-  top.Read("runs", e.runs, 1, 10000);
+  top.Read("runs", e.runs, kRuns);
 
   Table robot = top.Sub("robot");
   robot.Read("model", e.robot.model);
@@ -183,16 +239,16 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
   ReadController(top.Sub("controller"), e.controller);
 
   Table evolution = top.Sub("evolution");
-  evolution.Read("population", e.evolution.population, 2, 1'000'000);
-  evolution.Read("generations", e.evolution.generations, 0, 10'000'000);
+  evolution.Read("population", e.evolution.population, kPopulation);
+  evolution.Read("generations", e.evolution.generations, kGenerations);
   evolution.Read("tournaments_per_generation", e.evolution.tournaments_per_generation);
-  evolution.Read("min_length", e.evolution.min_length, 1, 100'000);
-  evolution.Read("max_length", e.evolution.max_length, 1, 100'000);
-  evolution.Read("reproduction", e.evolution.reproduction, 0, 1'000'000);
-  evolution.Read("mutation", e.evolution.mutation, 0, 1'000'000);
-  evolution.Read("crossover", e.evolution.crossover, 0, 1'000'000);
+  evolution.Read("min_length", e.evolution.min_length, kLength);
+  evolution.Read("max_length", e.evolution.max_length, kLength);
+  evolution.Read("reproduction", e.evolution.reproduction, kWeight);
+  evolution.Read("mutation", e.evolution.mutation, kWeight);
+  evolution.Read("crossover", e.evolution.crossover, kWeight);
   evolution.Read("segment_swap", e.evolution.segment_swap);
-  evolution.Read("cache_entries", e.cache_entries, 0, 100'000'000);
+  evolution.Read("cache_entries", e.cache_entries, kCacheEntries);
   evolution.RejectUnknown();
 
   Table fitness = top.Sub("fitness");
@@ -226,11 +282,38 @@ void Validate(const Experiment& e, const std::string& source) {
     Bad(source, "robot.settle_time",
         fmt::format("= {}: must be in [0, {}] s (0 = no settling)", e.robot.settle_time, sim::kMaxSettleTime));
   }
-  if (!(e.simulation.timestep > 0.0 && e.simulation.timestep <= 0.1)) {
-    Bad(source, "simulation.timestep", fmt::format("= {}: must be in (0, 0.1] s", e.simulation.timestep));
+  if (!(e.simulation.timestep >= kMinTimestep && e.simulation.timestep <= 0.1)) {
+    Bad(source, "simulation.timestep",
+        fmt::format("= {}: must be in [{}, 0.1] s", e.simulation.timestep, kMinTimestep));
   }
   if (!(e.simulation.duration > 0.0 && e.simulation.duration <= 1e5)) {
     Bad(source, "simulation.duration", fmt::format("= {}: must be in (0, 100000] s", e.simulation.duration));
+  }
+  if (e.simulation.duration / e.simulation.timestep > kMaxStepsPerEpisode) {
+    Bad(source, "simulation.duration",
+        fmt::format("= {} s at simulation.timestep = {} s is {:.4g} steps an evaluation; at most {:.0f}",
+                    e.simulation.duration, e.simulation.timestep, e.simulation.duration / e.simulation.timestep,
+                    kMaxStepsPerEpisode));
+  }
+  const auto range = [&source](const char* key, std::int64_t value, IntRange r) {
+    if (value < r.lo || value > r.hi) Bad(source, key, fmt::format("= {}: must be in {}..{}", value, r.lo, r.hi));
+  };
+  range("runs", e.runs, kRuns);
+  range("evolution.population", e.evolution.population, kPopulation);
+  range("evolution.generations", e.evolution.generations, kGenerations);
+  range("evolution.min_length", e.evolution.min_length, kLength);
+  range("evolution.max_length", e.evolution.max_length, kLength);
+  range("evolution.reproduction", e.evolution.reproduction, kWeight);
+  range("evolution.mutation", e.evolution.mutation, kWeight);
+  range("evolution.crossover", e.evolution.crossover, kWeight);
+  range("evolution.cache_entries", e.cache_entries, kCacheEntries);
+  if (static_cast<std::int64_t>(e.evolution.population) * e.evolution.max_length > kMaxPopulationLines) {
+    Bad(source, "evolution.population",
+        fmt::format("= {} with evolution.max_length = {} is {} program lines (up to {} MiB); at most {}",
+                    e.evolution.population, e.evolution.max_length,
+                    static_cast<std::int64_t>(e.evolution.population) * e.evolution.max_length,
+                    static_cast<std::int64_t>(e.evolution.population) * e.evolution.max_length * 6 / (1 << 20),
+                    kMaxPopulationLines));
   }
   try {
     vm::Validate(e.controller);
@@ -296,12 +379,10 @@ std::string FormatExperiment(const Experiment& e) {
 }
 
 Experiment LoadExperiment(const std::string& path) {
-  std::ifstream file(path);
-  if (!file) throw InputError(fmt::format("{}: cannot open experiment file", path));
-  std::stringstream text;
-  text << file.rdbuf();
-  Experiment e = ParseExperiment(text.str(), path);
-  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  Experiment e = ParseExperiment(ReadTextFile(path, "experiment"), path);
+  // paths in the file are relative to it, and stored absolute: a resume from another folder
+  // finds the same files
+  const std::filesystem::path dir = std::filesystem::absolute(path).parent_path();
   auto relative = [&](std::string& p) {
     if (!p.empty() && std::filesystem::path(p).is_relative()) p = (dir / p).lexically_normal().string();
   };

@@ -18,6 +18,7 @@
 #include <fmt/format.h>
 
 #include "sigel/common/error.h"
+#include "sigel/common/text_file.h"
 #include "sigel/sim/mujoco_errors.h"
 #include "src/sim/model_preparation.h"
 
@@ -95,13 +96,11 @@ Robot Robot::Load(const RobotDef& def, double timestep) {
   Robot robot;
   robot.path_ = ResolveRobotPath(def.model);
   const bool builtin = robot.path_ != def.model;
-  if (!std::filesystem::is_regular_file(robot.path_)) {
-    if (builtin) {
-      throw InputError(fmt::format("robot.model = \"{}\": no such built-in robot (built-in: {})", def.model,
-                                   fmt::join(BuiltinRobotNames(), ", ")));
-    }
-    throw InputError(fmt::format("{}: robot model file not found", robot.path_));
+  if (builtin && !std::filesystem::is_regular_file(robot.path_)) {
+    throw InputError(fmt::format("robot.model = \"{}\": no such built-in robot (built-in: {})", def.model,
+                                 fmt::join(BuiltinRobotNames(), ", ")));
   }
+  CheckInputFile(robot.path_, "robot model");
   if (!(timestep > 0.0)) throw InputError("simulation.timestep must be positive");
   const PreparedModel prepared = PrepareModel(robot.path_, def, timestep);
   robot.model_.reset(prepared.model);

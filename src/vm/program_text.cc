@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "sigel/common/error.h"
+#include "sigel/common/text_file.h"
 
 namespace sigel::vm {
 
@@ -122,14 +123,7 @@ Program ParseProgram(std::string_view text, const std::string& source) {
   return program;
 }
 
-Program LoadProgramFile(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw InputError(fmt::format("{}: cannot open program file", path));
-  std::ostringstream buffer;
-  buffer << file.rdbuf();
-  if (file.bad()) throw InputError(fmt::format("{}: cannot read program file", path));
-  return ParseProgram(buffer.str(), path);
-}
+Program LoadProgramFile(const std::string& path) { return ParseProgram(ReadTextFile(path, "program"), path); }
 
 std::string FormatInstruction(const Instruction& ins) {
   switch (Arity(ins.op)) {

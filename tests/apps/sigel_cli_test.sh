@@ -42,7 +42,7 @@ check "bad program exits 1" test $? -eq 1
 check "bad program names file:line:column" grep -q "bad.txt:2:7: unexpected text after MOVE" "$tmp/err.txt"
 "$sigel" vm run "$tmp/missing.txt" 2>"$tmp/err.txt"
 check "missing program exits 1" test $? -eq 1
-check "missing program named" grep -q "missing.txt: cannot open program file" "$tmp/err.txt"
+check "missing program named" grep -q "missing.txt: program file not found" "$tmp/err.txt"
 "$sigel" vm run "$src/experiments/programs/oscillator.txt" --register-bits 17 2>"$tmp/err.txt"
 check "bad controller exits 1" test $? -eq 1
 check "bad controller names key" grep -q "controller.register_bits = 17" "$tmp/err.txt"

@@ -122,6 +122,25 @@ TEST(Variation, MutationRespectsTheLengthLimits) {
   EXPECT_EQ(Mutate(Program{}, {0, 5}, language, rng).size(), 1u);  // an empty program can only grow
 }
 
+TEST(Variation, ANewOpcodeDrawsTheOperandsItLacks) {
+  // one-operand lines mutated in a language of two-operand instructions only: a line whose
+  // opcode changed must get a drawn second operand, not keep the 0 it had
+  vm::Language language = vm::Language::Empty();
+  language.SetWeight(vm::Opcode::kAdd, 1);
+  const Program parent{{{vm::Opcode::kMove, 5, 0}, {vm::Opcode::kMove, 7, 0}, {vm::Opcode::kMove, 9, 0}}};
+  Rng rng(11);
+  int changed = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const Program child = Mutate(parent, {3, 3}, language, rng);
+    for (const vm::Instruction& ins : child.code) {
+      if (ins.op != vm::Opcode::kAdd) continue;
+      ++changed;
+      EXPECT_NE(ins.b, 0) << "ADD " << ins.a << "," << ins.b;
+    }
+  }
+  EXPECT_GT(changed, 50);
+}
+
 TEST(Variation, TheSameStreamGivesTheSameChild) {
   const vm::Language language = vm::Language::AllInstructions();
   Rng setup(6);

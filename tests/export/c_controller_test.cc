@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <ostream>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -200,6 +201,8 @@ struct RobotCase {
   int bits;
   int random_programs;
 };
+
+void PrintTo(const RobotCase& c, std::ostream* os) { *os << c.robot; }
 
 class ExportedController : public ::testing::TestWithParam<RobotCase> {};
 

@@ -3,12 +3,21 @@
 // the old one.
 #pragma once
 
+#include <cstdint>
 #include <string>
+#include <string_view>
 
 namespace sigel {
 
-// throws InputError naming the path if it cannot be read
-std::string ReadTextFile(const std::string& path);
+// the largest file sigel reads as text (experiments, programs, models)
+inline constexpr std::uintmax_t kMaxTextFileBytes = 256ull << 20;
+
+// an input must be a regular file of at most `max_bytes` (a directory, device, FIFO or socket
+// would hang or read nonsense): else InputError "PATH: is a directory, not a WHAT file"
+void CheckInputFile(const std::string& path, std::string_view what, std::uintmax_t max_bytes = kMaxTextFileBytes);
+
+// CheckInputFile, then the whole file; InputError naming the path if it cannot be read
+std::string ReadTextFile(const std::string& path, std::string_view what = "text");
 
 // throws InputError naming the path if it cannot be written
 void WriteTextFile(const std::string& path, const std::string& text);

@@ -21,6 +21,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(toml11 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(SQLite3 REQUIRED)
+find_package(OpenGL REQUIRED COMPONENTS EGL)
 if(SIGEL_WITH_MPI)
   find_package(MPI COMPONENTS C)
 endif()
@@ -73,6 +74,17 @@ target_link_libraries(sigel_sim PUBLIC sigel_vm mujoco::mujoco PRIVATE sigel_opt
                                                              nlohmann_json::nlohmann_json)
 target_compile_definitions(sigel_sim PRIVATE SIGEL_SOURCE_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/robots")
 
+# --- render: MuJoCo's renderer off screen (EGL), video through ffmpeg --------------
+add_library(sigel_render
+  src/render/offscreen_context.cc
+  src/render/camera_path.cc
+  src/render/frame_renderer.cc
+  src/render/video_writer.cc
+  src/render/video_renderer.cc)
+target_include_directories(sigel_render PUBLIC ${PROJECT_SOURCE_DIR}/include)
+# MuJoCo finds OpenGL's functions through the EGL library loaded into the process
+target_link_libraries(sigel_render PUBLIC sigel_sim PRIVATE sigel_options fmt::fmt OpenGL::EGL)
+
 # --- eval: the evaluator interface and the local threads backend ---------------
 add_library(sigel_eval
   src/eval/evaluator.cc
@@ -122,9 +134,10 @@ add_executable(sigel
   apps/sigel/run_commands.cc
   apps/sigel/progress_observer.cc
   apps/sigel/report_command.cc
-  apps/sigel/bench_commands.cc)
+  apps/sigel/bench_commands.cc
+  apps/sigel/render_command.cc)
 target_include_directories(sigel PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(sigel PRIVATE sigel_vm sigel_sim sigel_eval sigel_evo sigel_store sigel_config sigel_experiment nlohmann_json::nlohmann_json sigel_bench_workload sigel_options fmt::fmt CLI11::CLI11)
+target_link_libraries(sigel PRIVATE sigel_vm sigel_sim sigel_eval sigel_evo sigel_store sigel_config sigel_experiment sigel_render nlohmann_json::nlohmann_json sigel_bench_workload sigel_options fmt::fmt CLI11::CLI11)
 
 if(SIGEL_BUILD_TESTS)
   enable_testing()

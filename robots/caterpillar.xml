@@ -11,9 +11,18 @@
     <geom condim="3" friction="1.2 0.02 0.001" rgba="0.8 0.55 0.2 1"/>
     <motor ctrllimited="true" ctrlrange="-1 1" gear="2"/>
   </default>
+  <!-- looks only (sigel render, MuJoCo's viewers): a sky, and a checkered floor in 0.25 m squares that
+       shows how far the robot goes -->
+  <asset>
+    <texture name="sky" type="skybox" builtin="gradient" rgb1="0.55 0.7 0.85" rgb2="0.1 0.15 0.25" width="256"
+             height="1536"/>
+    <texture name="grid" type="2d" builtin="checker" rgb1="0.86 0.86 0.86" rgb2="0.7 0.7 0.7" width="256"
+             height="256" mark="edge" markrgb="0.6 0.6 0.6"/>
+    <material name="grid" texture="grid" texrepeat="2 2" texuniform="true" reflectance="0.1"/>
+  </asset>
   <worldbody>
     <light pos="0 0 4" dir="0 0 -1" directional="true"/>
-    <geom name="floor" type="plane" size="50 50 0.1" rgba="0.85 0.85 0.85 1"/>
+    <geom name="floor" type="plane" size="50 50 0.1" material="grid" rgba="1 1 1 1"/>
     <body name="head" pos="0 0 0.051">
       <freejoint name="root"/>
       <geom name="head" type="box" size="0.05 0.05 0.05" mass="0.5" rgba="0.3 0.4 0.7 1"/>

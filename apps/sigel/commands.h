@@ -25,6 +25,9 @@ void AddRunCommands(CLI::App& app);
 // sigel report
 void AddReportCommand(CLI::App& app);
 
+// sigel render
+void AddRenderCommand(CLI::App& app);
+
 // sigel bench vm | eval | evolve | schedule
 void AddBenchCommands(CLI::App& app);
 

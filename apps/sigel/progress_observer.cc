@@ -6,11 +6,42 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
 #include <string>
+#include <system_error>
 
 #include <fmt/format.h>
 
 namespace sigel::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// how to call this very binary from the current directory: `sigel` if PATH finds it, a path
+// relative to here if it lies below (build/release/sigel), else its absolute path
+std::string SelfCommand() {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) return "sigel";
+  const char* path = std::getenv("PATH");
+  std::stringstream dirs(path != nullptr ? path : "");
+  for (std::string dir; std::getline(dirs, dir, ':');) {
+    if (!dir.empty() && fs::equivalent(fs::path(dir) / "sigel", self, ec)) return "sigel";
+  }
+  const fs::path here = fs::current_path(ec);
+  if (!ec) {
+    const fs::path relative = self.lexically_relative(here);
+    if (!relative.empty() && *relative.begin() != "..") {
+      return relative.has_parent_path() ? relative.string() : "./" + relative.string();
+    }
+  }
+  return self.string();
+}
+
+}  // namespace
 
 ProgressObserver::ProgressObserver(const config::Experiment& e, bool quiet)
     : experiment_(e), tty_(::isatty(STDERR_FILENO) != 0), quiet_(quiet) {}
@@ -70,8 +101,8 @@ void ProgressObserver::ExperimentFinished(const experiment::ExperimentSummary& s
     }
     fmt::print(
         "\nstopped: {}; everything up to there is stored.\n"
-        "continue with: sigel resume {}\n",
-        where, dir_);
+        "continue with: {} resume {}\n",
+        where, SelfCommand(), dir_);
     return;
   }
   const double wall = summary.wall_seconds;
@@ -89,9 +120,10 @@ void ProgressObserver::ExperimentFinished(const experiment::ExperimentSummary& s
                f == sim::FitnessFunction::kAdaptive ? "" : " m/s", r.digest);
   }
   fmt::print(
-      "look at the result:\n  sigel status {0}\n  sigel export {0} --best > best.txt\n"
-      "  sigel eval {1} best.txt --experiment {0}/experiment.toml --trajectory walk.json\n",
-      dir_, experiment_.robot.model);
+      "look at the result:\n  {2} status {0}\n  {2} export {0} --best > best.txt\n"
+      "  {2} eval {1} best.txt --experiment {0}/experiment.toml --trajectory walk.json\n"
+      "  {2} render {0} --best --out {0}/best.mp4\n",
+      dir_, experiment_.robot.model, SelfCommand());
 }
 
 }  // namespace sigel::app

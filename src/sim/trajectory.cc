@@ -23,6 +23,11 @@ void Trajectory::Record(const mjData& data, std::span<const double> sensors) {
       for (int k = 0; k < 3; ++k) poses_.push_back(data.xpos[3 * b + k]);
       for (int k = 0; k < 4; ++k) poses_.push_back(data.xquat[4 * b + k]);
     }
+    qpos_.insert(qpos_.end(), data.qpos, data.qpos + m.nq);
+    for (int b = 0; b < m.nmocap; ++b) {
+      mocap_.insert(mocap_.end(), data.mocap_pos + 3 * b, data.mocap_pos + 3 * b + 3);
+      mocap_.insert(mocap_.end(), data.mocap_quat + 4 * b, data.mocap_quat + 4 * b + 4);
+    }
     next_frame_ += frame_period_;
   }
   if (trace_) {
@@ -49,7 +54,9 @@ void Trajectory::WriteJson(const std::string& path) const {
       pos.push_back({p[0], p[1], p[2]});
       quat.push_back({p[3], p[4], p[5], p[6]});
     }
-    frames.push_back({{"t", frame_time_[f]}, {"pos", pos}, {"quat", quat}});
+    const auto nq = static_cast<std::ptrdiff_t>(m.nq);
+    const auto q = qpos_.begin() + static_cast<std::ptrdiff_t>(f) * nq;
+    frames.push_back({{"t", frame_time_[f]}, {"pos", pos}, {"quat", quat}, {"qpos", std::vector<double>(q, q + nq)}});
   }
   nlohmann::json j = {{"robot", robot_->name()},
                       {"timestep", m.opt.timestep},

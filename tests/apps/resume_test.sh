@@ -74,7 +74,7 @@ kill -INT "$pid"
 wait "$pid"
 code=$?
 check "Ctrl-C exits 1" test "$code" -eq 1
-check "Ctrl-C says how to resume" grep -q "continue with: sigel resume $tmp/int" "$tmp/int.txt"
+check "Ctrl-C says how to resume" grep -q "continue with: [^ ]*sigel resume $tmp/int$" "$tmp/int.txt"
 "$sigel" status "$tmp/int" >"$tmp/int_status.txt"
 check "the interrupted run is stored and unfinished" grep -q "^run 0: generation [0-9]*/100000, best" "$tmp/int_status.txt"
 

@@ -99,7 +99,13 @@ TOML
 "$sigel" run "$tmp/tiny.toml" --out "$tmp/t1" --threads 1 >"$tmp/run1.txt"
 check "run exits 0" test $? -eq 0
 check "run prints the best per run" grep -q "^run 1: best nice_walking" "$tmp/run1.txt"
-check "run says how to look at the result" grep -q "^  sigel export .* --best > best.txt" "$tmp/run1.txt"
+check "run says how to look at the result" grep -q "^  [^ ]*sigel export .* --best > best.txt" "$tmp/run1.txt"
+# the commands it prints work as printed, from here: the binary's real path, not a bare `sigel`
+status_line=$(grep "^  [^ ]*sigel status " "$tmp/run1.txt" | sed 's/^  //')
+check "run prints the binary's real path" test "$(realpath "$(echo "$status_line" | cut -d' ' -f1)")" = "$(realpath "$sigel")"
+$status_line >/dev/null
+check "the printed status command works" test $? -eq 0
+check "run says how to render the best" grep -q "^  [^ ]*sigel render $tmp/t1 --best --out $tmp/t1/best.mp4$" "$tmp/run1.txt"
 "$sigel" run "$tmp/tiny.toml" --out "$tmp/t2" --threads 2 --quiet >/dev/null
 "$sigel" status "$tmp/t1" --json >"$tmp/s1.json"
 "$sigel" status "$tmp/t2" --json >"$tmp/s2.json"

@@ -172,6 +172,15 @@ TEST_F(SimTest, TrajectoryRecordsPosesAtItsFrameRate) {
   EXPECT_EQ(frames.poses().size(), 51u * 2 * 7);
   EXPECT_DOUBLE_EQ(frames.poses()[2], robot.settle().torso_height);  // torso z of the (settled) start
   EXPECT_NEAR(frames.poses()[3], 1.0, 1e-9);                         // quaternion w
+  // the joint positions of every frame: the free root's z is the torso's height (the poses are
+  // mj_step's kinematics, one step behind its integrated qpos, except after the reset)
+  const auto nq = static_cast<std::size_t>(robot.model().nq);
+  ASSERT_EQ(frames.qpos().size(), 51u * nq);
+  ASSERT_EQ(frames.frame_times().size(), 51u);
+  EXPECT_NEAR(frames.frame_times()[50], 2.0, 1e-9);
+  EXPECT_DOUBLE_EQ(frames.qpos()[2], frames.poses()[2]);
+  for (std::size_t f : {25u, 50u}) EXPECT_NEAR(frames.qpos()[f * nq + 2], frames.poses()[f * 2 * 7 + 2], 0.01) << f;
+  EXPECT_TRUE(frames.mocap().empty());
 }
 
 }  // namespace

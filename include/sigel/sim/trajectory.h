@@ -1,5 +1,6 @@
-// What an episode can record for replay and verification: the pose of every body at a fixed
-// frame rate, and optionally the per-step sensor readings and actuator controls.
+// What an episode can record for replay, video and verification: the pose of every body and the
+// joint positions (qpos, plus mocap bodies) at a fixed frame rate, and optionally the per-step
+// sensor readings and actuator controls.
 #pragma once
 
 #include <span>
@@ -25,10 +26,17 @@ class Trajectory {
   // VM saw during that step and the controls applied in it
   const std::vector<double>& sensors() const { return step_sensors_; }
   const std::vector<double>& controls() const { return step_controls_; }
+  // simulated time of each frame, s
+  const std::vector<double>& frame_times() const { return frame_time_; }
   // per frame and body (world excluded): x y z, then the quaternion w x y z
   const std::vector<double>& poses() const { return poses_; }
+  // per frame: the model's nq joint positions, from which mj_kinematics rebuilds the whole pose
+  const std::vector<double>& qpos() const { return qpos_; }
+  // per frame and mocap body: x y z, then the quaternion w x y z (empty without mocap bodies)
+  const std::vector<double>& mocap() const { return mocap_; }
 
-  // JSON: robot, timestep, bodies, frames [{t, pos: [[x,y,z]...], quat: [[w,x,y,z]...]}], trace
+  // JSON: robot, timestep, bodies, frames [{t, pos: [[x,y,z]...], quat: [[w,x,y,z]...], qpos: [...]}],
+  // trace
   void WriteJson(const std::string& path) const;
 
  private:
@@ -38,6 +46,8 @@ class Trajectory {
   double next_frame_ = 0.0;
   std::vector<double> frame_time_;
   std::vector<double> poses_;  // per frame: nbody - 1 bodies x (3 position + 4 quaternion)
+  std::vector<double> qpos_;   // per frame: nq
+  std::vector<double> mocap_;  // per frame: nmocap x (3 position + 4 quaternion)
   std::vector<double> step_time_;
   std::vector<double> step_sensors_;
   std::vector<double> step_controls_;

@@ -1,0 +1,143 @@
+// sigel render: a video (MP4, GIF) or a picture (PNG) of one program walking a robot, or of the
+// best individual of an output folder, drawn by MuJoCo's renderer (include/sigel/render/).
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <fmt/format.h>
+#include <CLI/CLI.hpp>
+
+#include "apps/sigel/commands.h"
+#include "sigel/common/error.h"
+#include "sigel/config/experiment.h"
+#include "sigel/experiment/output_folder.h"
+#include "sigel/render/video_renderer.h"
+#include "sigel/sim/episode.h"
+#include "sigel/sim/robot.h"
+#include "sigel/vm/decoded_program.h"
+#include "sigel/vm/program_text.h"
+
+namespace sigel::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct RenderOptions {
+  std::string target;  // a robot, or with --best an output folder
+  std::string program;
+  bool best = false;
+  std::optional<int> run;
+  std::string experiment;
+  double duration = 0.0;
+  std::string out;
+  int width = 640;
+  int height = 480;
+  double fps = 30.0;
+  std::string camera = "track";
+  std::optional<double> time;
+  bool no_overlay = false;
+};
+
+std::string Size(std::uintmax_t bytes) {
+  if (bytes >= 1024 * 1024) return fmt::format("{:.1f} MB", static_cast<double>(bytes) / (1024.0 * 1024.0));
+  return fmt::format("{:.0f} kB", static_cast<double>(bytes) / 1024.0);
+}
+
+void Render(const RenderOptions& o) {
+  config::Experiment e;
+  vm::Program program;
+  std::string what;
+  std::string out = o.out;
+  std::optional<double> stored_fitness;
+  if (o.best) {
+    if (!o.program.empty()) throw InputError(fmt::format("--best renders the best of {}; give no PROGRAM", o.target));
+    if (!o.experiment.empty()) throw InputError("--experiment: --best uses the output folder's own experiment");
+    const experiment::OutputFolder folder = experiment::OutputFolder::Open(o.target, false);
+    const std::optional<experiment::Found> found = folder.Best(o.run);
+    if (!found) throw InputError(fmt::format("{}: no stored population yet", o.target));
+    e = folder.experiment();
+    program = found->individual.program;
+    what = fmt::format("best of {}: run {}, generation {}, individual {}", o.target, found->run, found->generation,
+                       found->individual.id);
+    if (o.duration <= 0.0) stored_fitness = found->individual.fitness;
+    if (out.empty()) out = (fs::path(o.target) / "best.mp4").string();
+  } else {
+    if (o.program.empty()) throw InputError("sigel render ROBOT PROGRAM, or sigel render DIR --best: no PROGRAM given");
+    if (o.run) throw InputError("--run: only with --best");
+    if (out.empty()) throw InputError("--out FILE.mp4|.gif|.png is required");
+    if (!o.experiment.empty()) e = config::LoadExperiment(o.experiment);
+    e.robot.model = o.target;
+    program = vm::LoadProgramFile(o.program);
+    what = fmt::format("program {} ({} lines)", o.program, program.size());
+  }
+  if (o.duration > 0.0) e.simulation.duration = o.duration;
+  config::Validate(e, o.experiment.empty() ? "command line" : o.experiment);
+
+  render::VideoOptions options;
+  options.width = o.width;
+  options.height = o.height;
+  options.fps = o.fps;
+  options.camera = render::ParseCameraMode(o.camera);
+  options.time = o.time;
+  options.overlay = !o.no_overlay;
+  // a progress line on a terminal only
+  if (::isatty(STDERR_FILENO) != 0) {
+    options.on_frame = [](int frame, int frames) {
+      fmt::print(stderr, "\rframe {}/{}", frame, frames);
+      if (frame == frames) fmt::print(stderr, "\r{:20}\r", "");
+    };
+  }
+
+  const sim::Robot robot = sim::Robot::Load(e.robot, e.simulation.timestep);
+  const vm::DecodedProgram decoded = vm::Decode(program, e.controller);
+  fmt::print("robot {}: {}, {} s simulated\n", robot.name(), what, e.simulation.duration);
+  PrintStart(robot);
+  const render::VideoReport r = render::RenderVideo(robot, decoded, e.simulation, e.fitness, options, out);
+  fmt::print("fitness ({}): {:.6f}{}\n", sim::FitnessName(e.fitness.function), r.episode.fitness,
+             stored_fitness ? fmt::format(" (stored: {:.6f})", *stored_fitness) : "");
+  fmt::print("distance: {:.4f} m\n", r.episode.distance);
+  fmt::print("ended: {} after {} steps ({:.3f} s simulated)\n", sim::EndReasonName(r.episode.end_reason),
+             r.episode.steps, r.episode.simulated_seconds);
+  fmt::print("renderer: {}\n", r.renderer);
+  std::error_code ec;
+  const std::uintmax_t bytes = fs::file_size(out, ec);
+  if (r.format == render::VideoFormat::kPng) {
+    fmt::print("wrote {}: {}x{}, t = {:.3f} s ({})\n", out, o.width, o.height, r.first_time, Size(ec ? 0 : bytes));
+  } else {
+    fmt::print("wrote {}: {} frames, {}x{}, {} fps, {:.2f} s ({})\n", out, r.frames, o.width, o.height, o.fps,
+               r.frames / o.fps, Size(ec ? 0 : bytes));
+  }
+  fmt::print("drawn in {:.2f} s ({:.1f} frames/s), encoded in {:.2f} s more, episode {:.2f} s\n", r.draw_seconds,
+             r.draw_seconds > 0.0 ? r.frames / r.draw_seconds : 0.0, r.encode_seconds, r.episode_seconds);
+}
+
+}  // namespace
+
+void AddRenderCommand(CLI::App& app) {
+  auto o = std::make_shared<RenderOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "render", "draw a program walking a robot (MuJoCo's renderer) into an MP4, GIF or PNG; docs/render.md");
+  cmd->add_option("target", o->target, "built-in robot name or MJCF/URDF path; with --best an output folder")
+      ->required();
+  cmd->add_option("program", o->program, "program text file (not with --best)");
+  cmd->add_flag("--best", o->best, "render the best individual of the output folder TARGET, with its experiment");
+  cmd->add_option("--run", o->run, "with --best: the best of this run only");
+  cmd->add_option("--experiment", o->experiment, "experiment file for every other parameter");
+  cmd->add_option("--duration", o->duration, "simulated seconds (default: the experiment's)");
+  cmd->add_option("--out", o->out, "FILE.mp4, FILE.gif or FILE.png (with --best default DIR/best.mp4)");
+  cmd->add_option("--width", o->width, "pixels")->capture_default_str();
+  cmd->add_option("--height", o->height, "pixels")->capture_default_str();
+  cmd->add_option("--fps", o->fps, "frames per simulated second")->capture_default_str();
+  cmd->add_option("--camera", o->camera, "track (follows the torso) or fixed (frames the start)")
+      ->capture_default_str();
+  cmd->add_option("--time", o->time, "PNG: the moment to draw, s (default: the middle of the episode)");
+  cmd->add_flag("--no-overlay", o->no_overlay, "no time, distance and speed in the corner");
+  cmd->callback([o] { Render(*o); });
+}
+
+}  // namespace sigel::app

@@ -1,0 +1,153 @@
+#include "sigel/render/frame_renderer.h"
+
+#include <mujoco/mujoco.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "sigel/common/error.h"
+#include "sigel/render/offscreen_context.h"
+#include "sigel/sim/mujoco_errors.h"
+
+namespace sigel::render {
+
+struct FrameRenderer::Impl {
+  mjModel* model = nullptr;
+  mjData* data = nullptr;
+  mjvScene scene;
+  mjrContext context;
+  mjvOption option;
+  mjvCamera camera;
+  int torso = -1;
+  std::vector<std::uint8_t> bottom_up;  // as OpenGL reads them
+  std::vector<std::uint8_t> top_down;
+
+  Impl() {
+    mjv_defaultScene(&scene);
+    mjr_defaultContext(&context);
+    mjv_defaultOption(&option);
+    mjv_defaultCamera(&camera);
+  }
+  ~Impl() {
+    mjr_freeContext(&context);
+    mjv_freeScene(&scene);
+    if (data != nullptr) mj_deleteData(data);
+    if (model != nullptr) mj_deleteModel(model);
+  }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+};
+
+namespace {
+
+// MuJoCo's fonts in three sizes; the overlay stays about the same share of the picture
+int FontScale(int height) {
+  if (height < 360) return mjFONTSCALE_100;
+  if (height < 900) return mjFONTSCALE_150;
+  return mjFONTSCALE_200;
+}
+
+}  // namespace
+
+FrameRenderer::FrameRenderer(const sim::Robot& robot, int width, int height)
+    : impl_(std::make_unique<Impl>()), width_(width), height_(height) {
+  if (width < kMinPictureSide || width > kMaxPictureSide || height < kMinPictureSide || height > kMaxPictureSide) {
+    throw InputError(fmt::format("--width {} --height {}: the picture's sides must be {}..{} pixels", width, height,
+                                 kMinPictureSide, kMaxPictureSide));
+  }
+  sim::InstallMujocoHandlers();  // mju_error must throw, never exit
+  Impl& r = *impl_;
+  try {
+    r.model = mj_copyModel(nullptr, &robot.model());
+    if (r.model == nullptr) throw RenderError(robot.path() + ": MuJoCo could not copy the model for rendering");
+    // the offscreen framebuffer is as large as the model's visual settings say: the picture's size
+    r.model->vis.global.offwidth = width;
+    r.model->vis.global.offheight = height;
+    r.data = mj_makeData(r.model);
+    if (r.data == nullptr) throw RenderError(robot.path() + ": MuJoCo could not allocate data for rendering");
+    r.torso = robot.torso();
+    const mjModel& m = *r.model;
+    mjv_makeScene(r.model, &r.scene, std::max(2000, 2 * (m.ngeom + m.nsite) + 8 * m.ntendon + 200));
+    mjr_makeContext(r.model, &r.context, FontScale(height));
+    mjr_setBuffer(mjFB_OFFSCREEN, &r.context);
+  } catch (const sim::MujocoError& e) {
+    throw RenderError(fmt::format("{}: cannot set up MuJoCo's renderer: {}", robot.path(), e.what()));
+  }
+  if (r.context.currentBuffer != mjFB_OFFSCREEN || r.context.offWidth != width || r.context.offHeight != height) {
+    throw RenderError(fmt::format("{}: MuJoCo's offscreen buffer is {}x{}, not the {}x{} asked for", robot.path(),
+                                  r.context.offWidth, r.context.offHeight, width, height));
+  }
+  const auto bytes = static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 3;
+  r.bottom_up.resize(bytes);
+  r.top_down.resize(bytes);
+  mj_forward(r.model, r.data);
+}
+
+FrameRenderer::~FrameRenderer() = default;
+
+void FrameRenderer::SetPose(std::span<const double> qpos, std::span<const double> mocap) {
+  Impl& r = *impl_;
+  const mjModel* m = r.model;
+  mjData* d = r.data;
+  std::copy(qpos.begin(), qpos.begin() + std::min<std::ptrdiff_t>(m->nq, std::ssize(qpos)), d->qpos);
+  for (int b = 0; b < m->nmocap && 7 * (b + 1) <= std::ssize(mocap); ++b) {
+    const double* p = mocap.data() + 7 * b;
+    std::copy(p, p + 3, d->mocap_pos + 3 * b);
+    std::copy(p + 3, p + 7, d->mocap_quat + 4 * b);
+  }
+  // the position-dependent quantities the scene is built from; no dynamics, no contacts
+  mj_kinematics(m, d);
+  mj_comPos(m, d);
+  mj_camlight(m, d);
+  mj_tendon(m, d);
+  mj_transmission(m, d);
+}
+
+void FrameRenderer::TorsoPosition(double out[3]) const {
+  const mjData& d = *impl_->data;
+  std::copy(d.xpos + 3 * impl_->torso, d.xpos + 3 * impl_->torso + 3, out);
+}
+
+double FrameRenderer::RobotRadius() const {
+  const mjModel& m = *impl_->model;
+  const mjData& d = *impl_->data;
+  const int root = m.body_rootid[impl_->torso];
+  const mjtNum* c = d.xpos + 3 * impl_->torso;
+  double radius = 0.0;
+  for (int g = 0; g < m.ngeom; ++g) {
+    const int b = m.geom_bodyid[g];
+    if (b == 0 || m.body_rootid[b] != root || m.geom_type[g] == mjGEOM_PLANE) continue;
+    const mjtNum* p = d.geom_xpos + 3 * g;
+    radius = std::max(radius, std::hypot(p[0] - c[0], p[1] - c[1], p[2] - c[2]) + m.geom_rbound[g]);
+  }
+  return radius;
+}
+
+double FrameRenderer::fovy() const { return impl_->model->vis.global.fovy; }
+
+void FrameRenderer::Draw(const CameraPose& pose, const std::string& labels, const std::string& values) {
+  Impl& r = *impl_;
+  r.camera.type = mjCAMERA_FREE;
+  std::copy(pose.lookat, pose.lookat + 3, r.camera.lookat);
+  r.camera.distance = pose.distance;
+  r.camera.azimuth = pose.azimuth;
+  r.camera.elevation = pose.elevation;
+  mjv_updateScene(r.model, r.data, &r.option, nullptr, &r.camera, mjCAT_ALL, &r.scene);
+  const mjrRect viewport = {0, 0, width_, height_};
+  mjr_render(viewport, &r.scene, &r.context);
+  if (!labels.empty()) mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, labels.c_str(), values.c_str(), &r.context);
+  mjr_readPixels(r.bottom_up.data(), nullptr, viewport, &r.context);
+  const auto row = static_cast<std::size_t>(width_) * 3;
+  for (int y = 0; y < height_; ++y) {
+    std::memcpy(r.top_down.data() + static_cast<std::size_t>(y) * row,
+                r.bottom_up.data() + static_cast<std::size_t>(height_ - 1 - y) * row, row);
+  }
+}
+
+std::span<const std::uint8_t> FrameRenderer::pixels() const { return impl_->top_down; }
+
+}  // namespace sigel::render

@@ -49,9 +49,7 @@ add_executable(sigel_render_tests
 target_include_directories(sigel_render_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(sigel_render_tests PRIVATE sigel_render sigel_sim sigel_options fmt::fmt GTest::gtest GTest::gtest_main)
 target_compile_definitions(sigel_render_tests PRIVATE SIGEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# Mesa's driver keeps some allocations until exit: LeakSanitizer is told about those only
-set(SIGEL_LSAN_RENDER "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/render/lsan.supp:print_suppressions=0")
-gtest_discover_tests(sigel_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 ENVIRONMENT "${SIGEL_LSAN_RENDER}")
+gtest_discover_tests(sigel_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 add_test(NAME sigel_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/sigel_cli_test.sh $<TARGET_FILE:sigel>
                                      ${PROJECT_SOURCE_DIR})
@@ -64,7 +62,7 @@ set_tests_properties(sigel_shared_models PROPERTIES SKIP_RETURN_CODE 77)
 # sigel render end to end (its mesh-model part needs ../shared/models and says so where absent)
 add_test(NAME sigel_render COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/render_test.sh $<TARGET_FILE:sigel>
                                    ${PROJECT_SOURCE_DIR})
-set_tests_properties(sigel_render PROPERTIES TIMEOUT 600 ENVIRONMENT "${SIGEL_LSAN_RENDER}")
+set_tests_properties(sigel_render PROPERTIES TIMEOUT 600)
 
 add_test(NAME sigel_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/resume_test.sh $<TARGET_FILE:sigel>)
 set_tests_properties(sigel_resume PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)

@@ -41,10 +41,6 @@ std::string EglErrorName(EGLint e) {
   }
 }
 
-// EGL displays are per process and eglTerminate is not counted: the last context terminates
-std::mutex displays_mutex;
-int live_contexts = 0;
-
 [[noreturn]] void Fail(const std::string& step) {
   throw RenderError(fmt::format("cannot render off screen: {} failed ({}); sigel renders through EGL on Mesa ({})",
                                 step, EglErrorName(eglGetError()), kPackages));
@@ -59,6 +55,29 @@ bool HasExtension(const char* list, const char* name) {
   return false;
 }
 
+// The EGL display is one per process, initialised on first use and never terminated: Mesa
+// unloads its driver on eglTerminate, loading it again for every video costs time, and memory
+// it leaves behind from the unloaded driver cannot be told apart by LeakSanitizer.
+std::mutex display_mutex;
+EGLDisplay the_display = EGL_NO_DISPLAY;
+
+EGLDisplay Display() {
+  const std::lock_guard lock(display_mutex);
+  if (the_display != EGL_NO_DISPLAY) return the_display;
+  // Mesa's surfaceless platform needs no display server; other EGL stacks get their default
+  EGLDisplay d = EGL_NO_DISPLAY;
+  if (HasExtension(eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS), "EGL_MESA_platform_surfaceless")) {
+    d = eglGetPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+  }
+  if (d == EGL_NO_DISPLAY) d = eglGetDisplay(EGL_DEFAULT_DISPLAY);
+  if (d == EGL_NO_DISPLAY) Fail("eglGetPlatformDisplay (no EGL driver found)");
+  EGLint major = 0;
+  EGLint minor = 0;
+  if (eglInitialize(d, &major, &minor) != EGL_TRUE) Fail("eglInitialize");
+  the_display = d;
+  return d;
+}
+
 // glGetString through EGL, so that nothing links libOpenGL only for a description
 std::string GlString(GLenum name) {
   using GetString = const GLubyte* (*)(GLenum);
@@ -70,70 +89,38 @@ std::string GlString(GLenum name) {
 }  // namespace
 
 OffscreenContext::OffscreenContext() {
-  const std::lock_guard lock(displays_mutex);
-  // Mesa's surfaceless platform needs no display server; other EGL stacks get their default
-  EGLDisplay display = EGL_NO_DISPLAY;
-  if (HasExtension(eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS), "EGL_MESA_platform_surfaceless")) {
-    display = eglGetPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
-  }
-  if (display == EGL_NO_DISPLAY) display = eglGetDisplay(EGL_DEFAULT_DISPLAY);
-  if (display == EGL_NO_DISPLAY) Fail("eglGetPlatformDisplay (no EGL driver found)");
-  EGLint major = 0;
-  EGLint minor = 0;
-  if (eglInitialize(display, &major, &minor) != EGL_TRUE) Fail("eglInitialize");
+  EGLDisplay display = Display();
   display_ = display;
-
   // surfaceless configs are pbuffer configs; MuJoCo draws into its own framebuffer object
-  const EGLint config_attributes[] = {EGL_RED_SIZE,
-                                      8,
-                                      EGL_GREEN_SIZE,
-                                      8,
-                                      EGL_BLUE_SIZE,
-                                      8,
-                                      EGL_ALPHA_SIZE,
-                                      8,
-                                      EGL_DEPTH_SIZE,
-                                      24,
-                                      EGL_STENCIL_SIZE,
-                                      8,
-                                      EGL_RENDERABLE_TYPE,
-                                      EGL_OPENGL_BIT,
-                                      EGL_SURFACE_TYPE,
-                                      EGL_PBUFFER_BIT,
-                                      EGL_NONE};
+  // clang-format off
+  const EGLint config_attributes[] = {
+      EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8, EGL_ALPHA_SIZE, 8,
+      EGL_DEPTH_SIZE, 24, EGL_STENCIL_SIZE, 8,
+      EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_SURFACE_TYPE, EGL_PBUFFER_BIT,
+      EGL_NONE};
+  // clang-format on
   EGLConfig config = nullptr;
   EGLint count = 0;
   if (eglChooseConfig(display, config_attributes, &config, 1, &count) != EGL_TRUE || count < 1) {
-    if (live_contexts == 0) eglTerminate(display);
     Fail("eglChooseConfig (no RGBA8 + depth config for desktop OpenGL)");
   }
-  if (eglBindAPI(EGL_OPENGL_API) != EGL_TRUE) {
-    if (live_contexts == 0) eglTerminate(display);
-    Fail("eglBindAPI(EGL_OPENGL_API)");
-  }
+  if (eglBindAPI(EGL_OPENGL_API) != EGL_TRUE) Fail("eglBindAPI(EGL_OPENGL_API)");
   // MuJoCo 2.2 uses the fixed-function pipeline: a compatibility profile, not a core one
   const EGLint context_attributes[] = {EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_COMPATIBILITY_PROFILE_BIT,
                                        EGL_NONE};
   EGLContext context = eglCreateContext(display, config, EGL_NO_CONTEXT, context_attributes);
-  if (context == EGL_NO_CONTEXT) {
-    if (live_contexts == 0) eglTerminate(display);
-    Fail("eglCreateContext (OpenGL compatibility profile)");
-  }
+  if (context == EGL_NO_CONTEXT) Fail("eglCreateContext (OpenGL compatibility profile)");
   if (eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context) != EGL_TRUE) {
     eglDestroyContext(display, context);
-    if (live_contexts == 0) eglTerminate(display);
     Fail("eglMakeCurrent without a surface (EGL_KHR_surfaceless_context)");
   }
   context_ = context;
-  ++live_contexts;
   description_ = fmt::format("{}, OpenGL {}, {}", GlString(GL_VENDOR), GlString(GL_VERSION), GlString(GL_RENDERER));
 }
 
 OffscreenContext::~OffscreenContext() {
-  const std::lock_guard lock(displays_mutex);
   eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   eglDestroyContext(display_, context_);
-  if (--live_contexts == 0) eglTerminate(display_);
 }
 
 }  // namespace sigel::render

@@ -1,6 +1,6 @@
-// Header hygiene: a caller of the experiment engine, the store, the evolution or the evaluators
-// includes our public headers without getting <mujoco/mujoco.h> or <sqlite3.h>. This file
-// includes them all first; it fails to compile if either came along.
+// Header hygiene: a caller of the experiment engine, the store, the evolution, the evaluators or
+// the renderer includes our public headers without getting <mujoco/mujoco.h>, <sqlite3.h> or
+// <EGL/egl.h>. This file includes them all first; it fails to compile if any came along.
 #include "sigel/config/experiment.h"
 #include "sigel/eval/cached_evaluator.h"
 #include "sigel/eval/evaluator.h"
@@ -10,6 +10,11 @@
 #include "sigel/experiment/output_folder.h"
 #include "sigel/experiment/run_set.h"
 #include "sigel/experiment/stop_token.h"
+#include "sigel/render/camera_path.h"
+#include "sigel/render/frame_renderer.h"
+#include "sigel/render/offscreen_context.h"
+#include "sigel/render/video_renderer.h"
+#include "sigel/render/video_writer.h"
 #include "sigel/sim/episode.h"
 #include "sigel/sim/fitness.h"
 #include "sigel/sim/mujoco_errors.h"
@@ -19,6 +24,9 @@
 
 #ifdef mjVERSION_HEADER
 #error "a public header includes <mujoco/mujoco.h>"
+#endif
+#ifdef EGL_VERSION_1_0
+#error "a public header includes <EGL/egl.h>"
 #endif
 #ifdef SQLITE_VERSION
 #error "a public header includes <sqlite3.h>"

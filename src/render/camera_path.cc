@@ -20,7 +20,7 @@ CameraMode ParseCameraMode(std::string_view name) {
 }
 
 CameraPath::CameraPath(CameraMode mode, std::span<const double> torso, std::span<const double> times, double radius,
-                       double fovy) {
+                       double height, double fovy) {
   const std::size_t n = times.size();
   if (n == 0) return;
   const double* start = torso.data();
@@ -38,6 +38,8 @@ CameraPath::CameraPath(CameraMode mode, std::span<const double> torso, std::span
   const double dy = end[1] - start[1];
   if (std::hypot(dx, dy) > 0.25 * radius) azimuth = std::atan2(dy, dx) * 180.0 / std::numbers::pi + 110.0;
 
+  // halfway between the torso and the robot's lowest point: legs and feet in the picture
+  const double drop = 0.5 * std::clamp(height, 0.0, radius);
   poses_.resize(n);
   for (std::size_t f = 0; f < n; ++f) {
     CameraPose& p = poses_[f];
@@ -46,6 +48,7 @@ CameraPath::CameraPath(CameraMode mode, std::span<const double> torso, std::span
     p.elevation = kElevation;
     if (mode == CameraMode::kFixed) {
       std::copy(start, start + 3, p.lookat);
+      p.lookat[2] -= drop;
       continue;
     }
     // centred Gaussian average over +-3 sigma, renormalised at the ends of the episode
@@ -62,6 +65,7 @@ CameraPath::CameraPath(CameraMode mode, std::span<const double> torso, std::span
       weight += w;
     }
     for (int k = 0; k < 3; ++k) p.lookat[k] = sum[k] / weight;
+    p.lookat[2] -= drop;
   }
 }
 

@@ -127,6 +127,19 @@ double FrameRenderer::RobotRadius() const {
   return radius;
 }
 
+double FrameRenderer::RobotBottom() const {
+  const mjModel& m = *impl_->model;
+  const mjData& d = *impl_->data;
+  const int root = m.body_rootid[impl_->torso];
+  double bottom = d.xpos[3 * impl_->torso + 2];
+  for (int g = 0; g < m.ngeom; ++g) {
+    const int b = m.geom_bodyid[g];
+    if (b == 0 || m.body_rootid[b] != root || m.geom_type[g] == mjGEOM_PLANE) continue;
+    bottom = std::min(bottom, d.geom_xpos[3 * g + 2] - m.geom_rbound[g]);
+  }
+  return bottom;
+}
+
 double FrameRenderer::fovy() const { return impl_->model->vis.global.fovy; }
 
 void FrameRenderer::Draw(const CameraPose& pose, const std::string& labels, const std::string& values) {

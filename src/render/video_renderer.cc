@@ -84,7 +84,8 @@ VideoReport RenderVideo(const sim::Robot& robot, const vm::DecodedProgram& progr
     renderer.TorsoPosition(torso.data() + 3 * f);
   }
   pose(0);
-  const CameraPath camera(options.camera, torso, times, renderer.RobotRadius(), renderer.fovy());
+  const CameraPath camera(options.camera, torso, times, renderer.RobotRadius(), torso[2] - renderer.RobotBottom(),
+                          renderer.fovy());
 
   const Clock::time_point draw_start = Clock::now();
   double encoding = 0.0;

@@ -27,7 +27,7 @@ struct Walk {
 
 TEST(CameraPath, TrackFollowsTheTorsoSmoothly) {
   const Walk w;
-  const CameraPath path(CameraMode::kTrack, w.torso, w.times, 0.4, 45.0);
+  const CameraPath path(CameraMode::kTrack, w.torso, w.times, 0.4, 0.0, 45.0);
   ASSERT_EQ(path.frames(), w.times.size());
   for (std::size_t f = 0; f + 1 < path.frames(); ++f) {
     // on the torso's line, and the bobbing averaged away
@@ -49,8 +49,8 @@ TEST(CameraPath, TrackFollowsTheTorsoSmoothly) {
 
 TEST(CameraPath, FixedFramesTheStartFromFurtherAway) {
   const Walk w;
-  const CameraPath fixed(CameraMode::kFixed, w.torso, w.times, 0.4, 45.0);
-  const CameraPath track(CameraMode::kTrack, w.torso, w.times, 0.4, 45.0);
+  const CameraPath fixed(CameraMode::kFixed, w.torso, w.times, 0.4, 0.0, 45.0);
+  const CameraPath track(CameraMode::kTrack, w.torso, w.times, 0.4, 0.0, 45.0);
   for (std::size_t f = 0; f < fixed.frames(); ++f) {
     for (int k = 0; k < 3; ++k) EXPECT_EQ(fixed.at(f).lookat[k], w.torso[static_cast<std::size_t>(k)]) << f;
     EXPECT_EQ(fixed.at(f).distance, fixed.at(0).distance);
@@ -60,10 +60,20 @@ TEST(CameraPath, FixedFramesTheStartFromFurtherAway) {
 
 TEST(CameraPath, WalkingDirectionSetsTheAzimuthAndStandingStillKeepsTheDefault) {
   std::vector<double> times = {0.0, 1.0};
-  const CameraPath along_y(CameraMode::kTrack, std::vector<double>{0, 0, 0.2, 0, 1, 0.2}, times, 0.4, 45.0);
+  const CameraPath along_y(CameraMode::kTrack, std::vector<double>{0, 0, 0.2, 0, 1, 0.2}, times, 0.4, 0.0, 45.0);
   EXPECT_NEAR(along_y.at(0).azimuth, 200.0, 1e-9);
-  const CameraPath still(CameraMode::kTrack, std::vector<double>{0, 0, 0.2, 0.01, 0, 0.2}, times, 0.4, 45.0);
+  const CameraPath still(CameraMode::kTrack, std::vector<double>{0, 0, 0.2, 0.01, 0, 0.2}, times, 0.4, 0.0, 45.0);
   EXPECT_NEAR(still.at(0).azimuth, 90.0, 1e-9);
+}
+
+TEST(CameraPath, LooksHalfwayDownFromTheTorsoToTheFeet) {
+  const Walk w;
+  for (CameraMode mode : {CameraMode::kTrack, CameraMode::kFixed}) {
+    const CameraPath level(mode, w.torso, w.times, 0.4, 0.0, 45.0);
+    const CameraPath lowered(mode, w.torso, w.times, 0.4, 0.18, 45.0);
+    EXPECT_NEAR(lowered.at(60).lookat[2], level.at(60).lookat[2] - 0.09, 1e-12);
+    EXPECT_EQ(lowered.at(60).lookat[0], level.at(60).lookat[0]);
+  }
 }
 
 TEST(CameraPath, ModesByName) {

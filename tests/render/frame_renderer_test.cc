@@ -52,7 +52,7 @@ class FrameRendererTest : public RenderTest {
       renderer.TorsoPosition(p);
       torso.insert(torso.end(), p, p + 3);
     }
-    const CameraPath camera(CameraMode::kTrack, torso, walk_.frame_times(), 0.45, renderer.fovy());
+    const CameraPath camera(CameraMode::kTrack, torso, walk_.frame_times(), 0.45, 0.18, renderer.fovy());
     renderer.SetPose(std::span(walk_.qpos()).subspan(f * nq, nq), {});
     renderer.Draw(camera.at(f), labels, labels.empty() ? "" : "1.00 s");
     return {renderer.pixels().begin(), renderer.pixels().end()};
@@ -108,6 +108,8 @@ TEST_F(FrameRendererTest, DrawsFromItsOwnCopyOfTheModel) {
   // legs of 0.4 m around a 0.3 m torso
   EXPECT_GT(renderer.RobotRadius(), 0.3);
   EXPECT_LT(renderer.RobotRadius(), 0.6);
+  // the feet stand on the floor, 0.18 m below the torso
+  EXPECT_NEAR(renderer.RobotBottom(), 0.0, 0.05);
 }
 
 TEST_F(FrameRendererTest, RefusesAPictureSizeOutOfRange) {

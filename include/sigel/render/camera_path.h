@@ -1,7 +1,8 @@
 // Where the camera looks in each frame of a video. The episode is over before the first frame is
 // drawn, so the camera can use the whole path: `track` follows a centred moving average of the
 // torso (no lag, no jitter from the gait's bobbing) and `fixed` frames the start; both look at
-// the walk side-on, from the direction the robot travelled overall.
+// the walk side-on, from the direction the robot travelled overall, at the robot's middle
+// height.
 #pragma once
 
 #include <cstddef>
@@ -30,9 +31,11 @@ class CameraPath {
   static constexpr double kSmoothingSeconds = 0.4;
   static constexpr double kElevation = -20.0;
 
-  // `torso` holds x y z per frame at `times`; `radius` bounds the robot around its torso, m;
-  // `fovy` is the camera's vertical field of view, degrees
-  CameraPath(CameraMode mode, std::span<const double> torso, std::span<const double> times, double radius, double fovy);
+  // `torso` holds x y z per frame at `times`; `radius` bounds the robot around its torso and
+  // `height` is how far the robot reaches below its torso at the start, m (the camera looks at
+  // the middle of that); `fovy` is the camera's vertical field of view, degrees
+  CameraPath(CameraMode mode, std::span<const double> torso, std::span<const double> times, double radius,
+             double height, double fovy);
 
   std::size_t frames() const { return poses_.size(); }
   const CameraPose& at(std::size_t frame) const { return poses_[frame]; }

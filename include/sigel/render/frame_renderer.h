@@ -40,6 +40,8 @@ class FrameRenderer {
   // radius of a sphere around the torso that holds every geom of the robot's own bodies in the
   // current pose (the floor and other world geoms excluded), m
   double RobotRadius() const;
+  // height of the lowest point of those geoms' bounding spheres in the current pose, m
+  double RobotBottom() const;
   // the model's field of view for free cameras, degrees
   double fovy() const;
 

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <system_error>
 
 #include <fmt/format.h>
@@ -24,8 +25,12 @@ namespace fs = std::filesystem;
 // relative to here if it lies below (build/release/sigel), else its absolute path
 std::string SelfCommand() {
   std::error_code ec;
-  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  std::string target = fs::read_symlink("/proc/self/exe", ec).string();
   if (ec) return "sigel";
+  // a binary rebuilt while it ran is still the command to run
+  constexpr std::string_view kDeleted = " (deleted)";
+  if (target.ends_with(kDeleted)) target.resize(target.size() - kDeleted.size());
+  const fs::path self = target;
   const char* path = std::getenv("PATH");
   std::stringstream dirs(path != nullptr ? path : "");
   for (std::string dir; std::getline(dirs, dir, ':');) {

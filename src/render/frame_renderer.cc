@@ -23,6 +23,7 @@ struct FrameRenderer::Impl {
   mjvOption option;
   mjvCamera camera;
   int torso = -1;
+  bool context_made = false;            // mjr_freeContext calls OpenGL: only after mjr_makeContext
   std::vector<std::uint8_t> bottom_up;  // as OpenGL reads them
   std::vector<std::uint8_t> top_down;
 
@@ -33,7 +34,7 @@ struct FrameRenderer::Impl {
     mjv_defaultCamera(&camera);
   }
   ~Impl() {
-    mjr_freeContext(&context);
+    if (context_made) mjr_freeContext(&context);
     mjv_freeScene(&scene);
     if (data != nullptr) mj_deleteData(data);
     if (model != nullptr) mj_deleteModel(model);
@@ -72,6 +73,7 @@ FrameRenderer::FrameRenderer(const sim::Robot& robot, int width, int height)
     r.torso = robot.torso();
     const mjModel& m = *r.model;
     mjv_makeScene(r.model, &r.scene, std::max(2000, 2 * (m.ngeom + m.nsite) + 8 * m.ntendon + 200));
+    r.context_made = true;
     mjr_makeContext(r.model, &r.context, FontScale(height));
     mjr_setBuffer(mjFB_OFFSCREEN, &r.context);
   } catch (const sim::MujocoError& e) {

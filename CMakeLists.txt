@@ -126,6 +126,34 @@ add_executable(sigel
 target_include_directories(sigel PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(sigel PRIVATE sigel_vm sigel_sim sigel_eval sigel_evo sigel_store sigel_config sigel_experiment nlohmann_json::nlohmann_json sigel_bench_workload sigel_options fmt::fmt CLI11::CLI11)
 
+# --- web: the dashboard's front end (web/), bundled by esbuild into the build tree ----------
+# `npm ci` installs web/package-lock.json's packages into the build tree (registry only at build
+# time; nothing at run time); `sigel serve` serves SIGEL_WEB_DIR.
+option(SIGEL_BUILD_WEB "Build the dashboard's front end (needs node and npm)" ON)
+set(SIGEL_WEB_DIR "${CMAKE_BINARY_DIR}/web")
+set(SIGEL_WEB_NODE_DIR "${CMAKE_BINARY_DIR}/web-npm")
+if(SIGEL_BUILD_WEB)
+  find_program(SIGEL_NODE node REQUIRED)
+  find_program(SIGEL_NPM npm REQUIRED)
+  file(GLOB SIGEL_WEB_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/web/src/*)
+  add_custom_command(
+    OUTPUT ${SIGEL_WEB_NODE_DIR}/npm-ci.stamp
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${SIGEL_WEB_NODE_DIR}
+    COMMAND ${CMAKE_COMMAND} -E copy ${PROJECT_SOURCE_DIR}/web/package.json ${PROJECT_SOURCE_DIR}/web/package-lock.json ${SIGEL_WEB_NODE_DIR}/
+    COMMAND ${SIGEL_NPM} ci --prefix ${SIGEL_WEB_NODE_DIR} --no-audit --no-fund --prefer-offline --loglevel=error
+    COMMAND ${CMAKE_COMMAND} -E touch ${SIGEL_WEB_NODE_DIR}/npm-ci.stamp
+    DEPENDS ${PROJECT_SOURCE_DIR}/web/package.json ${PROJECT_SOURCE_DIR}/web/package-lock.json
+    COMMENT "npm ci (the dashboard's packages)"
+    VERBATIM)
+  add_custom_command(
+    OUTPUT ${SIGEL_WEB_DIR}/index.html ${SIGEL_WEB_DIR}/assets/main.js ${SIGEL_WEB_DIR}/assets/main.css
+    COMMAND ${SIGEL_NODE} ${PROJECT_SOURCE_DIR}/web/build.mjs ${SIGEL_WEB_DIR} ${SIGEL_WEB_NODE_DIR}/node_modules
+    DEPENDS ${SIGEL_WEB_NODE_DIR}/npm-ci.stamp ${PROJECT_SOURCE_DIR}/web/build.mjs ${SIGEL_WEB_SOURCES}
+    COMMENT "esbuild: the dashboard -> ${SIGEL_WEB_DIR}"
+    VERBATIM)
+  add_custom_target(sigel_web ALL DEPENDS ${SIGEL_WEB_DIR}/index.html)
+endif()
+
 if(SIGEL_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -58,3 +58,13 @@ if(SIGEL_WITH_MPI AND MPI_C_FOUND)
   add_test(NAME sigel_mpi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/mpi_test.sh $<TARGET_FILE:sigel>)
   set_tests_properties(sigel_mpi PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 endif()
+
+# the dashboard in a real headless browser (Debian's chromium, playwright-core from npm), against
+# the real `sigel serve` and CLI; screenshots in test-artifacts/web/
+if(SIGEL_BUILD_WEB)
+  add_test(NAME sigel_web
+           COMMAND ${CMAKE_COMMAND} -E env SIGEL_BIN=$<TARGET_FILE:sigel> SIGEL_WEB_NODE_MODULES=${SIGEL_WEB_NODE_DIR}/node_modules
+                   SIGEL_WEB_ARTIFACTS=${CMAKE_BINARY_DIR}/test-artifacts/web
+                   ${SIGEL_NODE} --test --test-reporter=spec ${CMAKE_CURRENT_SOURCE_DIR}/web/dashboard.test.mjs)
+  set_tests_properties(sigel_web PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+endif()

@@ -61,17 +61,17 @@ export class FitnessChart {
       const base = data.length;
       data.push(cols.best, cols.bestHi, cols.bestLo);
       series.push(
-        { label: `${suffix}best${n > 1 ? ` (mean of ${n} runs)` : ''}`, stroke: color, width: 2, value: (u, v) => fmtv(v) },
-        { label: `${suffix}best + se`, stroke: alpha(color, 0.25), width: 0.5, show: true, value: (u, v) => fmtv(v) },
-        { label: `${suffix}best − se`, stroke: alpha(color, 0.25), width: 0.5, value: (u, v) => fmtv(v) });
+        { label: `${suffix}best${n > 1 ? ` (mean of ${n} runs)` : ''}`, stroke: color, width: 2, points: { show: xs.length <= 30 }, value: (u, v) => fmtv(v) },
+        { label: `${suffix}best + se`, stroke: alpha(color, 0.25), width: 0.5, points: { show: false }, value: (u, v) => fmtv(v) },
+        { label: `${suffix}best − se`, stroke: alpha(color, 0.25), width: 0.5, points: { show: false }, value: (u, v) => fmtv(v) });
       bands.push({ series: [base + 1, base + 2], fill: alpha(color, 0.14) });
       if (this.showMean) {
         const m = data.length;
         data.push(cols.mean, cols.meanHi, cols.meanLo);
         series.push(
-          { label: `${suffix}mean`, stroke: color, width: 1.5, dash: [6, 4], value: (u, v) => fmtv(v) },
-          { label: `${suffix}mean + se`, stroke: alpha(color, 0.18), width: 0.5, value: (u, v) => fmtv(v) },
-          { label: `${suffix}mean − se`, stroke: alpha(color, 0.18), width: 0.5, value: (u, v) => fmtv(v) });
+          { label: `${suffix}mean`, stroke: color, width: 1.5, dash: [6, 4], points: { show: false }, value: (u, v) => fmtv(v) },
+          { label: `${suffix}mean + se`, stroke: alpha(color, 0.18), width: 0.5, points: { show: false }, value: (u, v) => fmtv(v) },
+          { label: `${suffix}mean − se`, stroke: alpha(color, 0.18), width: 0.5, points: { show: false }, value: (u, v) => fmtv(v) });
         bands.push({ series: [m + 1, m + 2], fill: alpha(color, 0.07) });
       }
     });

@@ -219,8 +219,8 @@ export async function replayView(root, params, id, run, iid) {
   const timeLabel = h('span', { class: 'mono time', id: 'replay-time' });
   const slider = h('input', { type: 'range', min: 0, max: Math.max(0, n - 1), value: 0, step: 1, id: 'replay-slider', class: 'grow' });
   const playBtn = h('button', { class: 'btn primary', id: 'replay-play', title: 'play / pause (space)' }, '▶ Play');
-  const backBtn = h('button', { class: 'btn', id: 'replay-back', title: 'one frame back (←)' }, '⏮');
-  const stepBtn = h('button', { class: 'btn', id: 'replay-step', title: 'one frame on (→)' }, '⏭');
+  const backBtn = h('button', { class: 'btn', id: 'replay-back', title: 'one frame back (←)' }, '‹ frame');
+  const stepBtn = h('button', { class: 'btn', id: 'replay-step', title: 'one frame on (→)' }, 'frame ›');
   const speed = h('select', { id: 'replay-speed', title: 'speed' }, [0.1, 0.25, 0.5, 1, 2, 4].map((s) => h('option', { value: s, selected: s === 1 }, `${s}×`)));
   const follow = h('input', { type: 'checkbox', checked: true, id: 'replay-follow' });
   const videoHref = url(paths.video(id, run, iid), { duration });

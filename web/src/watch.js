@@ -127,7 +127,7 @@ export async function watchView(root, params) {
     h('section', { class: 'card' },
       h('h2', {}, 'Experiments'),
       h('table', { class: 'grid', id: 'experiments' },
-        h('thead', {}, h('tr', {}, h('th', { title: 'draw on the chart' }, '📈'), h('th', {}, 'experiment'), h('th', {}, 'robot'),
+        h('thead', {}, h('tr', {}, h('th', { title: 'draw on the chart' }, 'chart'), h('th', {}, 'experiment'), h('th', {}, 'robot'),
           h('th', {}, 'status'), h('th', { class: 'num' }, 'runs'), h('th', { class: 'num' }, 'generation'),
           h('th', { class: 'num' }, 'best'), h('th', { class: 'num' }, 'ETA'), h('th', {}, ''), h('th', {}, ''))),
         tbody)),

@@ -1,0 +1,251 @@
+// End-to-end tests of the dashboard: the real `sigel serve` and `sigel` CLI, Debian's chromium.
+// Screenshots go to the build tree's test-artifacts/web/ (docs/images/ holds copies).
+import { test, describe, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { writeFileSync } from 'node:fs';
+import { join } from 'node:path';
+import {
+  missing, tempDir, tinyExperiment, runExperiment, startRun, status, startServer, launchBrowser, newPage,
+  screenshot, pixelStats, waitFor, cleanup, cli, sleep,
+} from './harness.mjs';
+
+const why = missing();
+
+// a program that swings every leg of the quadruped back and forth: something in the
+// population always moves
+const twitch = `# swing all legs
+LOAD 0,120
+LOAD 1,0
+MOVE 1
+LOAD 1,2
+MOVE 1
+LOAD 1,4
+MOVE 1
+LOAD 1,6
+MOVE 1
+LOAD 0,-120
+LOAD 1,0
+MOVE 1
+LOAD 1,2
+MOVE 1
+LOAD 1,4
+MOVE 1
+LOAD 1,6
+MOVE 1
+`;
+
+describe('dashboard', { skip: why || false }, () => {
+  let tmp; let server; let browser; let walkDir;
+
+  before(async () => {
+    tmp = tempDir();
+    walkDir = join(tmp, 'walk');
+    writeFileSync(join(tmp, 'twitch.txt'), twitch);
+    const toml = `${tinyExperiment('walk', { runs: 2, generations: 6, duration: 1.0, seed: 11 })}
+[init]
+import = "twitch.txt"
+import_fraction = 0.25
+`;
+    await runExperiment(walkDir, toml);
+    server = await startServer({ dirs: [walkDir], experiments: join(tmp, 'created') });
+    browser = await launchBrowser();
+  });
+
+  after(async () => {
+    if (browser) await browser.close();
+    if (server) await server.stop();
+    if (tmp) cleanup(tmp);
+  });
+
+  test('the page loads: experiments with their status and fitness curves', async (t) => {
+    const page = await newPage(browser, t);
+    await page.goto(`${server.base}/#/watch`);
+    const row = page.locator('#experiments tr[data-id="walk"]');
+    await row.waitFor();
+    assert.equal(await row.locator('[data-status]').getAttribute('data-status'), 'finished');
+    assert.match(await row.innerText(), /6 \/ 6/);
+    await page.waitForFunction(() => Number(document.querySelector('#fitness-chart')?.dataset.points) >= 7);
+    await page.locator('#live.on').waitFor();
+    await screenshot(page, 'watch');
+    assert.deepEqual(page.errors, []);
+  });
+
+  test('a chart gains points while a small run is in progress', async (t) => {
+    const dir = join(tmp, 'live');
+    const run = startRun(dir, tinyExperiment('live', { runs: 1, generations: 80, duration: 1.0, seed: 3 }));
+    t.after(() => run.kill('SIGTERM'));
+    // the store exists once generation 0 is stored; then a second server watches it
+    await waitFor('generation 0 of the live run', async () => (await status(dir)).runs[0].generation >= 0, { timeout: 60000, interval: 300 });
+    const live = await startServer({ dirs: [dir] });
+    t.after(() => live.stop());
+    const page = await newPage(browser, t);
+    await page.goto(`${live.base}/#/watch?sel=live`);
+    await page.locator('#experiments tr[data-id="live"]').waitFor();
+    const points = () => page.evaluate(() => Number(document.querySelector('#fitness-chart')?.dataset.points || 0));
+    await page.waitForFunction(() => Number(document.querySelector('#fitness-chart')?.dataset.points) >= 1);
+    const first = await points();
+    await page.waitForFunction((n) => Number(document.querySelector('#fitness-chart')?.dataset.points) > n + 1, first, { timeout: 60000 });
+    assert.equal(run.exitCode, null, 'the run was still in progress');
+    assert.equal(await page.locator('#experiments tr[data-id="live"] [data-status]').getAttribute('data-status'), 'running');
+    await screenshot(page, 'watch-live');
+    assert.deepEqual(page.errors, []);
+  });
+
+  test('browse: population by generation and sort key; an individual with introns, parents, lineage', async (t) => {
+    const page = await newPage(browser, t);
+    await page.goto(`${server.base}/#/browse/walk/0?sort=fitness&order=desc`);
+    const rows = page.locator('#population tbody tr');
+    await rows.first().waitFor();
+    assert.equal(await rows.count(), 16);
+    await screenshot(page, 'population', { fullPage: true });
+    // sort by length
+    await page.locator('#population th[data-sort="length"]').click();
+    await page.waitForURL(/sort=length/);
+    await page.locator('#population tbody tr').first().waitFor();
+    const lengths = await page.locator('#population tbody tr td:nth-child(5)').allInnerTexts();
+    const sorted = [...lengths].map(Number).sort((a, b) => b - a);
+    assert.deepEqual(lengths.map(Number), sorted);
+    // generation 0
+    await page.selectOption('#generation', '0');
+    await page.waitForURL(/generation=0/);
+    await page.locator('#population tbody tr').first().waitFor();
+    assert.match(await page.locator('.meta').first().innerText(), /generation 0/);
+    // an individual made by variation: program, parents, lineage
+    await page.goto(`${server.base}/#/browse/walk/0?sort=fitness&order=desc`);
+    await page.locator('#population tbody tr').first().waitFor();
+    const withParents = page.locator('#population tbody tr:has(td:nth-child(9) a)').first();
+    await withParents.locator('td:nth-child(3) a').click();
+    await page.locator('#program li').first().waitFor();
+    assert.ok(await page.locator('#program li').count() >= 10);
+    assert.ok(await page.locator('#program li.effective').count() >= 1);
+    assert.ok(await page.locator('#lineage tbody tr').count() >= 1);
+    const download = page.locator('a[download$=".txt"]');
+    const href = await download.getAttribute('href');
+    const res = await fetch(server.base + href);
+    assert.equal(res.status, 200);
+    assert.match(await res.text(), /MOVE|SENSE|LOAD|ADD|COPY/);
+    await screenshot(page, 'individual', { fullPage: true });
+    assert.deepEqual(page.errors, []);
+  });
+
+  test('replay: a non-blank 3D picture that changes between frames, with traces', async (t) => {
+    const pop = await server.api('/api/experiments/walk/runs/0/population?sort=fitness&order=desc');
+    assert.equal(pop.status, 200);
+    const best = pop.body.individuals[0];
+    const page = await newPage(browser, t);
+    await page.goto(`${server.base}/#/replay/walk/0/${best.id}?duration=2`);
+    await page.locator('#replay-stage[data-ready="1"]').waitFor({ timeout: 60000 });
+    await sleep(300);
+    const a = await screenshot(page, 'replay-frame-0', { element: '#replay-stage' });
+    const frames = Number(await page.locator('#replay-slider').getAttribute('max')) + 1;
+    assert.ok(frames >= 30, `frames: ${frames}`);
+    await page.locator('#replay-slider').evaluate((el, v) => { el.value = v; el.dispatchEvent(new Event('input')); }, Math.floor(frames * 0.7));
+    await page.waitForFunction(() => Number(document.querySelector('#replay-stage').dataset.frame) > 0);
+    await sleep(200);
+    const b = await screenshot(page, 'replay-frame-later', { element: '#replay-stage' });
+    const s = await pixelStats(page, a.buf, b.buf);
+    t.diagnostic(`replay pixels: ${JSON.stringify(s)}`);
+    assert.ok(s.colours > 100 && s.stddev > 8, `the canvas is not blank: ${JSON.stringify(s)}`);
+    assert.ok(s.changed > 0.003, `the picture changes between frames: ${JSON.stringify(s)}`);
+    // play, pause and step work
+    await page.locator('#replay-play').click();
+    await sleep(600);
+    await page.locator('#replay-play').click();
+    const f1 = Number(await page.locator('#replay-stage').getAttribute('data-frame'));
+    await page.locator('#replay-step').click();
+    assert.equal(Number(await page.locator('#replay-stage').getAttribute('data-frame')), Math.min(frames - 1, f1 + 1));
+    assert.ok(await page.locator('#sense-chart canvas').count() >= 1);
+    assert.ok(await page.locator('#move-chart canvas').count() >= 1);
+    assert.match(await page.locator('#video-link').getAttribute('href'), /video\.mp4/);
+    await page.locator('#replay-slider').evaluate((el, v) => { el.value = v; el.dispatchEvent(new Event('input')); }, Math.floor(frames * 0.5));
+    await sleep(200);
+    await screenshot(page, 'replay');
+    assert.deepEqual(page.errors, []);
+  });
+
+  test('steer: a broken program upload and an invalid value show their errors next to the field', async (t) => {
+    const page = await newPage(browser, t);
+    await page.goto(`${server.base}/#/steer`);
+    await page.locator('#experiment-form input[name="evolution.population"]').waitFor();
+    await page.locator('#seed-files').setInputFiles({ name: 'broken.txt', mimeType: 'text/plain', buffer: Buffer.from('ADD 1,2\nFROB 3,4\nMOVE 1\n') });
+    const seedError = page.locator('#seed-error');
+    await page.waitForFunction(() => document.querySelector('#seed-error').textContent.length > 0);
+    const text = await seedError.innerText();
+    assert.match(text, /broken\.txt/);
+    assert.match(text, /line 2/);
+    // a good program is accepted as a seed
+    await page.locator('#seed-files').setInputFiles({ name: 'good.txt', mimeType: 'text/plain', buffer: Buffer.from(twitch) });
+    await page.locator('#seed-list li:has-text("good.txt")').waitFor();
+    // an out-of-range value: the error is next to its field
+    await page.locator('#experiment-form input[name="evolution.population"]').fill('0');
+    const fieldError = page.locator('.field-error[data-field="evolution.population"]');
+    await page.waitForFunction(() => document.querySelector('.field-error[data-field="evolution.population"]').textContent.length > 0);
+    assert.match(await fieldError.innerText(), /population/);
+    await screenshot(page, 'steer-errors', { fullPage: true });
+    assert.deepEqual(page.errors.filter((e) => !/status of 400/.test(e)), []);
+  });
+
+  test('steer: create, start, stop and resume an experiment; the same digest as the CLI', async (t) => {
+    const page = await newPage(browser, t);
+    await page.goto(`${server.base}/#/steer`);
+    const form = page.locator('#experiment-form');
+    await form.locator('input[name="evolution.population"]').waitFor();
+    const set = async (name, value) => form.locator(`[name="${name}"]`).fill(value);
+    await set('name', 'steered');
+    await set('seed', '5');
+    await set('robot.settle_time', '0');
+    await set('simulation.duration', '0.5');
+    await set('evolution.population', '16');
+    await set('evolution.generations', '60');
+    await set('evolution.min_length', '10');
+    await set('evolution.max_length', '60');
+    await page.waitForFunction(() => document.querySelector('#check-summary').classList.contains('ok') && /generations = 60/.test(document.querySelector('#toml-preview').textContent));
+    await screenshot(page, 'steer', { fullPage: true });
+    await page.locator('#create').click();
+    const row = page.locator('#mine tr[data-id]').filter({ hasText: 'steered' });
+    await row.waitFor();
+    const id = await row.getAttribute('data-id');
+    const info = async () => (await server.api(`/api/experiments/${id}`)).body;
+    assert.equal((await info()).status, 'new');
+
+    await row.locator('[data-action="start"]').click();
+    await waitFor('the steered run to store generation 1', async () => {
+      const e = await info();
+      return e.status === 'running' && e.generation >= 1;
+    }, { timeout: 60000, interval: 100 });
+    await row.locator('[data-action="stop"]').click();
+    const stopped = await waitFor('the steered run to stop', async () => { const e = await info(); return e.status === 'stopped' ? e : null; }, { timeout: 60000 });
+    assert.ok(stopped.generation < 60, `stopped before the end: generation ${stopped.generation}`);
+    await row.locator('[data-action="resume"]').waitFor();
+    await row.locator('[data-action="resume"]').click();
+    const done = await waitFor('the steered run to finish', async () => { const e = await info(); return e.status === 'finished' ? e : null; }, { timeout: 180000, interval: 300 });
+    await page.locator('#mine tr[data-id] [data-status="finished"]').first().waitFor();
+
+    // the same experiment by the CLI
+    const cliDir = join(tmp, 'steered-cli');
+    writeFileSync(`${cliDir}.toml`, done.source);
+    await cli(['run', `${cliDir}.toml`, '--out', cliDir, '--threads', '2', '--force']);
+    const a = await status(done.dir);
+    const b = await status(cliDir);
+    assert.deepEqual(a.runs.map((r) => [r.generation, r.digest]), b.runs.map((r) => [r.generation, r.digest]));
+    t.diagnostic(`digest ${a.runs.map((r) => r.digest).join(',')} (stopped at generation ${stopped.generation})`);
+    assert.deepEqual(page.errors, []);
+  });
+
+  test('a token from the URL goes on every request and on the event stream', async (t) => {
+    const guarded = await startServer({ dirs: [walkDir], host: '127.0.0.2' });
+    t.after(() => guarded.stop());
+    if (!guarded.token) {
+      t.skip(`sigel serve --host 127.0.0.2 printed no token: ${guarded.output.slice(0, 300)}`);
+      return;
+    }
+    const bare = await fetch(`${guarded.base}/api/experiments`);
+    assert.equal(bare.status, 401);
+    const page = await newPage(browser, t);
+    await page.goto(`${guarded.base}/?token=${guarded.token}#/watch`);
+    await page.locator('#experiments tr[data-id="walk"]').waitFor();
+    await page.locator('#live.on').waitFor();
+    await page.waitForFunction(() => Number(document.querySelector('#fitness-chart')?.dataset.points) >= 7);
+    assert.deepEqual(page.errors, []);
+  });
+});

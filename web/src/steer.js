@@ -9,7 +9,8 @@ import { picks, setPicks } from './browse.js';
 const isNum = (t) => /^(int|integer|float|double|number|real)$/i.test(t || '');
 const isInt = (t) => /^(int|integer)$/i.test(t || '');
 const isBool = (t) => /^(bool|boolean)$/i.test(t || '');
-const isArray = (t) => /^(array|list|strings|string_array|array<string>)$/i.test(t || '') || /\[\]$/.test(t || '');
+const isArray = (t) => /^(array|list|strings|string_list|string_array|array<string>)$/i.test(t || '') || /\[\]$/.test(t || '');
+const isWeights = (t) => /^weights$/i.test(t || '');
 
 function tomlString(s) { return JSON.stringify(String(s)); }
 function tomlValue(type, raw) {
@@ -36,13 +37,41 @@ const isTop = (name) => !name || name === '' || name === 'top' || name === '(top
 export async function steerView(root) {
   const schema = await api.get('/api/schema');
   const fields = new Map(); // field name -> {input, error, key, section, type, def}
+  let weightsShown = false;
   const form = h('form', { id: 'experiment-form', class: 'steer-form', onsubmit: (ev) => ev.preventDefault() });
   const preview = h('pre', { class: 'code', id: 'toml-preview' });
   const summary = h('p', { class: 'note', id: 'check-summary' });
   const formError = h('div', { class: 'field-error', id: 'form-error' });
 
+  // instruction weights: a table; off = no [controller.instructions] table (every opcode 1000)
+  const instructions = schema.instructions || [];
+  let weightDefaults = {};
+  const weightDefault = (op) => (weightDefaults && weightDefaults[op] !== undefined ? weightDefaults[op] : 1000);
+  for (const sec of schema.sections || []) for (const k of sec.keys) if (isWeights(k.type) && k.default && typeof k.default === 'object') weightDefaults = k.default;
+  const restrict = h('input', { type: 'checkbox', name: 'restrict-instructions' });
+  const weights = new Map();
+  const weightGrid = h('div', { class: 'weights disabled' }, instructions.map((op) => {
+    const inp = h('input', { type: 'text', value: String(weightDefault(op)), class: 'numeric', name: `controller.instructions.${op}`, disabled: true });
+    weights.set(op, inp);
+    return h('label', { class: 'weight' }, h('span', { class: 'mono' }, op), inp);
+  }));
+  const weightError = h('div', { class: 'field-error', 'data-field': 'controller.instructions' });
+  restrict.onchange = () => {
+    weightGrid.classList.toggle('disabled', !restrict.checked);
+    for (const i of weights.values()) i.disabled = !restrict.checked;
+    changed();
+  };
+
+  function weightsBlock(k) {
+    return h('div', { class: 'field', 'data-field': 'controller.instructions' },
+      h('label', { class: 'small' }, restrict, ' restrict the instruction set (relative weights; 0 = not allowed; unticked: the defaults below)'),
+      k && k.doc ? h('div', { class: 'field-help' }, k.doc) : null,
+      weightGrid, weightError);
+  }
+
   function fieldRow(section, k) {
     const name = isTop(section) ? k.key : `${section}.${k.key}`;
+    if (isWeights(k.type)) { weightsShown = true; return weightsBlock(k); }
     const type = k.type || 'string';
     const dtext = defaultText(type, k.default);
     let input;
@@ -78,31 +107,14 @@ export async function steerView(root) {
     return row;
   }
 
-  // instruction weights: a table; off = no [controller.instructions] table (every opcode 1000)
-  const instructions = schema.instructions || [];
-  const restrict = h('input', { type: 'checkbox', name: 'restrict-instructions' });
-  const weights = new Map();
-  const weightGrid = h('div', { class: 'weights disabled' }, instructions.map((op) => {
-    const inp = h('input', { type: 'text', value: '1000', class: 'numeric', name: `controller.instructions.${op}`, disabled: true });
-    weights.set(op, inp);
-    return h('label', { class: 'weight' }, h('span', { class: 'mono' }, op), inp);
-  }));
-  const weightError = h('div', { class: 'field-error', 'data-field': 'controller.instructions' });
-  restrict.onchange = () => {
-    weightGrid.classList.toggle('disabled', !restrict.checked);
-    for (const i of weights.values()) i.disabled = !restrict.checked;
-    changed();
-  };
-
   for (const sec of schema.sections || []) {
     if (sec.name === 'controller.instructions') continue;
     const set = h('fieldset', { 'data-section': sec.name || '' }, h('legend', {}, isTop(sec.name) ? 'experiment' : `[${sec.name}]`),
       sec.keys.map((k) => fieldRow(sec.name, k)));
     form.append(set);
-    if (sec.name === 'controller' && instructions.length) {
-      form.append(h('fieldset', { 'data-section': 'controller.instructions' }, h('legend', {}, '[controller.instructions]'),
-        h('label', { class: 'small' }, restrict, ' restrict the instruction set (relative weights; 0 = not allowed; unticked: every instruction with weight 1000)'),
-        weightGrid, weightError));
+    if (sec.name === 'controller' && instructions.length && !weightsShown) {
+      form.append(h('fieldset', { 'data-section': 'controller.instructions' }, h('legend', {}, '[controller.instructions]'), weightsBlock(null)));
+      weightsShown = true;
     }
   }
 

@@ -41,13 +41,17 @@ describe('dashboard', { skip: why || false }, () => {
     tmp = tempDir();
     walkDir = join(tmp, 'walk');
     writeFileSync(join(tmp, 'twitch.txt'), twitch);
-    const toml = `${tinyExperiment('walk', { runs: 2, generations: 6, duration: 1.0, seed: 11 })}
+    const seeded = `
 [init]
 import = "twitch.txt"
 import_fraction = 0.25
 `;
-    await runExperiment(walkDir, toml);
-    server = await startServer({ dirs: [walkDir], experiments: join(tmp, 'created') });
+    // two small finished experiments, side by side on the Watch page (the paper's Figure 3)
+    const crossover = tinyExperiment('walk', { runs: 2, generations: 10, duration: 1.0, seed: 11 }) + seeded;
+    const mutation = tinyExperiment('walk-mutation', { runs: 2, generations: 10, duration: 1.0, seed: 11 })
+      .replace('max_length = 60\n', 'max_length = 60\nreproduction = 15\nmutation = 80\ncrossover = 5\n') + seeded;
+    await Promise.all([runExperiment(walkDir, crossover), runExperiment(join(tmp, 'walk-mutation'), mutation)]);
+    server = await startServer({ dirs: [walkDir, join(tmp, 'walk-mutation')], experiments: join(tmp, 'created') });
     browser = await launchBrowser();
   });
 
@@ -63,10 +67,14 @@ import_fraction = 0.25
     const row = page.locator('#experiments tr[data-id="walk"]');
     await row.waitFor();
     assert.equal(await row.locator('[data-status]').getAttribute('data-status'), 'finished');
-    assert.match(await row.innerText(), /6 \/ 6/);
-    await page.waitForFunction(() => Number(document.querySelector('#fitness-chart')?.dataset.points) >= 7);
+    assert.match(await row.innerText(), /10 \/ 10/);
+    await page.locator('#experiments tr[data-id="walk-mutation"]').waitFor();
+    // both experiments on one chart: 11 generations each
+    await page.waitForFunction(() => Number(document.querySelector('#fitness-chart')?.dataset.points) >= 22);
+    assert.equal(await page.locator('#fitness-chart').getAttribute('data-series'), '2');
     await page.locator('#live.on').waitFor();
     await screenshot(page, 'watch');
+    await screenshot(page, 'fitness-curves', { element: '#fitness-card' });
     assert.deepEqual(page.errors, []);
   });
 
@@ -160,6 +168,7 @@ import_fraction = 0.25
     await page.locator('#replay-slider').evaluate((el, v) => { el.value = v; el.dispatchEvent(new Event('input')); }, Math.floor(frames * 0.5));
     await sleep(200);
     await screenshot(page, 'replay');
+    await screenshot(page, 'replay-card', { element: '#replay-card' });
     assert.deepEqual(page.errors, []);
   });
 
@@ -245,7 +254,7 @@ import_fraction = 0.25
     await page.goto(`${guarded.base}/?token=${guarded.token}#/watch`);
     await page.locator('#experiments tr[data-id="walk"]').waitFor();
     await page.locator('#live.on').waitFor();
-    await page.waitForFunction(() => Number(document.querySelector('#fitness-chart')?.dataset.points) >= 7);
+    await page.waitForFunction(() => Number(document.querySelector('#fitness-chart')?.dataset.points) >= 11);
     assert.deepEqual(page.errors, []);
   });
 });

@@ -206,7 +206,7 @@ export async function replayView(root, params, id, run, iid) {
   const duration = params.get('duration') || undefined;
   const status = h('p', { class: 'note', id: 'replay-status' }, 'Running the episode on the server…');
   const stage = h('div', { class: 'stage', id: 'replay-stage' });
-  root.append(h('section', { class: 'card' },
+  root.append(h('section', { class: 'card', id: 'replay-card' },
     h('div', { class: 'title-row' },
       h('h2', {}, link(`#/experiment/${encodeURIComponent(id)}`, id), ` · run ${run} · `, link(`#/individual/${encodeURIComponent(id)}/${run}/${iid}`, `individual #${iid}`), ' · replay')),
     status));

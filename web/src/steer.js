@@ -91,14 +91,15 @@ export async function steerView(root) {
     } else if (isBool(type)) {
       input = h('input', { type: 'checkbox', name, checked: !!k.default });
     } else {
-      input = h('input', { type: 'text', name, value: dtext, placeholder: dtext, inputmode: isNum(type) ? 'decimal' : undefined, class: isNum(type) ? 'numeric' : '' });
+      input = h('input', { type: 'text', name, value: dtext, placeholder: isArray(type) ? 'comma-separated' : dtext, inputmode: isNum(type) ? 'decimal' : undefined, class: isNum(type) ? 'numeric' : '' });
     }
     if (!input.getValue) {
       input.getValue = () => (input.type === 'checkbox' ? input.checked : input.value);
       input.setValue = (v) => { if (input.type === 'checkbox') input.checked = !!v; else input.value = v; };
     }
     const error = h('div', { class: 'field-error', 'data-field': name });
-    const meta = h('span', { class: 'field-meta' }, dtext !== '' ? `default ${dtext}` : 'default ""', k.unit ? ` ${k.unit}` : '');
+    const shown = dtext !== '' ? dtext : (isArray(type) ? '[]' : '""');
+    const meta = h('span', { class: 'field-meta' }, `default ${shown}`, k.unit ? ` ${k.unit}` : '');
     const row = h('div', { class: 'field', 'data-field': name },
       h('label', { title: k.doc || '' }, h('span', { class: 'key mono' }, k.key), input),
       h('div', { class: 'field-help' }, meta, k.doc ? h('span', { class: 'doc' }, ` · ${k.doc}`) : null),

@@ -131,7 +131,7 @@ export async function watchView(root, params) {
           h('th', {}, 'status'), h('th', { class: 'num' }, 'runs'), h('th', { class: 'num' }, 'generation'),
           h('th', { class: 'num' }, 'best'), h('th', { class: 'num' }, 'ETA'), h('th', {}, ''), h('th', {}, ''))),
         tbody)),
-    h('section', { class: 'card' }, h('h2', {}, 'Fitness'), chartEl, legendNote));
+    h('section', { class: 'card', id: 'fitness-card' }, h('h2', {}, 'Fitness'), chartEl, legendNote));
   await feed.set(selected);
 
   return () => { feed.close(); chart.destroy(); offProgress(); offStatus(); clearTimeout(refreshTimer); };

@@ -41,7 +41,7 @@ function geomObject(g, meshes) {
       const d = s[1] > 0 ? 2 * s[1] : 200;
       geo = new THREE.PlaneGeometry(w, d);
       const tex = checkerTexture(rgba);
-      const cell = 0.5; // m per checker square
+      const cell = 0.25; // m per checker square
       tex.repeat.set(w / (2 * cell), d / (2 * cell));
       material = new THREE.MeshStandardMaterial({ map: tex, roughness: 0.95, metalness: 0 });
       break;

@@ -21,6 +21,8 @@ find_package(nlohmann_json REQUIRED)
 find_package(toml11 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(SQLite3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 if(SIGEL_WITH_MPI)
   find_package(MPI COMPONENTS C)
 endif()
@@ -100,7 +102,7 @@ target_include_directories(sigel_store PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(sigel_store PUBLIC sigel_evo SQLite::SQLite3 PRIVATE sigel_options fmt::fmt)
 
 # --- config: experiment files ------------------------------------------------
-add_library(sigel_config src/config/experiment.cc)
+add_library(sigel_config src/config/experiment.cc src/config/experiment_keys.cc)
 target_include_directories(sigel_config PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(sigel_config PUBLIC sigel_sim sigel_evo PRIVATE sigel_options fmt::fmt toml11::toml11)
 
@@ -108,6 +110,20 @@ target_link_libraries(sigel_config PUBLIC sigel_sim sigel_evo PRIVATE sigel_opti
 add_library(sigel_experiment src/experiment/output_folder.cc src/experiment/run_set.cc)
 target_include_directories(sigel_experiment PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(sigel_experiment PUBLIC sigel_config sigel_store sigel_evo sigel_eval PRIVATE sigel_options fmt::fmt)
+
+# --- server: the dashboard's HTTP server and JSON API (sigel serve) -----------------
+add_library(sigel_server
+  src/server/event_hub.cc
+  src/server/catalog.cc
+  src/server/scene_export.cc
+  src/server/static_files.cc
+  src/server/api.cc
+  src/server/dashboard_server.cc)
+target_include_directories(sigel_server PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(sigel_server PUBLIC sigel_experiment nlohmann_json::nlohmann_json
+                                   PRIVATE sigel_options fmt::fmt PkgConfig::HTTPLIB)
+# the front end's build output (target sigel_web), the default of sigel serve --web
+set(SIGEL_WEB_DIR "${PROJECT_BINARY_DIR}/web" CACHE PATH "Folder of the built dashboard front end")
 
 # --- bench workloads: shared by `sigel bench` and the Google Benchmark suite ----
 add_library(sigel_bench_workload bench/vm_workload.cc bench/eval_workload.cc)
@@ -122,9 +138,12 @@ add_executable(sigel
   apps/sigel/run_commands.cc
   apps/sigel/progress_observer.cc
   apps/sigel/report_command.cc
-  apps/sigel/bench_commands.cc)
+  apps/sigel/bench_commands.cc
+  apps/sigel/serve_command.cc)
 target_include_directories(sigel PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(sigel PRIVATE sigel_vm sigel_sim sigel_eval sigel_evo sigel_store sigel_config sigel_experiment nlohmann_json::nlohmann_json sigel_bench_workload sigel_options fmt::fmt CLI11::CLI11)
+target_link_libraries(sigel PRIVATE sigel_vm sigel_sim sigel_eval sigel_evo sigel_store sigel_config sigel_experiment nlohmann_json::nlohmann_json sigel_bench_workload sigel_options fmt::fmt CLI11::CLI11
+                            sigel_server PkgConfig::HTTPLIB)
+set_source_files_properties(apps/sigel/serve_command.cc PROPERTIES COMPILE_DEFINITIONS SIGEL_WEB_DIR="${SIGEL_WEB_DIR}")
 
 if(SIGEL_BUILD_TESTS)
   enable_testing()

@@ -28,4 +28,7 @@ void AddReportCommand(CLI::App& app);
 // sigel bench vm | eval | evolve | schedule
 void AddBenchCommands(CLI::App& app);
 
+// sigel serve (the dashboard), and sigel bench serve (its cost to a run); after AddBenchCommands
+void AddServeCommands(CLI::App& app);
+
 }  // namespace sigel::app

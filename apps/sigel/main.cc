@@ -24,6 +24,7 @@ int Main(int argc, char** argv) {
   sigel::app::AddRunCommands(app);
   sigel::app::AddReportCommand(app);
   sigel::app::AddBenchCommands(app);
+  sigel::app::AddServeCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

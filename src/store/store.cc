@@ -394,6 +394,19 @@ std::vector<evo::Individual> Store::Individuals(int run) const {
   return out;
 }
 
+std::optional<evo::Individual> Store::FindIndividual(int run, std::uint64_t id, bool program) const {
+  Statement q(
+      db_, path_,
+      program ? "SELECT generation, origin, parent1, parent2, fitness, evaluated, program FROM individuals "
+                "WHERE run = ? AND id = ?"
+              // an empty program's bytes in place of the blob
+              : "SELECT generation, origin, parent1, parent2, fitness, evaluated, x'5347500100000000' FROM individuals "
+                "WHERE run = ? AND id = ?");
+  q.Bind(1, run).Bind(2, static_cast<std::int64_t>(id));
+  if (!q.Step()) return std::nullopt;
+  return ReadIndividual(q, 0, id, path_);
+}
+
 std::optional<evo::EvolutionState> Store::LatestCheckpoint(int run) const {
   Statement q(db_, path_,
               "SELECT generation, master, next_id, slots FROM checkpoints WHERE run = ? "

@@ -27,6 +27,9 @@ class Trajectory {
   const std::vector<double>& controls() const { return step_controls_; }
   // per frame and body (world excluded): x y z, then the quaternion w x y z
   const std::vector<double>& poses() const { return poses_; }
+  // simulated time of each frame and of each traced row
+  const std::vector<double>& frame_times() const { return frame_time_; }
+  const std::vector<double>& step_times() const { return step_time_; }
 
   // JSON: robot, timestep, bodies, frames [{t, pos: [[x,y,z]...], quat: [[w,x,y,z]...]}], trace
   void WriteJson(const std::string& path) const;

@@ -63,6 +63,8 @@ class Store {
   evo::Population PopulationAt(int run, int generation) const;
   // every individual the run made, in the order of their ids
   std::vector<evo::Individual> Individuals(int run) const;
+  // one individual of the run by id, or nothing; without `program` its program is left empty
+  std::optional<evo::Individual> FindIndividual(int run, std::uint64_t id, bool program = true) const;
   const std::string& path() const { return path_; }
 
   // --- writing (one transaction) ----------------------------------------------

@@ -1,0 +1,136 @@
+// The experiments a dashboard serves: every output folder named on the command line or found
+// inside a named folder or the --experiments folder, each read through one read-only store
+// connection kept open. It starts and stops the runs of the experiments it created (on a thread
+// of their own, through the experiment engine), and a poller call publishes progress and status
+// changes of every folder, including runs of other processes, to the event hub.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <thread>
+#include <vector>
+
+#include "sigel/experiment/output_folder.h"
+#include "sigel/experiment/stop_token.h"
+#include "sigel/server/event_hub.h"
+#include "sigel/vm/program.h"
+
+namespace sigel::sim {
+class Robot;
+}
+
+namespace sigel::server {
+
+enum class Status { kNew, kRunning, kStopped, kFinished };
+std::string_view StatusName(Status status);
+
+// the file that marks an output folder as created by a dashboard (and so writable by one)
+inline constexpr const char* kCreatedMarker = "dashboard-created";
+
+// is DIR's store lock held by another process (a sigel run or resume elsewhere)?
+bool LockedElsewhere(const std::string& dir);
+
+class ServedExperiment {
+ public:
+  ServedExperiment(std::string id, std::string dir, bool writable);
+  ~ServedExperiment();
+  ServedExperiment(const ServedExperiment&) = delete;
+  ServedExperiment& operator=(const ServedExperiment&) = delete;
+
+  const std::string& id() const { return id_; }
+  const std::string& dir() const { return dir_; }
+  bool writable() const { return writable_; }
+  bool running_here() const { return running_.load(); }
+  // the message of the last run of this server that failed, or empty
+  std::string last_error() const;
+
+  // calls f(folder) with the folder opened read-only (once, then kept), one caller at a time
+  template <class F>
+  auto Read(F&& f) const {
+    const std::lock_guard lock(mutex_);
+    return f(Folder());
+  }
+  // the experiment's robot, loaded once (for replays)
+  std::shared_ptr<const sim::Robot> Robot() const;
+
+  // the status as of now: runs of this server, the folder's lock, the stored runs
+  Status CurrentStatus() const;
+
+ private:
+  friend class Catalog;
+  friend class LiveObserver;
+  const experiment::OutputFolder& Folder() const;
+
+  std::string id_;
+  std::string dir_;
+  bool writable_;
+  mutable std::mutex mutex_;
+  mutable std::optional<experiment::OutputFolder> reader_;
+  mutable std::mutex robot_mutex_;
+  mutable std::shared_ptr<const sim::Robot> robot_;
+  // a run of this server; run_mutex_ orders starting, stopping and joining it
+  std::mutex run_mutex_;
+  std::thread thread_;
+  experiment::StopSource stop_;
+  std::atomic<bool> running_{false};
+  // what the poller and the observer last published
+  mutable std::mutex seen_mutex_;
+  std::map<int, int> seen_generation_;
+  std::optional<Status> seen_status_;
+  std::string last_error_;
+};
+
+struct CatalogOptions {
+  std::vector<std::string> dirs;  // output folders, or folders holding output folders
+  std::string experiments;        // where new experiments are created; empty = no creating
+};
+
+class Catalog {
+ public:
+  Catalog(CatalogOptions options, EventHub& hub);
+  ~Catalog();  // stops every run at its generation boundary and waits for it
+  Catalog(const Catalog&) = delete;
+  Catalog& operator=(const Catalog&) = delete;
+
+  // looks for output folders that appeared since the last scan
+  void Scan();
+  std::vector<std::shared_ptr<ServedExperiment>> All() const;
+  std::shared_ptr<ServedExperiment> Find(std::string_view id) const;  // null if unknown
+
+  // one round of the poller (about once a second): rescans, publishes new generations of runs
+  // of other processes as "progress" and every status change as "status"
+  void Poll();
+
+  // --- steering (throws ApiError) ---------------------------------------------------
+  // a new output folder under the experiments folder; `seeds` become generation 0's imports
+  std::string Create(const std::string& name, const std::string& toml, const std::vector<vm::Program>& seeds);
+  // runs or resumes every unfinished run of a writable experiment in the background
+  void Start(const std::string& id, int threads);
+  void Stop(const std::string& id);
+  // every run of this server asked to stop, and waited for
+  void StopAll();
+
+  // is `path` inside one of the served folders?
+  bool Serves(const std::string& path) const;
+  const std::string& experiments_folder() const { return options_.experiments; }
+
+ private:
+  void Add(const std::string& dir, bool writable);
+  void Refresh(ServedExperiment& x, bool progress);
+  void PublishStatus(ServedExperiment& x, Status status);
+
+  CatalogOptions options_;
+  EventHub& hub_;
+  mutable std::mutex mutex_;
+  std::vector<std::shared_ptr<ServedExperiment>> experiments_;
+  std::mutex create_mutex_;
+  std::atomic<bool> closing_{false};  // after StopAll: nothing starts any more
+};
+
+}  // namespace sigel::server

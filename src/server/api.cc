@@ -1,0 +1,830 @@
+#include "sigel/server/api.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <memory>
+#include <optional>
+#include <regex>
+#include <set>
+#include <string>
+#include <string_view>
+#include <unordered_set>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "sigel/common/error.h"
+#include "sigel/config/experiment.h"
+#include "sigel/config/experiment_keys.h"
+#include "sigel/server/api_error.h"
+#include "sigel/server/scene_export.h"
+#include "sigel/sim/episode.h"
+#include "sigel/sim/fitness.h"
+#include "sigel/sim/robot.h"
+#include "sigel/sim/trajectory.h"
+#include "sigel/vm/decoded_program.h"
+#include "sigel/vm/effective_code.h"
+#include "sigel/vm/opcode.h"
+#include "sigel/vm/program_text.h"
+
+namespace sigel::server {
+
+using nlohmann::json;
+
+std::string ErrorBody(const std::string& message, const std::string& field, int line) {
+  json j = {{"error", message}};
+  if (!field.empty()) j["field"] = field;
+  if (line > 0) j["line"] = line;
+  return j.dump();
+}
+
+namespace {
+
+// --- small helpers ---------------------------------------------------------------
+
+ApiResponse Json(const json& j, int status = 200) { return {status, "application/json", j.dump(), {}}; }
+
+std::vector<std::string> Split(std::string_view path) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  while (start < path.size()) {
+    std::size_t end = path.find('/', start);
+    if (end == std::string_view::npos) end = path.size();
+    if (end > start) out.emplace_back(path.substr(start, end - start));
+    start = end + 1;
+  }
+  return out;
+}
+
+template <class T>
+std::optional<T> ParseNumber(std::string_view text) {
+  T v{};
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || end != text.data() + text.size()) return std::nullopt;
+  return v;
+}
+
+std::optional<double> ParseDouble(const std::string& text) {
+  try {
+    std::size_t used = 0;
+    const double v = std::stod(text, &used);
+    if (used != text.size() || !std::isfinite(v)) return std::nullopt;
+    return v;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+// a 405 that says which method the path takes (the Allow header)
+class MethodError : public ApiError {
+ public:
+  MethodError(const std::string& message, std::string allow) : ApiError(405, message), allow_(std::move(allow)) {}
+  const std::string& allow() const { return allow_; }
+
+ private:
+  std::string allow_;
+};
+
+void RequireMethod(const ApiRequest& r, std::string_view method) {
+  if (r.method != method)
+    throw MethodError(fmt::format("{} {}: use {}", r.method, r.path, method), std::string(method));
+}
+
+json ParseBody(const ApiRequest& r, bool may_be_empty) {
+  if (r.body.empty() && may_be_empty) return json::object();
+  json j;
+  try {
+    j = json::parse(r.body);
+  } catch (const json::parse_error& e) {
+    throw ApiError(400, fmt::format("malformed JSON: {}", e.what()));
+  }
+  if (!j.is_object()) throw ApiError(400, "the body must be a JSON object");
+  return j;
+}
+
+std::string StringField(const json& j, const char* key, bool required) {
+  if (!j.contains(key)) {
+    if (required) throw ApiError(400, fmt::format("missing \"{}\"", key), key);
+    return "";
+  }
+  if (!j.at(key).is_string()) throw ApiError(400, fmt::format("\"{}\" must be a string", key), key);
+  return j.at(key).get<std::string>();
+}
+
+json Nullable(bool present, double v) { return present ? json(v) : json(nullptr); }
+
+std::string OriginText(evo::Origin o) {
+  // the contract's word for an imported individual
+  return o == evo::Origin::kImport ? "imported" : std::string(evo::OriginName(o));
+}
+
+json Parents(const evo::Individual& ind) {
+  json p = json::array();
+  if (ind.parent1 != evo::kNoParent) p.push_back(ind.parent1);
+  if (ind.parent2 != evo::kNoParent) p.push_back(ind.parent2);
+  return p;
+}
+
+// --- errors of the experiment parser as field and line --------------------------
+
+// the keys a field may name
+const std::set<std::string>& KnownFields() {
+  static const std::set<std::string> fields = [] {
+    std::set<std::string> f;
+    for (const config::KeyDoc& k : config::ExperimentKeys()) {
+      f.insert(k.section.empty() ? std::string(k.key) : fmt::format("{}.{}", k.section, k.key));
+    }
+    return f;
+  }();
+  return fields;
+}
+
+// the line of `field` ("section.key" or "section.sub.key") in TOML text, 0 if not found
+int FindKeyLine(const std::string& text, const std::string& field) {
+  const std::size_t dot = field.rfind('.');
+  const std::string table = dot == std::string::npos ? "" : field.substr(0, dot);
+  const std::string key = dot == std::string::npos ? field : field.substr(dot + 1);
+  std::string current;
+  int number = 0;
+  std::size_t start = 0;
+  const std::regex header(R"(^\s*\[\s*([A-Za-z0-9_.]+)\s*\]\s*(#.*)?$)");
+  const std::regex assignment("^\\s*\"?" + key + "\"?\\s*=");
+  while (start <= text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    const std::string line = text.substr(start, end - start);
+    ++number;
+    std::smatch m;
+    if (std::regex_search(line, m, header)) {
+      current = m[1];
+    } else if (current == table && std::regex_search(line, assignment)) {
+      return number;
+    }
+    start = end + 1;
+  }
+  return 0;
+}
+
+// "SOURCE:LINE: key: message" / "SOURCE: key = v: message" -> 400 with field and line
+ApiError ExperimentError(const std::string& message, const std::string& source, const std::string& text) {
+  std::string rest = message;
+  int line = 0;
+  if (rest.rfind(source, 0) == 0) {
+    rest = rest.substr(source.size());
+    std::smatch m;
+    static const std::regex kLine(R"(^:(\d+):\s*)");
+    if (std::regex_search(rest, m, kLine)) {
+      line = std::stoi(m[1]);
+      rest = m.suffix();
+    } else if (!rest.empty() && rest[0] == ':') {
+      rest = rest.substr(1);
+    }
+  }
+  while (!rest.empty() && rest[0] == ' ') rest.erase(0, 1);
+  std::string field;
+  std::smatch m;
+  static const std::regex kKey(R"(^([A-Za-z_][A-Za-z0-9_.]*)( =|:))");
+  if (std::regex_search(rest, m, kKey)) {
+    const std::string key = m[1];
+    const bool weight = key.rfind("controller.instructions.", 0) == 0;
+    const bool unknown = m.suffix().str().find("unknown key") != std::string::npos;
+    if (KnownFields().count(key) != 0 || weight || unknown) field = key;
+  }
+  // toml11's syntax errors quote the line: " 3 | foo ="
+  if (line == 0 && field.empty()) {
+    static const std::regex kQuoted(R"(\n\s*(\d+)\s*\|)");
+    if (std::regex_search(message, m, kQuoted)) line = std::stoi(m[1]);
+  }
+  if (line == 0 && !field.empty()) line = FindKeyLine(text, field);
+  return ApiError(400, message, field, line);
+}
+
+config::Experiment ParseChecked(const std::string& text) {
+  try {
+    return config::ParseExperiment(text, "experiment");
+  } catch (const InputError& e) {
+    throw ExperimentError(e.what(), "experiment", text);
+  }
+}
+
+// the text line of instruction `index` (0-based) of a program text
+int InstructionLine(const std::string& text, std::size_t index) {
+  std::size_t seen = 0;
+  int number = 0;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    std::size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    std::string line = text.substr(start, end - start);
+    ++number;
+    const std::size_t hash = line.find('#');
+    if (hash != std::string::npos) line.resize(hash);
+    if (line.find_first_not_of(" \t\r") != std::string::npos) {
+      if (seen == index) return number;
+      ++seen;
+    }
+    start = end + 1;
+  }
+  return 0;
+}
+
+// a program text checked against a controller (its instructions allowed); 400 with the line
+vm::Program CheckedProgram(const std::string& text, const vm::ControllerDef* controller, const std::string& field) {
+  vm::Program program;
+  try {
+    program = vm::ParseProgram(text, "program");
+  } catch (const ParseError& e) {
+    throw ApiError(400, e.what(), field, e.line());
+  }
+  if (program.empty()) throw ApiError(400, "the program has no instructions", field);
+  if (controller != nullptr) {
+    try {
+      vm::Decode(program, *controller);
+    } catch (const InputError& e) {
+      std::smatch m;
+      const std::string message = e.what();
+      static const std::regex kLine(R"(program line (\d+))");
+      int line = 0;
+      if (std::regex_search(message, m, kLine)) line = InstructionLine(text, std::stoul(m[1]) - 1);
+      throw ApiError(400, message, field, line);
+    }
+  }
+  return program;
+}
+
+// --- experiments ------------------------------------------------------------------
+
+struct RunView {
+  store::RunRecord record;
+  std::vector<evo::GenerationStats> stats;
+};
+
+struct ExperimentView {
+  config::Experiment experiment;
+  store::ExperimentRecord record;
+  std::vector<RunView> runs;
+  Status status = Status::kNew;
+};
+
+ExperimentView View(const ServedExperiment& x, bool with_record) {
+  ExperimentView v;
+  v.status = x.CurrentStatus();
+  x.Read([&](const experiment::OutputFolder& f) {
+    v.experiment = f.experiment();
+    if (with_record) v.record = f.store().Experiment();
+    for (const store::RunRecord& r : f.Runs()) v.runs.push_back({r, f.Stats(r.run)});
+    return 0;
+  });
+  return v;
+}
+
+// remaining generations times the mean time of the last few
+std::optional<double> RunEta(const RunView& r, Status status) {
+  if (status != Status::kRunning || r.record.finished || r.stats.empty()) return std::nullopt;
+  const std::size_t n = std::min<std::size_t>(5, r.stats.size());
+  double sum = 0.0;
+  for (std::size_t i = r.stats.size() - n; i < r.stats.size(); ++i) sum += r.stats[i].wall_seconds;
+  return std::max(0, r.record.generations - r.record.generation) * (sum / static_cast<double>(n));
+}
+
+Status RunStatus(const store::RunRecord& r, Status experiment) {
+  if (r.finished) return Status::kFinished;
+  if (experiment == Status::kRunning) return Status::kRunning;
+  return r.generation < 0 ? Status::kNew : Status::kStopped;
+}
+
+json Summary(const ServedExperiment& x, const ExperimentView& v) {
+  int least = std::numeric_limits<int>::max();
+  std::optional<double> best;
+  std::optional<double> eta;
+  for (const RunView& r : v.runs) {
+    least = std::min(least, r.record.generation);
+    if (r.record.generation >= 0) best = std::max(best.value_or(r.record.best_fitness), r.record.best_fitness);
+    if (const auto e = RunEta(r, v.status)) eta = std::max(eta.value_or(0.0), *e);
+  }
+  if (v.runs.empty()) least = -1;
+  return {{"id", x.id()},
+          {"name", v.experiment.name},
+          {"dir", x.dir()},
+          {"robot", v.experiment.robot.model},
+          {"status", std::string(StatusName(v.status))},
+          {"runs", v.experiment.runs},
+          {"generations", v.experiment.evolution.generations},
+          {"generation", least},
+          {"best", best ? json(*best) : json(nullptr)},
+          {"eta_s", eta ? json(*eta) : json(nullptr)},
+          {"writable", x.writable()}};
+}
+
+json Detail(const ServedExperiment& x) {
+  const ExperimentView v = View(x, true);
+  json j = Summary(x, v);
+  j["source"] = v.record.given;
+  j["resolved"] = v.record.resolved;
+  json runs = json::array();
+  for (const RunView& r : v.runs) {
+    const auto eta = RunEta(r, v.status);
+    const bool stored = r.record.generation >= 0;
+    runs.push_back({{"run", r.record.run},
+                    {"seed", r.record.seed},
+                    {"status", std::string(StatusName(RunStatus(r.record, v.status)))},
+                    {"generation", r.record.generation},
+                    {"generations", r.record.generations},
+                    {"best", Nullable(stored, r.record.best_fitness)},
+                    {"mean", Nullable(!r.stats.empty(), r.stats.empty() ? 0.0 : r.stats.back().mean)},
+                    {"evaluations", r.record.evaluations},
+                    {"cache_hits", r.record.cache_hits},
+                    {"digest", r.record.digest},
+                    {"eta_s", eta ? json(*eta) : json(nullptr)}});
+  }
+  j["runs"] = runs;
+  const std::string error = x.last_error();
+  if (!error.empty()) j["error"] = error;
+  return j;
+}
+
+json Stats(const ServedExperiment& x) {
+  const ExperimentView v = View(x, false);
+  json runs = json::array();
+  // per generation: the best and mean of every run that reached it
+  std::map<int, std::pair<std::vector<double>, std::vector<double>>> by_generation;
+  for (const RunView& r : v.runs) {
+    json points = json::array();
+    for (const evo::GenerationStats& s : r.stats) {
+      points.push_back(
+          {{"generation", s.generation}, {"best", s.best}, {"mean", s.mean}, {"evaluations", s.evaluations}});
+      by_generation[s.generation].first.push_back(s.best);
+      by_generation[s.generation].second.push_back(s.mean);
+    }
+    runs.push_back({{"run", r.record.run}, {"points", points}});
+  }
+  // mean and standard error (sample standard deviation / sqrt n; 0 for one run)
+  auto mean_se = [](const std::vector<double>& xs) {
+    const auto n = static_cast<double>(xs.size());
+    double mean = 0.0;
+    for (double value : xs) mean += value;
+    mean /= n;
+    if (xs.size() < 2) return std::pair{mean, 0.0};
+    double ss = 0.0;
+    for (double value : xs) ss += (value - mean) * (value - mean);
+    return std::pair{mean, std::sqrt(ss / (n - 1.0)) / std::sqrt(n)};
+  };
+  json summary = json::array();
+  for (const auto& [g, values] : by_generation) {
+    const auto [best_mean, best_se] = mean_se(values.first);
+    const auto [mean_mean, mean_se_] = mean_se(values.second);
+    summary.push_back({{"generation", g},
+                       {"n", values.first.size()},
+                       {"best_mean", best_mean},
+                       {"best_se", best_se},
+                       {"mean_mean", mean_mean},
+                       {"mean_se", mean_se_}});
+  }
+  return {{"runs", runs}, {"summary", summary}};
+}
+
+// --- populations and individuals ----------------------------------------------------
+
+int RunIndex(const ServedExperiment& x, const std::string& text) {
+  const auto run = ParseNumber<int>(text);
+  const int runs = x.Read([](const experiment::OutputFolder& f) { return static_cast<int>(f.Runs().size()); });
+  if (!run || *run < 0 || *run >= runs) throw ApiError(404, fmt::format("experiment {} has no run {}", x.id(), text));
+  return *run;
+}
+
+json Population(const ServedExperiment& x, int run, const ApiRequest& r) {
+  std::optional<int> generation;
+  if (auto it = r.query.find("generation"); it != r.query.end() && !it->second.empty()) {
+    generation = ParseNumber<int>(it->second);
+    if (!generation) throw ApiError(400, fmt::format("generation={}: expected an integer", it->second), "generation");
+  }
+  const std::string sort = r.query.count("sort") != 0 ? r.query.at("sort") : "slot";
+  static const std::set<std::string> kSorts = {"slot", "fitness", "length", "effective_length", "age"};
+  if (kSorts.count(sort) == 0) {
+    throw ApiError(400, fmt::format("sort={}: one of slot, fitness, length, effective_length, age", sort), "sort");
+  }
+  const std::string order = r.query.count("order") != 0 ? r.query.at("order") : "asc";
+  if (order != "asc" && order != "desc") throw ApiError(400, fmt::format("order={}: asc or desc", order), "order");
+
+  std::vector<int> stored;
+  evo::Population population;
+  int registers = 0;
+  x.Read([&](const experiment::OutputFolder& f) {
+    registers = f.experiment().controller.registers;
+    for (const evo::GenerationStats& s : f.Stats(run)) stored.push_back(s.generation);
+    if (stored.empty()) throw ApiError(404, fmt::format("run {} of {} has no stored generation yet", run, x.id()));
+    if (!generation) generation = stored.back();
+    if (!std::binary_search(stored.begin(), stored.end(), *generation)) {
+      throw ApiError(404, fmt::format("run {} of {} has no generation {}", run, x.id(), *generation));
+    }
+    population = f.Population(run, *generation);
+    return 0;
+  });
+  struct Row {
+    std::size_t slot;
+    const evo::Individual* ind;
+    std::size_t effective;
+    int age;
+  };
+  std::vector<Row> rows;
+  for (std::size_t i = 0; i < population.size(); ++i) {
+    const evo::Individual& ind = population[i];
+    rows.push_back({i, &ind, vm::AnalyseEffectiveCode(ind.program, registers).count, *generation - ind.generation});
+  }
+  auto key = [&sort](const Row& row) -> double {
+    if (sort == "fitness") return row.ind->fitness;
+    if (sort == "length") return static_cast<double>(row.ind->program.size());
+    if (sort == "effective_length") return static_cast<double>(row.effective);
+    if (sort == "age") return row.age;
+    return static_cast<double>(row.slot);
+  };
+  // equal keys keep slot order either way
+  std::stable_sort(rows.begin(), rows.end(),
+                   [&](const Row& a, const Row& b) { return order == "asc" ? key(a) < key(b) : key(a) > key(b); });
+  json individuals = json::array();
+  for (const Row& row : rows) {
+    individuals.push_back({{"slot", row.slot},
+                           {"id", row.ind->id},
+                           {"fitness", row.ind->fitness},
+                           {"length", row.ind->program.size()},
+                           {"effective_length", row.effective},
+                           {"age", row.age},
+                           {"origin", OriginText(row.ind->origin)},
+                           {"parents", Parents(*row.ind)}});
+  }
+  return {{"run", run}, {"generation", *generation}, {"generations", stored}, {"individuals", individuals}};
+}
+
+std::uint64_t IndividualId(const std::string& text) {
+  const auto id = ParseNumber<std::uint64_t>(text);
+  if (!id || *id == 0) throw ApiError(404, fmt::format("no individual {}", text));
+  return *id;
+}
+
+evo::Individual FindIndividual(const ServedExperiment& x, int run, std::uint64_t id) {
+  std::optional<evo::Individual> ind =
+      x.Read([&](const experiment::OutputFolder& f) { return f.store().FindIndividual(run, id); });
+  if (!ind) throw ApiError(404, fmt::format("run {} of {} has no individual {}", run, x.id(), id));
+  return *ind;
+}
+
+json Individual(const ServedExperiment& x, int run, std::uint64_t id) {
+  // every ancestor once, back to the initial population; bounded for very long runs
+  constexpr std::size_t kMaxLineage = 100'000;
+  evo::Individual ind;
+  json lineage = json::array();
+  json history = json::array();
+  int registers = 0;
+  x.Read([&](const experiment::OutputFolder& f) {
+    registers = f.experiment().controller.registers;
+    std::optional<evo::Individual> found = f.store().FindIndividual(run, id);
+    if (!found) throw ApiError(404, fmt::format("run {} of {} has no individual {}", run, x.id(), id));
+    ind = std::move(*found);
+    std::vector<std::uint64_t> queue;
+    std::unordered_set<std::uint64_t> seen;
+    for (std::uint64_t p : {ind.parent1, ind.parent2}) {
+      if (p != evo::kNoParent && seen.insert(p).second) queue.push_back(p);
+    }
+    for (std::size_t i = 0; i < queue.size() && lineage.size() < kMaxLineage; ++i) {
+      const std::optional<evo::Individual> a = f.store().FindIndividual(run, queue[i], false);
+      if (!a) continue;
+      lineage.push_back({{"id", a->id},
+                         {"generation", a->generation},
+                         {"fitness", a->fitness},
+                         {"origin", OriginText(a->origin)},
+                         {"parents", Parents(*a)}});
+      for (std::uint64_t p : {a->parent1, a->parent2}) {
+        if (p != evo::kNoParent && seen.insert(p).second) queue.push_back(p);
+      }
+    }
+    for (const evo::GenerationStats& s : f.Stats(run))
+      history.push_back({{"generation", s.generation}, {"fitness", s.best}});
+    return 0;
+  });
+  const vm::EffectiveCode effective = vm::AnalyseEffectiveCode(ind.program, registers);
+  json program = json::array();
+  for (std::size_t i = 0; i < ind.program.size(); ++i) {
+    program.push_back({{"index", i},
+                       {"text", vm::FormatInstruction(ind.program.code[i])},
+                       {"effective", bool(effective.effective[i])}});
+  }
+  return {{"id", ind.id},
+          {"fitness", ind.fitness},
+          {"length", ind.program.size()},
+          {"effective_length", effective.count},
+          {"origin", OriginText(ind.origin)},
+          {"parents", Parents(ind)},
+          {"generation", ind.generation},
+          {"program", program},
+          {"lineage", lineage},
+          {"history", history}};
+}
+
+ApiResponse ProgramFile(const ServedExperiment& x, int run, std::uint64_t id) {
+  const evo::Individual ind = FindIndividual(x, run, id);
+  const std::string name = x.Read([](const experiment::OutputFolder& f) { return f.experiment().name; });
+  ApiResponse r;
+  r.content_type = "text/plain; charset=utf-8";
+  r.body = fmt::format(
+               "# sigel program: experiment {}, run {}, individual {}, fitness {:.17g}, made in generation {} by {}\n",
+               x.id(), run, id, ind.fitness, ind.generation, evo::OriginName(ind.origin)) +
+           vm::FormatProgram(ind.program);
+  std::string file = fmt::format("{}-run-{}-{}.txt", name, run, id);
+  for (char& c : file) {
+    if (c == '"' || c == '\\' || c == '/' || static_cast<unsigned char>(c) < 0x20) c = '_';
+  }
+  r.headers["Content-Disposition"] = fmt::format("attachment; filename=\"{}\"", file);
+  return r;
+}
+
+double QueryNumber(const ApiRequest& r, const char* key, double fallback, double lo_exclusive, double hi) {
+  auto it = r.query.find(key);
+  if (it == r.query.end() || it->second.empty()) return fallback;
+  const auto v = ParseDouble(it->second);
+  if (!v || *v <= lo_exclusive || *v > hi) {
+    throw ApiError(400, fmt::format("{}={}: must be a number in ({}, {}]", key, it->second, lo_exclusive, hi), key);
+  }
+  return *v;
+}
+
+json Replay(const ServedExperiment& x, int run, std::uint64_t id, const ApiRequest& r) {
+  const evo::Individual ind = FindIndividual(x, run, id);
+  const config::Experiment e = x.Read([](const experiment::OutputFolder& f) { return f.experiment(); });
+  const double duration =
+      QueryNumber(r, "duration", std::min(e.simulation.duration, kMaxReplaySeconds), 0.0, kMaxReplaySeconds);
+  const double fps = QueryNumber(r, "fps", kDefaultReplayFps, 0.0, kMaxReplayFps);
+  std::shared_ptr<const sim::Robot> robot;
+  try {
+    robot = x.Robot();
+  } catch (const InputError& error) {
+    throw ApiError(400, fmt::format("cannot load the experiment's robot: {}", error.what()), "robot.model");
+  }
+  sim::SimulationDef simulation = e.simulation;
+  simulation.duration = duration;
+  sim::Trajectory trajectory(*robot, fps, true);
+  sim::Episode episode(*robot);
+  const sim::EpisodeResult result =
+      episode.Run(*robot, vm::Decode(ind.program, e.controller), simulation, e.fitness, &trajectory);
+  return {{"robot", robot->name()},
+          {"timestep", e.simulation.timestep},
+          {"torso", robot->torso() - 1},
+          {"result",
+           {{"fitness", result.fitness},
+            {"distance", result.distance},
+            {"end_reason", std::string(sim::EndReasonName(result.end_reason))}}},
+          {"geometry", SceneGeometry(*robot)},
+          {"frames", SceneFrames(*robot, trajectory)},
+          {"trace", SceneTrace(*robot, trajectory)}};
+}
+
+// --- steering -----------------------------------------------------------------------
+
+std::vector<sim::FitnessFunction> AllFitness() {
+  return {sim::FitnessFunction::kNiceWalking, sim::FitnessFunction::kDistance, sim::FitnessFunction::kRealSpeed,
+          sim::FitnessFunction::kForce, sim::FitnessFunction::kAdaptive};
+}
+
+json Schema() {
+  std::map<std::string, std::string> defaults;
+  for (const auto& [k, v] : config::ExperimentDefaults()) defaults[k] = v;
+  json sections = json::array();
+  std::string current = "\x01";
+  for (const config::KeyDoc& k : config::ExperimentKeys()) {
+    if (k.section != current) {
+      current = std::string(k.section);
+      sections.push_back({{"name", current}, {"keys", json::array()}});
+    }
+    const std::string full = k.section.empty() ? std::string(k.key) : fmt::format("{}.{}", k.section, k.key);
+    json value;
+    if (k.type == config::KeyType::kWeights) {
+      value = json::object();
+      for (const auto& [name, weight] : defaults) {
+        if (name.rfind(full + ".", 0) == 0) value[name.substr(full.size() + 1)] = std::stoi(weight);
+      }
+    } else {
+      const std::string text = defaults.count(full) != 0 ? defaults.at(full) : "";
+      switch (k.type) {
+        case config::KeyType::kInteger:
+          value = std::stoll(text);
+          break;
+        case config::KeyType::kNumber:
+          value = std::stod(text);
+          break;
+        case config::KeyType::kBoolean:
+          value = text == "true";
+          break;
+        case config::KeyType::kStringList:
+          value = json::parse(text);
+          break;
+        default:
+          value = text;
+      }
+    }
+    json choices = json::array();
+    std::string words(k.choices);
+    std::replace(words.begin(), words.end(), ' ', '/');
+    for (const std::string& c : Split(words)) choices.push_back(c);
+    sections.back()["keys"].push_back({{"key", std::string(k.key)},
+                                       {"type", std::string(config::KeyTypeName(k.type))},
+                                       {"default", value},
+                                       {"unit", std::string(k.unit)},
+                                       {"doc", std::string(k.doc)},
+                                       {"choices", choices}});
+  }
+  json fitness = json::array();
+  for (sim::FitnessFunction f : AllFitness()) fitness.push_back(std::string(sim::FitnessName(f)));
+  json instructions = json::array();
+  for (vm::Opcode op : vm::kAllOpcodes) instructions.push_back(std::string(vm::Mnemonic(op)));
+  return {{"sections", sections},
+          {"robots", sim::BuiltinRobotNames()},
+          {"fitness", fitness},
+          {"instructions", instructions}};
+}
+
+json Check(const ApiRequest& r) {
+  const json body = ParseBody(r, false);
+  const std::string text = StringField(body, "toml", true);
+  const config::Experiment e = ParseChecked(text);
+  try {
+    const sim::Robot robot = sim::Robot::Load(e.robot, e.simulation.timestep);
+    return {{"ok", true},
+            {"summary", fmt::format("experiment \"{}\", {} run(s), robot {} ({} actuators, {} sensor channels), "
+                                    "fitness {}; start: {}",
+                                    e.name, e.runs, robot.name(), robot.actuators().size(), robot.channels().size(),
+                                    sim::FitnessName(e.fitness.function), sim::DescribeSettle(robot.settle()))}};
+  } catch (const InputError& error) {
+    throw ApiError(400, error.what(), "robot.model", FindKeyLine(text, "robot.model"));
+  }
+}
+
+json CheckProgram(const Catalog& catalog, const ApiRequest& r) {
+  const json body = ParseBody(r, false);
+  const std::string text = StringField(body, "text", true);
+  const std::string id = StringField(body, "experiment", false);
+  vm::ControllerDef controller;
+  if (!id.empty()) {
+    const auto x = catalog.Find(id);
+    if (!x) throw ApiError(404, fmt::format("no experiment \"{}\"", id), "experiment");
+    controller = x->Read([](const experiment::OutputFolder& f) { return f.experiment().controller; });
+  }
+  const vm::Program program = CheckedProgram(text, id.empty() ? nullptr : &controller, "text");
+  return {{"ok", true},
+          {"length", program.size()},
+          {"effective_length", vm::AnalyseEffectiveCode(program, controller.registers).count}};
+}
+
+ApiResponse CreateExperiment(Catalog& catalog, const ApiRequest& r) {
+  const json body = ParseBody(r, false);
+  const std::string name = StringField(body, "name", true);
+  const std::string text = StringField(body, "toml", true);
+  const config::Experiment e = ParseChecked(text);
+  std::vector<vm::Program> seeds;
+  if (body.contains("seed")) {
+    if (!body.at("seed").is_array()) throw ApiError(400, "\"seed\" must be an array", "seed");
+    std::size_t i = 0;
+    for (const json& s : body.at("seed")) {
+      const std::string field = fmt::format("seed[{}]", i++);
+      if (!s.is_object()) throw ApiError(400, fmt::format("{}: expected an object", field), field);
+      if (s.contains("text")) {
+        seeds.push_back(CheckedProgram(StringField(s, "text", true), &e.controller, field));
+        continue;
+      }
+      const std::string from = StringField(s, "experiment", true);
+      const auto x = catalog.Find(from);
+      if (!x) throw ApiError(404, fmt::format("{}: no experiment \"{}\"", field, from), field);
+      if (!s.contains("run") || !s.at("run").is_number_integer() || !s.contains("individual") ||
+          !s.at("individual").is_number_integer()) {
+        throw ApiError(400, fmt::format("{}: needs integer \"run\" and \"individual\"", field), field);
+      }
+      const int run = RunIndex(*x, std::to_string(s.at("run").get<std::int64_t>()));
+      const evo::Individual ind = FindIndividual(*x, run, s.at("individual").get<std::uint64_t>());
+      try {
+        vm::Decode(ind.program, e.controller);
+      } catch (const InputError& error) {
+        throw ApiError(400, fmt::format("{}: {}", field, error.what()), field);
+      }
+      seeds.push_back(ind.program);
+    }
+  }
+  const std::string id = catalog.Create(name, text, seeds);
+  return Json({{"id", id}}, 201);
+}
+
+}  // namespace
+
+// --- routing -----------------------------------------------------------------------
+
+Api::Api(Catalog& catalog) : catalog_(catalog) {}
+
+ApiResponse Api::Handle(const ApiRequest& request) const {
+  try {
+    return Route(request);
+  } catch (const MethodError& e) {
+    ApiResponse r{e.status(), "application/json", ErrorBody(e.what()), {}};
+    r.headers["Allow"] = e.allow();
+    return r;
+  } catch (const ApiError& e) {
+    return {e.status(), "application/json", ErrorBody(e.what(), e.field(), e.line()), {}};
+  } catch (const InputError& e) {
+    // a store that cannot be read, an unknown generation: the request named something missing
+    return {404, "application/json", ErrorBody(e.what()), {}};
+  } catch (const std::exception& e) {
+    return {500, "application/json", ErrorBody(fmt::format("internal error: {}", e.what())), {}};
+  }
+}
+
+ApiResponse Api::Route(const ApiRequest& r) const {
+  const std::vector<std::string> s = Split(r.path);
+  if (s.empty() || s[0] != "api") throw ApiError(404, fmt::format("no such API path: {}", r.path));
+  const std::size_t n = s.size();
+  if (n == 2 && s[1] == "schema") {
+    RequireMethod(r, "GET");
+    return Json(Schema());
+  }
+  if (n == 2 && s[1] == "check") {
+    RequireMethod(r, "POST");
+    return Json(Check(r));
+  }
+  if (n == 3 && s[1] == "programs" && s[2] == "check") {
+    RequireMethod(r, "POST");
+    return Json(CheckProgram(catalog_, r));
+  }
+  if (n >= 2 && s[1] == "experiments") {
+    if (n == 2) {
+      if (r.method == "POST") return CreateExperiment(catalog_, r);
+      if (r.method != "GET") throw MethodError(fmt::format("{} {}: use GET or POST", r.method, r.path), "GET, POST");
+      json list = json::array();
+      for (const auto& x : catalog_.All()) {
+        try {
+          list.push_back(Summary(*x, View(*x, false)));
+        } catch (const InputError&) {
+          // a folder that cannot be read right now is left out of the list
+        }
+      }
+      return Json(list);
+    }
+    const std::shared_ptr<ServedExperiment> x = catalog_.Find(s[2]);
+    if (!x) throw ApiError(404, fmt::format("no experiment \"{}\"", s[2]));
+    if (n == 3) {
+      RequireMethod(r, "GET");
+      return Json(Detail(*x));
+    }
+    if (n == 4 && s[3] == "stats") {
+      RequireMethod(r, "GET");
+      return Json(Stats(*x));
+    }
+    if (n == 4 && s[3] == "start") {
+      RequireMethod(r, "POST");
+      const json body = ParseBody(r, true);
+      int threads = 0;
+      if (body.contains("threads")) {
+        if (!body.at("threads").is_number_integer() || body.at("threads").get<int>() < 0) {
+          throw ApiError(400, "\"threads\" must be a non-negative integer", "threads");
+        }
+        threads = body.at("threads").get<int>();
+      }
+      catalog_.Start(x->id(), threads);
+      return Json({{"id", x->id()}, {"status", "running"}}, 202);
+    }
+    if (n == 4 && s[3] == "stop") {
+      RequireMethod(r, "POST");
+      catalog_.Stop(x->id());
+      return Json({{"id", x->id()}, {"status", "stopping"}}, 202);
+    }
+    if (n >= 6 && s[3] == "runs") {
+      const int run = RunIndex(*x, s[4]);
+      if (n == 6 && s[5] == "population") {
+        RequireMethod(r, "GET");
+        return Json(Population(*x, run, r));
+      }
+      if (n >= 7 && s[5] == "individuals") {
+        const std::uint64_t id = IndividualId(s[6]);
+        if (n == 7) {
+          RequireMethod(r, "GET");
+          return Json(Individual(*x, run, id));
+        }
+        if (n == 8 && s[7] == "program") {
+          RequireMethod(r, "GET");
+          return ProgramFile(*x, run, id);
+        }
+        if (n == 8 && s[7] == "replay") {
+          RequireMethod(r, "GET");
+          return Json(Replay(*x, run, id, r));
+        }
+        if (n == 8 && s[7] == "video.mp4") {
+          RequireMethod(r, "GET");
+          FindIndividual(*x, run, id);
+          throw ApiError(501, "video is not available in this build: sigel render is not part of it yet");
+        }
+      }
+    }
+  }
+  throw ApiError(404, fmt::format("no such API path: {}", r.path));
+}
+
+}  // namespace sigel::server

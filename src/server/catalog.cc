@@ -1,0 +1,408 @@
+#include "sigel/server/catalog.h"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "sigel/common/error.h"
+#include "sigel/config/experiment.h"
+#include "sigel/server/api_error.h"
+#include "sigel/sim/robot.h"
+#include "sigel/vm/program_text.h"
+
+namespace sigel::server {
+
+namespace fs = std::filesystem;
+
+std::string_view StatusName(Status status) {
+  switch (status) {
+    case Status::kNew:
+      return "new";
+    case Status::kRunning:
+      return "running";
+    case Status::kStopped:
+      return "stopped";
+    case Status::kFinished:
+      return "finished";
+  }
+  return "new";
+}
+
+bool LockedElsewhere(const std::string& dir) {
+  const std::string file = (fs::path(dir) / "sigel.lock").string();
+  struct stat st {};
+  if (::stat(file.c_str(), &st) != 0) return false;
+  // /proc/locks names every flock by device and inode, so nobody's lock is disturbed by asking
+  std::ifstream locks("/proc/locks");
+  if (locks) {
+    const std::string wanted = fmt::format("{:02x}:{:02x}:{}", major(st.st_dev), minor(st.st_dev), st.st_ino);
+    std::string line;
+    while (std::getline(locks, line)) {
+      if (line.find("->") != std::string::npos || line.find("FLOCK") == std::string::npos) continue;
+      std::istringstream fields(line);
+      std::string field;
+      std::vector<std::string> all;
+      while (fields >> field) all.push_back(field);
+      if (all.size() >= 6 && all[5] == wanted) {
+        // our own process's lock is a run of this server, reported as such by the caller
+        return all[4] != std::to_string(::getpid());
+      }
+    }
+    return false;
+  }
+  // without /proc: try the lock for an instant
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool held = ::flock(fd, LOCK_EX | LOCK_NB) != 0;
+  if (!held) ::flock(fd, LOCK_UN);
+  ::close(fd);
+  return held;
+}
+
+// --- one served experiment ---------------------------------------------------------
+
+ServedExperiment::ServedExperiment(std::string id, std::string dir, bool writable)
+    : id_(std::move(id)), dir_(std::move(dir)), writable_(writable) {}
+
+ServedExperiment::~ServedExperiment() {
+  stop_.RequestStop();
+  const std::lock_guard run_lock(run_mutex_);
+  if (thread_.joinable()) thread_.join();
+}
+
+std::string ServedExperiment::last_error() const {
+  const std::lock_guard lock(seen_mutex_);
+  return last_error_;
+}
+
+const experiment::OutputFolder& ServedExperiment::Folder() const {
+  if (!reader_) reader_.emplace(experiment::OutputFolder::Open(dir_, false));
+  return *reader_;
+}
+
+std::shared_ptr<const sim::Robot> ServedExperiment::Robot() const {
+  const config::Experiment e = Read([](const experiment::OutputFolder& f) { return f.experiment(); });
+  const std::lock_guard lock(robot_mutex_);
+  if (!robot_) robot_ = std::make_shared<const sim::Robot>(sim::Robot::Load(e.robot, e.simulation.timestep));
+  return robot_;
+}
+
+Status ServedExperiment::CurrentStatus() const {
+  if (running_here() || LockedElsewhere(dir_)) return Status::kRunning;
+  const std::vector<store::RunRecord> runs = Read([](const experiment::OutputFolder& f) { return f.Runs(); });
+  const bool any = std::any_of(runs.begin(), runs.end(), [](const store::RunRecord& r) { return r.generation >= 0; });
+  const bool all = std::all_of(runs.begin(), runs.end(), [](const store::RunRecord& r) { return r.finished; });
+  if (all) return Status::kFinished;
+  return any ? Status::kStopped : Status::kNew;
+}
+
+// pushes the generations of a run of this server as they are stored
+class LiveObserver final : public experiment::Observer {
+ public:
+  LiveObserver(ServedExperiment& x, EventHub& hub) : x_(x), hub_(hub) {}
+
+  void GenerationDone(int run, const evo::GenerationStats& s) override {
+    {
+      const std::lock_guard lock(x_.seen_mutex_);
+      x_.seen_generation_[run] = s.generation;
+    }
+    hub_.Publish(
+        {"progress",
+         nlohmann::json{
+             {"experiment", x_.id()}, {"run", run}, {"generation", s.generation}, {"best", s.best}, {"mean", s.mean}}
+             .dump()});
+  }
+
+ private:
+  ServedExperiment& x_;
+  EventHub& hub_;
+};
+
+// --- the catalog --------------------------------------------------------------------
+
+namespace {
+
+bool IsOutputFolder(const fs::path& dir) { return fs::is_regular_file(dir / "sigel.db"); }
+
+// an id from a folder name: [A-Za-z0-9._-]+
+std::string IdFrom(const std::string& name) {
+  std::string id;
+  for (char c : name) {
+    const bool ok =
+        (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '.' || c == '_' || c == '-';
+    id += ok ? c : '_';
+  }
+  if (id.empty() || id == "." || id == "..") id = "experiment";
+  return id;
+}
+
+std::string Canonical(const std::string& path) {
+  std::error_code ec;
+  const fs::path p = fs::weakly_canonical(fs::absolute(path), ec);
+  return ec ? fs::absolute(path).lexically_normal().string() : p.string();
+}
+
+}  // namespace
+
+Catalog::Catalog(CatalogOptions options, EventHub& hub) : options_(std::move(options)), hub_(hub) {
+  for (std::string& d : options_.dirs) d = Canonical(d);
+  if (!options_.experiments.empty()) {
+    fs::create_directories(options_.experiments);
+    options_.experiments = Canonical(options_.experiments);
+  }
+  Scan();
+}
+
+Catalog::~Catalog() { StopAll(); }
+
+void Catalog::Add(const std::string& dir, bool writable) {
+  const std::lock_guard lock(mutex_);
+  for (const auto& x : experiments_) {
+    if (x->dir() == dir) return;
+  }
+  const std::string base = IdFrom(fs::path(dir).filename().string());
+  std::string id = base;
+  for (int n = 2;; ++n) {
+    const bool taken =
+        std::any_of(experiments_.begin(), experiments_.end(), [&](const auto& x) { return x->id() == id; });
+    if (!taken) break;
+    id = fmt::format("{}-{}", base, n);
+  }
+  experiments_.push_back(std::make_shared<ServedExperiment>(id, dir, writable));
+}
+
+void Catalog::Scan() {
+  std::vector<std::pair<std::string, bool>> found;
+  auto look = [&found](const std::string& dir, bool created_here) {
+    std::error_code ec;
+    if (IsOutputFolder(dir)) {
+      found.emplace_back(dir, created_here && fs::exists(fs::path(dir) / kCreatedMarker));
+      return;
+    }
+    std::vector<std::string> subs;
+    for (const auto& entry : fs::directory_iterator(dir, ec)) {
+      if (entry.is_directory() && IsOutputFolder(entry.path())) subs.push_back(entry.path().string());
+    }
+    std::sort(subs.begin(), subs.end());
+    for (const std::string& s : subs) {
+      found.emplace_back(s, created_here && fs::exists(fs::path(s) / kCreatedMarker));
+    }
+  };
+  for (const std::string& d : options_.dirs) look(d, false);
+  if (!options_.experiments.empty()) look(options_.experiments, true);
+  for (const auto& [dir, writable] : found) Add(dir, writable);
+}
+
+std::vector<std::shared_ptr<ServedExperiment>> Catalog::All() const {
+  const std::lock_guard lock(mutex_);
+  return experiments_;
+}
+
+std::shared_ptr<ServedExperiment> Catalog::Find(std::string_view id) const {
+  const std::lock_guard lock(mutex_);
+  for (const auto& x : experiments_) {
+    if (x->id() == id) return x;
+  }
+  return nullptr;
+}
+
+void Catalog::PublishStatus(ServedExperiment& x, Status status) {
+  {
+    const std::lock_guard lock(x.seen_mutex_);
+    if (x.seen_status_ == status) return;
+    x.seen_status_ = status;
+  }
+  hub_.Publish({"status", nlohmann::json{{"experiment", x.id()}, {"status", std::string(StatusName(status))}}.dump()});
+}
+
+void Catalog::Refresh(ServedExperiment& x, bool progress) {
+  // a run of this server publishes its own generations as they are stored
+  if (progress && !x.running_here()) {
+    x.Read([&](const experiment::OutputFolder& f) {
+      for (const store::RunRecord& r : f.Runs()) {
+        int seen = -1;
+        {
+          const std::lock_guard lock(x.seen_mutex_);
+          auto it = x.seen_generation_.find(r.run);
+          if (it == x.seen_generation_.end()) {
+            // first sight: what is stored already is no news
+            x.seen_generation_[r.run] = r.generation;
+            continue;
+          }
+          seen = it->second;
+        }
+        if (r.generation <= seen) continue;
+        for (const evo::GenerationStats& s : f.Stats(r.run)) {
+          if (s.generation <= seen) continue;
+          hub_.Publish({"progress", nlohmann::json{{"experiment", x.id()},
+                                                   {"run", r.run},
+                                                   {"generation", s.generation},
+                                                   {"best", s.best},
+                                                   {"mean", s.mean}}
+                                        .dump()});
+        }
+        const std::lock_guard lock(x.seen_mutex_);
+        x.seen_generation_[r.run] = r.generation;
+      }
+      return 0;
+    });
+  }
+  PublishStatus(x, x.CurrentStatus());
+}
+
+void Catalog::Poll() {
+  Scan();
+  for (const auto& x : All()) {
+    try {
+      Refresh(*x, true);
+    } catch (const std::exception&) {
+      // a folder being written for the first time, or removed: try again next round
+    }
+  }
+}
+
+bool Catalog::Serves(const std::string& path) const {
+  const std::string p = Canonical(path);
+  auto inside = [&p](const std::string& dir) {
+    return p == dir || (p.size() > dir.size() && p.compare(0, dir.size(), dir) == 0 && p[dir.size()] == '/');
+  };
+  for (const std::string& d : options_.dirs) {
+    if (inside(d)) return true;
+  }
+  if (!options_.experiments.empty() && inside(options_.experiments)) return true;
+  for (const auto& x : All()) {
+    if (inside(x->dir())) return true;
+  }
+  return false;
+}
+
+std::string Catalog::Create(const std::string& name, const std::string& toml, const std::vector<vm::Program>& seeds) {
+  if (options_.experiments.empty()) {
+    throw ApiError(403, "this server creates no experiments: start it with --experiments FOLDER");
+  }
+  static const std::regex kName("[A-Za-z0-9._-]+");
+  if (!std::regex_match(name, kName) || name == "." || name == "..") {
+    throw ApiError(400, fmt::format("name \"{}\": use letters, digits and . _ - only", name), "name");
+  }
+  config::Experiment e;
+  try {
+    e = config::ParseExperiment(toml, "experiment");
+  } catch (const InputError& error) {
+    throw ApiError(400, error.what());
+  }
+  if (!e.init.import.empty() && !Serves(e.init.import)) {
+    throw ApiError(403, fmt::format("init.import: {} is outside the folders this server serves", e.init.import),
+                   "init.import");
+  }
+  const std::lock_guard lock(create_mutex_);
+  const fs::path dir = fs::path(options_.experiments) / name;
+  if (fs::exists(dir) || Find(name)) throw ApiError(409, fmt::format("an experiment \"{}\" exists already", name));
+  fs::create_directories(dir);
+  try {
+    if (!seeds.empty()) {
+      // the seeds as program files, imported by the engine like any [init] import
+      const fs::path folder = dir / "seeds";
+      fs::create_directories(folder);
+      for (std::size_t i = 0; i < seeds.size(); ++i) {
+        std::ofstream(folder / fmt::format("seed-{:04}.txt", i)) << vm::FormatProgram(seeds[i]);
+      }
+      e.init.import = folder.string();
+      if (e.init.import_fraction <= 0.0) {
+        e.init.import_fraction =
+            std::min(1.0, static_cast<double>(seeds.size()) / static_cast<double>(e.evolution.population));
+      }
+    }
+    config::Validate(e, "experiment");
+    experiment::CheckedImports(e);
+    const std::string source = (dir / "source.toml").string();
+    std::ofstream(source) << toml;
+    { experiment::OutputFolder::Create(dir.string(), e, source, false); }
+    std::ofstream(dir / kCreatedMarker) << "created by sigel serve\n";
+  } catch (const InputError& error) {
+    fs::remove_all(dir);
+    throw ApiError(400, error.what());
+  } catch (...) {
+    fs::remove_all(dir);
+    throw;
+  }
+  Add(Canonical(dir.string()), true);
+  if (auto x = Find(name)) PublishStatus(*x, Status::kNew);
+  return Find(name) ? Find(name)->id() : name;
+}
+
+void Catalog::Start(const std::string& id, int threads) {
+  const std::shared_ptr<ServedExperiment> x = Find(id);
+  if (!x) throw ApiError(404, fmt::format("no experiment \"{}\"", id));
+  if (!x->writable()) throw ApiError(403, fmt::format("experiment \"{}\" was not created by this server", id));
+  const std::lock_guard run_lock(x->run_mutex_);
+  if (closing_) throw ApiError(409, "the server is shutting down");
+  if (x->running_here()) throw ApiError(409, fmt::format("experiment \"{}\" is running", id));
+  if (x->thread_.joinable()) x->thread_.join();  // the last run's thread, done
+  std::optional<experiment::OutputFolder> folder;
+  try {
+    folder.emplace(experiment::OutputFolder::Open(x->dir(), true));
+  } catch (const InputError& error) {
+    throw ApiError(409, error.what());
+  }
+  if (folder->finished()) throw ApiError(409, fmt::format("every run of \"{}\" is finished", id));
+  x->stop_.Reset();
+  x->running_ = true;
+  {
+    const std::lock_guard lock(x->seen_mutex_);
+    x->last_error_.clear();
+    for (const store::RunRecord& r : folder->Runs()) x->seen_generation_[r.run] = r.generation;
+  }
+  PublishStatus(*x, Status::kRunning);
+  x->thread_ = std::thread([this, x, threads, writer = std::move(*folder)]() mutable {
+    {
+      experiment::OutputFolder owned = std::move(writer);  // its lock goes with it at the end
+      LiveObserver observer(*x, hub_);
+      try {
+        owned.Run({threads, nullptr, true}, observer, x->stop_.token());
+      } catch (const std::exception& error) {
+        const std::lock_guard lock(x->seen_mutex_);
+        x->last_error_ = error.what();
+      }
+    }
+    x->running_ = false;
+    try {
+      PublishStatus(*x, x->CurrentStatus());
+    } catch (const std::exception&) {
+      // the poller publishes it later
+    }
+  });
+}
+
+void Catalog::Stop(const std::string& id) {
+  const std::shared_ptr<ServedExperiment> x = Find(id);
+  if (!x) throw ApiError(404, fmt::format("no experiment \"{}\"", id));
+  if (!x->writable()) throw ApiError(403, fmt::format("experiment \"{}\" was not created by this server", id));
+  if (!x->running_here()) throw ApiError(409, fmt::format("experiment \"{}\" is not running", id));
+  x->stop_.RequestStop();
+}
+
+void Catalog::StopAll() {
+  closing_ = true;
+  for (const auto& x : All()) x->stop_.RequestStop();
+  for (const auto& x : All()) {
+    const std::lock_guard run_lock(x->run_mutex_);
+    if (x->thread_.joinable()) x->thread_.join();
+  }
+}
+
+}  // namespace sigel::server

@@ -1,0 +1,315 @@
+#include "sigel/server/dashboard_server.h"
+
+#include <httplib.h>
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <cstdio>
+#include <mutex>
+#include <random>
+#include <string>
+#include <thread>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "sigel/common/error.h"
+#include "sigel/server/api.h"
+#include "sigel/server/api_error.h"
+#include "sigel/server/static_files.h"
+
+namespace sigel::server {
+
+bool IsLoopback(const std::string& host) {
+  return host == "localhost" || host == "::1" || host == "[::1]" || host.rfind("127.", 0) == 0;
+}
+
+std::string RandomToken() {
+  std::random_device device;
+  std::string token;
+  for (int i = 0; i < 4; ++i) token += fmt::format("{:08x}", static_cast<std::uint32_t>(device()));
+  return token;
+}
+
+namespace {
+
+// handler threads: every open event stream holds one
+constexpr std::size_t kWorkers = 32;
+
+bool SameToken(const std::string& a, const std::string& b) {
+  // no early exit: the time taken does not tell how much of a guess was right
+  unsigned diff = a.size() == b.size() ? 0U : 1U;
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) diff |= static_cast<unsigned>(a[i] ^ b[i]);
+  return diff == 0;
+}
+
+std::string CookieToken(const httplib::Request& req) {
+  const std::string cookies = req.get_header_value("Cookie");
+  const std::string key = "sigel_token=";
+  std::size_t at = 0;
+  while ((at = cookies.find(key, at)) != std::string::npos) {
+    if (at == 0 || cookies[at - 1] == ' ' || cookies[at - 1] == ';') {
+      const std::size_t end = cookies.find(';', at);
+      return cookies.substr(at + key.size(), end == std::string::npos ? std::string::npos : end - at - key.size());
+    }
+    at += key.size();
+  }
+  return "";
+}
+
+// "host:port" / "[::1]:port" / "host" -> host
+std::string HostName(const std::string& host_header) {
+  if (!host_header.empty() && host_header[0] == '[') {
+    const std::size_t end = host_header.find(']');
+    return end == std::string::npos ? host_header : host_header.substr(0, end + 1);
+  }
+  return host_header.substr(0, host_header.find(':'));
+}
+
+const char* ReasonOf(int status) {
+  switch (status) {
+    case 400:
+      return "bad request";
+    case 401:
+      return "token missing or wrong";
+    case 403:
+      return "not allowed";
+    case 404:
+      return "not found";
+    case 405:
+      return "method not allowed";
+    case 413:
+      return "request body over the limit";
+    case 414:
+      return "request line too long";
+    default:
+      return "request failed";
+  }
+}
+
+}  // namespace
+
+struct DashboardServer::Impl {
+  explicit Impl(ServerOptions o)
+      : options(std::move(o)), catalog(options.catalog, hub), api(catalog), files(options.web) {}
+
+  ServerOptions options;
+  EventHub hub;
+  Catalog catalog;
+  Api api;
+  StaticFiles files;
+  httplib::Server http;
+  int port = 0;
+  std::thread listener;
+  std::thread poller;
+  std::mutex mutex;
+  std::condition_variable wake;
+  bool stopping = false;
+  bool stopped = false;
+  std::once_flag shutdown_once;
+
+  // --- checks before any handler ----------------------------------------------------
+  // nullopt: go on; else the refusal
+  bool Refuse(const httplib::Request& req, httplib::Response& res) {
+    if (!options.token.empty()) {
+      std::string given;
+      const std::string auth = req.get_header_value("Authorization");
+      if (auth.rfind("Bearer ", 0) == 0) given = auth.substr(7);
+      if (given.empty() && req.has_param("token")) {
+        given = req.get_param_value("token");
+        // a page opened with ?token= loads its assets with the cookie
+        if (SameToken(given, options.token)) {
+          res.set_header("Set-Cookie", "sigel_token=" + options.token + "; Path=/; HttpOnly; SameSite=Strict");
+        }
+      }
+      if (given.empty()) given = CookieToken(req);
+      if (!SameToken(given, options.token)) {
+        Error(
+            res, 401,
+            "token missing or wrong: pass the token sigel serve printed (Authorization: Bearer TOKEN or ?token=TOKEN)");
+        return true;
+      }
+    } else if (req.has_header("Host") && !IsLoopback(HostName(req.get_header_value("Host")))) {
+      // on loopback without a token: a page of another site reaching us through its own name
+      Error(res, 403, fmt::format("Host {} is not loopback", req.get_header_value("Host")));
+      return true;
+    }
+    if (req.has_header("Origin") && req.method != "GET" && req.method != "HEAD") {
+      const std::string origin = req.get_header_value("Origin");
+      const std::string host = req.get_header_value("Host");
+      const std::size_t scheme = origin.find("://");
+      if (scheme == std::string::npos || origin.substr(scheme + 3) != host) {
+        Error(res, 403, fmt::format("requests from {} are not allowed", origin));
+        return true;
+      }
+    }
+    return false;
+  }
+
+  static void Error(httplib::Response& res, int status, const std::string& message) {
+    res.status = status;
+    res.set_content(ErrorBody(message), "application/json");
+  }
+
+  void Handle(const httplib::Request& req, httplib::Response& res) {
+    if (Refuse(req, res)) return;
+    const std::string& path = req.path;
+    if (path == "/api/events") {
+      if (req.method != "GET") {
+        res.set_header("Allow", "GET");
+        Error(res, 405, "GET /api/events: use GET");
+        return;
+      }
+      Events(res);
+      return;
+    }
+    if (path == "/api" || path.rfind("/api/", 0) == 0) {
+      ApiRequest request;
+      request.method = req.method;
+      request.path = path;
+      for (const auto& [k, v] : req.params) request.query.emplace(k, v);
+      request.body = req.body;
+      const ApiResponse response = api.Handle(request);
+      res.status = response.status;
+      for (const auto& [k, v] : response.headers) res.set_header(k, v);
+      res.set_content(response.body, response.content_type);
+      return;
+    }
+    if (req.method != "GET" && req.method != "HEAD") {
+      res.set_header("Allow", "GET");
+      Error(res, 405, fmt::format("{} {}: the front end's files take GET", req.method, path));
+      return;
+    }
+    const StaticFiles::File file = files.Get(path);
+    res.status = file.status;
+    if (file.status == 200 && path.rfind("/assets/", 0) == 0) res.set_header("Cache-Control", "max-age=3600");
+    res.set_content(file.body, file.content_type);
+  }
+
+  void Events(httplib::Response& res) {
+    auto subscription = hub.Subscribe();
+    auto opened = std::make_shared<bool>(false);
+    res.set_header("Cache-Control", "no-cache");
+    res.set_header("X-Accel-Buffering", "no");
+    const auto ping = options.ping_interval;
+    res.set_chunked_content_provider("text/event-stream",
+                                     [subscription, opened, ping](std::size_t /*offset*/, httplib::DataSink& sink) {
+                                       std::string out;
+                                       if (!*opened) {
+                                         *opened = true;
+                                         out = ": connected\n\n";
+                                       } else {
+                                         const std::optional<Event> event = subscription->Next(ping);
+                                         if (subscription->closed()) {
+                                           sink.done();
+                                           return true;
+                                         }
+                                         out = event ? FormatEvent(*event) : ": ping\n\n";
+                                       }
+                                       return sink.write(out.data(), out.size());
+                                     });
+  }
+
+  void Poll() {
+    std::unique_lock lock(mutex);
+    while (!stopping) {
+      lock.unlock();
+      catalog.Poll();
+      lock.lock();
+      wake.wait_for(lock, options.poll_interval, [this] { return stopping; });
+    }
+  }
+};
+
+DashboardServer::DashboardServer(ServerOptions options) {
+  if (!IsLoopback(options.host) && options.token.empty()) options.token = RandomToken();
+  impl_ = std::make_unique<Impl>(std::move(options));
+  Impl& s = *impl_;
+  s.http.new_task_queue = [] { return new httplib::ThreadPool(kWorkers); };
+  s.http.set_payload_max_length(s.options.max_body);
+  s.http.set_keep_alive_max_count(100);
+  const auto handler = [&s](const httplib::Request& req, httplib::Response& res) { s.Handle(req, res); };
+  s.http.Get(".*", handler);
+  s.http.Post(".*", handler);
+  s.http.Put(".*", handler);
+  s.http.Patch(".*", handler);
+  s.http.Delete(".*", handler);
+  s.http.Options(".*", handler);
+  // httplib's own refusals (body over the limit, bad request lines) in the contract's form
+  s.http.set_error_handler(
+      httplib::Server::HandlerWithResponse([](const httplib::Request& /*req*/, httplib::Response& res) {
+        if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+        res.set_content(ErrorBody(res.status == 413 ? "request body over the limit of 1 MiB" : ReasonOf(res.status)),
+                        "application/json");
+        return httplib::Server::HandlerResponse::Handled;
+      }));
+  s.http.set_exception_handler([](const httplib::Request& /*req*/, httplib::Response& res, std::exception_ptr ep) {
+    std::string what = "unknown error";
+    try {
+      std::rethrow_exception(ep);
+    } catch (const std::exception& e) {
+      what = e.what();
+    } catch (...) {
+    }
+    res.status = 500;
+    res.set_content(ErrorBody("internal error: " + what), "application/json");
+  });
+  if (s.options.port == 0) {
+    s.port = s.http.bind_to_any_port(s.options.host);
+  } else {
+    s.port = s.http.bind_to_port(s.options.host, s.options.port) ? s.options.port : -1;
+  }
+  if (s.port <= 0) {
+    throw InputError(fmt::format("cannot listen on {}:{} (in use, or not an address of this machine)", s.options.host,
+                                 s.options.port));
+  }
+}
+
+DashboardServer::~DashboardServer() { Shutdown(); }
+
+int DashboardServer::port() const { return impl_->port; }
+const std::string& DashboardServer::host() const { return impl_->options.host; }
+const std::string& DashboardServer::token() const { return impl_->options.token; }
+const std::string& DashboardServer::web_dir() const { return impl_->options.web; }
+bool DashboardServer::web_available() const { return impl_->files.available(); }
+Catalog& DashboardServer::catalog() { return impl_->catalog; }
+EventHub& DashboardServer::hub() { return impl_->hub; }
+
+void DashboardServer::Start() {
+  Impl& s = *impl_;
+  s.listener = std::thread([&s] { s.http.listen_after_bind(); });
+  s.poller = std::thread([&s] { s.Poll(); });
+  // listen_after_bind sets is_running once it accepts
+  while (!s.http.is_running() && s.listener.joinable()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+}
+
+void DashboardServer::Wait() {
+  Impl& s = *impl_;
+  std::unique_lock lock(s.mutex);
+  s.wake.wait(lock, [&s] { return s.stopped; });
+}
+
+void DashboardServer::Shutdown() {
+  Impl& s = *impl_;
+  std::call_once(s.shutdown_once, [&s] {
+    // runs first, while the API still answers: they stop at their generation boundary
+    s.catalog.StopAll();
+    {
+      const std::lock_guard lock(s.mutex);
+      s.stopping = true;
+    }
+    s.wake.notify_all();
+    if (s.poller.joinable()) s.poller.join();
+    s.hub.Close();
+    s.http.stop();
+    if (s.listener.joinable()) s.listener.join();
+    {
+      const std::lock_guard lock(s.mutex);
+      s.stopped = true;
+    }
+    s.wake.notify_all();
+  });
+}
+
+}  // namespace sigel::server

@@ -149,7 +149,9 @@ set_source_files_properties(apps/sigel/serve_command.cc PROPERTIES COMPILE_DEFIN
 # `npm ci` installs web/package-lock.json's packages into the build tree (registry only at build
 # time; nothing at run time); `sigel serve` serves SIGEL_WEB_DIR.
 option(SIGEL_BUILD_WEB "Build the dashboard's front end (needs node and npm)" ON)
-set(SIGEL_WEB_DIR "${CMAKE_BINARY_DIR}/web")
+if(NOT DEFINED SIGEL_WEB_DIR)  # the server's section defines it (a cache path)
+  set(SIGEL_WEB_DIR "${CMAKE_BINARY_DIR}/web")
+endif()
 set(SIGEL_WEB_NODE_DIR "${CMAKE_BINARY_DIR}/web-npm")
 if(SIGEL_BUILD_WEB)
   find_program(SIGEL_NODE node REQUIRED)

@@ -15,6 +15,8 @@ await build({
   entryPoints: { main: join(here, 'src', 'main.js') },
   bundle: true,
   format: 'esm',
+  splitting: true,
+  chunkNames: '[name]-[hash]',
   target: ['es2020'],
   minify: true,
   sourcemap: false,

@@ -156,10 +156,12 @@ import_fraction = 0.25
     assert.ok(s.colours > 100 && s.stddev > 8, `the canvas is not blank: ${JSON.stringify(s)}`);
     assert.ok(s.changed > 0.003, `the picture changes between frames: ${JSON.stringify(s)}`);
     // play, pause and step work
+    await page.locator('#replay-slider').evaluate((el) => { el.value = 0; el.dispatchEvent(new Event('input')); });
     await page.locator('#replay-play').click();
     await sleep(600);
     await page.locator('#replay-play').click();
     const f1 = Number(await page.locator('#replay-stage').getAttribute('data-frame'));
+    assert.ok(f1 > 0, `playing moved on: frame ${f1}`);
     await page.locator('#replay-step').click();
     assert.equal(Number(await page.locator('#replay-stage').getAttribute('data-frame')), Math.min(frames - 1, f1 + 1));
     assert.ok(await page.locator('#sense-chart canvas').count() >= 1);
@@ -242,12 +244,11 @@ import_fraction = 0.25
   });
 
   test('a token from the URL goes on every request and on the event stream', async (t) => {
-    const guarded = await startServer({ dirs: [walkDir], host: '127.0.0.2' });
+    // a host other than loopback makes the server require a token (it has no flag to ask for
+    // one on loopback); the test still talks to it through 127.0.0.1 only
+    const guarded = await startServer({ dirs: [walkDir], host: '0.0.0.0' });
     t.after(() => guarded.stop());
-    if (!guarded.token) {
-      t.skip(`sigel serve --host 127.0.0.2 printed no token: ${guarded.output.slice(0, 300)}`);
-      return;
-    }
+    assert.ok(guarded.token, `sigel serve printed a token: ${guarded.output.slice(0, 300)}`);
     const bare = await fetch(`${guarded.base}/api/experiments`);
     assert.equal(bare.status, 401);
     const page = await newPage(browser, t);

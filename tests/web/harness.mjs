@@ -113,7 +113,7 @@ export async function startServer({ dirs = [], experiments, host = '127.0.0.1', 
   child.stderr.on('data', (d) => { output += d; });
   let exited = null;
   child.on('exit', (code) => { exited = code; });
-  const base = `http://${host}:${port}`;
+  const base = `http://${host === '0.0.0.0' ? '127.0.0.1' : host}:${port}`;
   const server = { child, port, host, base, get output() { return output; }, token: null };
   await waitFor(`sigel serve on ${base} (output: ${output.slice(-400)})`, async () => {
     if (exited !== null) throw new Error(`sigel serve exited with ${exited}: ${output.slice(-2000)}`);

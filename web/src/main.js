@@ -4,7 +4,6 @@ import { h, clear, notify } from './util.js';
 import { onEvent } from './api.js';
 import { watchView, experimentView } from './watch.js';
 import { browseView, individualView } from './browse.js';
-import { replayView } from './replay.js';
 import { steerView } from './steer.js';
 
 const routes = [
@@ -13,7 +12,8 @@ const routes = [
   [/^\/experiment\/([^/]+)$/, experimentView, 'watch'],
   [/^\/browse\/([^/]+)\/(\d+)$/, browseView, 'browse'],
   [/^\/individual\/([^/]+)\/(\d+)\/(\d+)$/, individualView, 'browse'],
-  [/^\/replay\/([^/]+)\/(\d+)\/(\d+)$/, replayView, 'replay'],
+  // three.js is loaded only for the replay
+  [/^\/replay\/([^/]+)\/(\d+)\/(\d+)$/, async (...a) => (await import('./replay.js')).replayView(...a), 'replay'],
   [/^\/steer$/, steerView, 'steer'],
 ];
 

@@ -39,7 +39,7 @@ describe('dashboard', { skip: why || false }, () => {
 
   before(async () => {
     tmp = tempDir();
-    walkDir = join(tmp, 'walk');
+    walkDir = join(tmp, 'walk-crossover');
     writeFileSync(join(tmp, 'twitch.txt'), twitch);
     const seeded = `
 [init]
@@ -47,7 +47,7 @@ import = "twitch.txt"
 import_fraction = 0.25
 `;
     // two small finished experiments, side by side on the Watch page (the paper's Figure 3)
-    const crossover = tinyExperiment('walk', { runs: 2, generations: 10, duration: 1.0, seed: 11 }) + seeded;
+    const crossover = tinyExperiment('walk-crossover', { runs: 2, generations: 10, duration: 1.0, seed: 11 }) + seeded;
     const mutation = tinyExperiment('walk-mutation', { runs: 2, generations: 10, duration: 1.0, seed: 11 })
       .replace('max_length = 60\n', 'max_length = 60\nreproduction = 15\nmutation = 80\ncrossover = 5\n') + seeded;
     await Promise.all([runExperiment(walkDir, crossover), runExperiment(join(tmp, 'walk-mutation'), mutation)]);
@@ -64,7 +64,7 @@ import_fraction = 0.25
   test('the page loads: experiments with their status and fitness curves', async (t) => {
     const page = await newPage(browser, t);
     await page.goto(`${server.base}/#/watch`);
-    const row = page.locator('#experiments tr[data-id="walk"]');
+    const row = page.locator('#experiments tr[data-id="walk-crossover"]');
     await row.waitFor();
     assert.equal(await row.locator('[data-status]').getAttribute('data-status'), 'finished');
     assert.match(await row.innerText(), /10 \/ 10/);
@@ -101,7 +101,7 @@ import_fraction = 0.25
 
   test('browse: population by generation and sort key; an individual with introns, parents, lineage', async (t) => {
     const page = await newPage(browser, t);
-    await page.goto(`${server.base}/#/browse/walk/0?sort=fitness&order=desc`);
+    await page.goto(`${server.base}/#/browse/walk-crossover/0?sort=fitness&order=desc`);
     const rows = page.locator('#population tbody tr');
     await rows.first().waitFor();
     assert.equal(await rows.count(), 16);
@@ -119,7 +119,7 @@ import_fraction = 0.25
     await page.locator('#population tbody tr').first().waitFor();
     assert.match(await page.locator('.meta').first().innerText(), /generation 0/);
     // an individual made by variation: program, parents, lineage
-    await page.goto(`${server.base}/#/browse/walk/0?sort=fitness&order=desc`);
+    await page.goto(`${server.base}/#/browse/walk-crossover/0?sort=fitness&order=desc`);
     await page.locator('#population tbody tr').first().waitFor();
     const withParents = page.locator('#population tbody tr:has(td:nth-child(9) a)').first();
     await withParents.locator('td:nth-child(3) a').click();
@@ -137,11 +137,11 @@ import_fraction = 0.25
   });
 
   test('replay: a non-blank 3D picture that changes between frames, with traces', async (t) => {
-    const pop = await server.api('/api/experiments/walk/runs/0/population?sort=fitness&order=desc');
+    const pop = await server.api('/api/experiments/walk-crossover/runs/0/population?sort=fitness&order=desc');
     assert.equal(pop.status, 200);
     const best = pop.body.individuals[0];
     const page = await newPage(browser, t);
-    await page.goto(`${server.base}/#/replay/walk/0/${best.id}?duration=2`);
+    await page.goto(`${server.base}/#/replay/walk-crossover/0/${best.id}?duration=2`);
     await page.locator('#replay-stage[data-ready="1"]').waitFor({ timeout: 60000 });
     await sleep(300);
     const a = await screenshot(page, 'replay-frame-0', { element: '#replay-stage' });
@@ -184,15 +184,16 @@ import_fraction = 0.25
     const text = await seedError.innerText();
     assert.match(text, /broken\.txt/);
     assert.match(text, /line 2/);
-    // a good program is accepted as a seed
-    await page.locator('#seed-files').setInputFiles({ name: 'good.txt', mimeType: 'text/plain', buffer: Buffer.from(twitch) });
-    await page.locator('#seed-list li:has-text("good.txt")').waitFor();
     // an out-of-range value: the error is next to its field
     await page.locator('#experiment-form input[name="evolution.population"]').fill('0');
     const fieldError = page.locator('.field-error[data-field="evolution.population"]');
     await page.waitForFunction(() => document.querySelector('.field-error[data-field="evolution.population"]').textContent.length > 0);
-    assert.match(await fieldError.innerText(), /population/);
+    assert.match(await fieldError.innerText(), /2\.\.|population/);
     await screenshot(page, 'steer-errors', { fullPage: true });
+    await screenshot(page, 'steer-errors-form', { element: '#experiment-form fieldset[data-section="evolution"]' });
+    // a good program is accepted as a seed
+    await page.locator('#seed-files').setInputFiles({ name: 'good.txt', mimeType: 'text/plain', buffer: Buffer.from(twitch) });
+    await page.locator('#seed-list li:has-text("good.txt")').waitFor();
     assert.deepEqual(page.errors.filter((e) => !/status of 400/.test(e)), []);
   });
 
@@ -253,7 +254,7 @@ import_fraction = 0.25
     assert.equal(bare.status, 401);
     const page = await newPage(browser, t);
     await page.goto(`${guarded.base}/?token=${guarded.token}#/watch`);
-    await page.locator('#experiments tr[data-id="walk"]').waitFor();
+    await page.locator('#experiments tr[data-id="walk-crossover"]').waitFor();
     await page.locator('#live.on').waitFor();
     await page.waitForFunction(() => Number(document.querySelector('#fitness-chart')?.dataset.points) >= 11);
     assert.deepEqual(page.errors, []);

@@ -166,6 +166,7 @@ export async function newPage(browser, t) {
 export async function screenshot(page, name, opts = {}) {
   mkdirSync(artifacts, { recursive: true });
   const path = join(artifacts, `${name}.png`);
+  if (opts.fullPage) await page.evaluate(() => window.scrollTo(0, 0));
   const buf = await (opts.element ? page.locator(opts.element).screenshot({ path }) : page.screenshot({ path, fullPage: !!opts.fullPage }));
   return { path, buf };
 }

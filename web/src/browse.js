@@ -2,7 +2,7 @@
 // lineage and fitness history.
 import { api, paths, url } from './api.js';
 import { h, fmt, link, clear, notify } from './util.js';
-import { palette } from './chart.js';
+import { palette, generationSteps } from './chart.js';
 import uPlot from 'uplot';
 
 const columns = [
@@ -143,7 +143,7 @@ export async function individualView(root, params, id, run, iid) {
       { label: 'run best', stroke: palette[0], width: 2, spanGaps: true },
       { label: 'ancestors', stroke: palette[2], width: 0, points: { show: true, size: 6, fill: palette[2] }, paths: () => null },
       { label: 'this one', stroke: palette[1], width: 0, points: { show: true, size: 10, fill: palette[1] }, paths: () => null }],
-    axes: [{ label: 'generation', grid: { stroke: '#eef0f3' } }, { grid: { stroke: '#eef0f3' }, size: 55 }],
+    axes: [{ label: 'generation', grid: { stroke: '#eef0f3' }, incrs: generationSteps, values: (u, v) => v.map((x) => String(x)) }, { grid: { stroke: '#eef0f3' }, size: 55 }],
   }, [gens, best, anc, self], historyEl);
   const ro = new ResizeObserver(() => plot.setSize({ width: Math.max(300, historyEl.clientWidth), height: 220 }));
   ro.observe(historyEl);

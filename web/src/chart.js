@@ -33,9 +33,13 @@ export class FitnessChart {
     this.el.classList.add('chart');
   }
 
+  // experiments: [{id, stats, generations (optional: the x axis runs to it)}]
   update(experiments) {
     const gens = new Set();
     for (const e of experiments) for (const p of e.stats.summary || []) gens.add(p.generation);
+    // the x axis runs to the experiments' last generation: a live run's curve grows into it
+    const last = Math.max(0, ...experiments.map((e) => e.generations || 0));
+    if (gens.size && last > Math.max(...gens)) gens.add(last);
     const xs = [...gens].sort((a, b) => a - b);
     const index = new Map(xs.map((g, i) => [g, i]));
     const data = [xs];
@@ -92,7 +96,7 @@ export class FitnessChart {
       bands,
       scales: { x: { time: false } },
       axes: [
-        { label: 'generation', grid: { stroke: '#eef0f3' } },
+        { label: 'generation', grid: { stroke: '#eef0f3' }, incrs: generationSteps, values: (u, v) => v.map((x) => String(x)) },
         { label: 'fitness', grid: { stroke: '#eef0f3' }, size: 60 },
       ],
       legend: { live: true },
@@ -112,6 +116,8 @@ export class FitnessChart {
     this.plot = null;
   }
 }
+
+export const generationSteps = [1, 2, 5, 10, 20, 25, 50, 100, 200, 250, 500, 1000, 2000, 5000, 10000];
 
 function fmtv(v) {
   return v === null || v === undefined ? '–' : v.toFixed(4);
@@ -142,7 +148,7 @@ export class TraceChart {
       series,
       scales: { x: { time: false }, y: this.yRange ? { range: this.yRange } : {} },
       axes: [{ grid: { stroke: '#eef0f3' } }, { grid: { stroke: '#eef0f3' }, size: 45 }],
-      legend: { show: names.length <= 12, live: false },
+      legend: { show: names.length <= 24, live: false },
       cursor: { show: false },
       hooks: {
         draw: [(u) => {

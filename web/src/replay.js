@@ -134,7 +134,7 @@ export class ReplayScene {
     const camera = new THREE.PerspectiveCamera(40, 1, 0.01, 200);
     camera.up.set(0, 0, 1);
     const start = this.torsoPosition(0);
-    camera.position.set(start.x + 1.6 * size, start.y - 2.2 * size, start.z + 1.1 * size);
+    camera.position.set(start.x + 1.1 * size, start.y - 1.5 * size, start.z + 0.75 * size);
     this.camera = camera;
     const controls = new OrbitControls(camera, renderer.domElement);
     controls.target.copy(start);
@@ -230,12 +230,13 @@ export async function replayView(root, params, id, run, iid) {
 
   status.textContent = `${replay.robot}: ${n} frames over ${fmt(tEnd, 2)} s · fitness ${fmt(res.fitness, 4)} · distance ${fmt(res.distance, 3)} m · end: ${res.end_reason ?? '–'}`;
   const card = root.lastChild;
+  card.querySelector('.title-row').append(h('div', { class: 'actions' },
+    h('a', { class: 'btn', href: videoHref, download: `${id}-run-${run}-${iid}.mp4`, id: 'video-link', title: 'the sigel render video of this episode' }, '⤓ video.mp4')));
   card.append(
     h('div', { class: 'replay' },
       h('div', { class: 'replay-main' }, stage,
         h('div', { class: 'transport' }, backBtn, playBtn, stepBtn, slider, timeLabel, speed,
-          h('label', { class: 'small' }, follow, ' follow torso'),
-          h('a', { class: 'btn', href: videoHref, download: `${id}-run-${run}-${iid}.mp4`, id: 'video-link', title: 'the sigel render video of this episode' }, '⤓ video.mp4'))),
+          h('label', { class: 'small' }, follow, ' follow torso'))),
       h('div', { class: 'replay-side' },
         h('h3', {}, 'SENSE (sensor readings)'), senseEl,
         h('h3', {}, 'MOVE (actuator commands)'), moveEl)));

@@ -58,7 +58,7 @@ export async function watchView(root, params) {
   const legendNote = h('p', { class: 'note' });
   const chart = new FitnessChart(chartEl, { height: 360 });
   const feed = new StatsFeed(() => {
-    chart.update(selected.filter((id) => feed.stats.has(id)).map((id) => ({ id, stats: feed.stats.get(id) })));
+    chart.update(selected.filter((id) => feed.stats.has(id)).map((id) => ({ id, stats: feed.stats.get(id), generations: rows.get(id)?.e.generations })));
     legendNote.textContent = selected.length
       ? 'Solid: best fitness, dashed: mean fitness; shaded: ± standard error across runs. Drag to zoom, double-click to reset.'
       : 'Select experiments in the table to draw their curves.';
@@ -155,7 +155,7 @@ export async function experimentView(root, params, id) {
   let e = await api.get(paths.experiment(id));
   const chartEl = h('div', { id: 'fitness-chart' });
   const chart = new FitnessChart(chartEl, { height: 320 });
-  const feed = new StatsFeed(() => { if (feed.stats.has(id)) chart.update([{ id, stats: feed.stats.get(id) }]); });
+  const feed = new StatsFeed(() => { if (feed.stats.has(id)) chart.update([{ id, stats: feed.stats.get(id), generations: e.generations }]); });
   const head = h('div');
   const runsBody = h('tbody');
 

@@ -190,6 +190,7 @@ import_fraction = 0.25
     await page.waitForFunction(() => document.querySelector('.field-error[data-field="evolution.population"]').textContent.length > 0);
     assert.match(await fieldError.innerText(), /2\.\.|population/);
     await screenshot(page, 'steer-errors', { fullPage: true });
+    await screenshot(page, 'steer-errors-top', { fullPage: true, clip: { x: 0, y: 0, width: 1360, height: 1080 } });
     await screenshot(page, 'steer-errors-form', { element: '#experiment-form fieldset[data-section="evolution"]' });
     // a good program is accepted as a seed
     await page.locator('#seed-files').setInputFiles({ name: 'good.txt', mimeType: 'text/plain', buffer: Buffer.from(twitch) });

@@ -167,7 +167,7 @@ export async function screenshot(page, name, opts = {}) {
   mkdirSync(artifacts, { recursive: true });
   const path = join(artifacts, `${name}.png`);
   if (opts.fullPage) await page.evaluate(() => window.scrollTo(0, 0));
-  const buf = await (opts.element ? page.locator(opts.element).screenshot({ path }) : page.screenshot({ path, fullPage: !!opts.fullPage }));
+  const buf = await (opts.element ? page.locator(opts.element).screenshot({ path }) : page.screenshot({ path, fullPage: !!opts.fullPage, clip: opts.clip }));
   return { path, buf };
 }
 

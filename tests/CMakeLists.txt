@@ -16,6 +16,7 @@ add_executable(sigel_tests
   sim/fitness_test.cc
   sim/shared_models_test.cc
   config/experiment_test.cc
+  config/experiment_keys_test.cc
   eval/thread_evaluator_test.cc
   eval/cached_evaluator_test.cc
   evo/variation_test.cc
@@ -32,6 +33,21 @@ target_link_libraries(sigel_tests PRIVATE sigel_vm sigel_sim sigel_eval sigel_ev
 target_compile_definitions(sigel_tests PRIVATE SIGEL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                                SIGEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(sigel_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# the dashboard server: its own binary, linked with httplib, and it runs the sigel CLI for digests
+add_executable(sigel_server_tests
+  server/server_headers_test.cc
+  server/event_hub_test.cc
+  server/static_files_test.cc
+  server/scene_export_test.cc
+  server/api_test.cc
+  server/dashboard_server_test.cc)
+target_include_directories(sigel_server_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(sigel_server_tests PRIVATE sigel_server sigel_options fmt::fmt PkgConfig::HTTPLIB GTest::gtest
+                                                 GTest::gtest_main)
+target_compile_definitions(sigel_server_tests PRIVATE SIGEL_CLI="$<TARGET_FILE:sigel>")
+add_dependencies(sigel_server_tests sigel)
+gtest_discover_tests(sigel_server_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # its own binary: it replaces the global operator new to count allocations
 add_executable(sigel_alloc_tests sim/episode_alloc_test.cc)

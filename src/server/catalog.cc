@@ -187,6 +187,8 @@ void Catalog::Add(const std::string& dir, bool writable) {
 }
 
 void Catalog::Scan() {
+  // not while an experiment is being created
+  const std::lock_guard creating(create_mutex_);
   std::vector<std::pair<std::string, bool>> found;
   auto look = [&found](const std::string& dir, bool created_here) {
     std::error_code ec;
@@ -331,8 +333,9 @@ std::string Catalog::Create(const std::string& name, const std::string& toml, co
     experiment::CheckedImports(e);
     const std::string source = (dir / "source.toml").string();
     std::ofstream(source) << toml;
-    { experiment::OutputFolder::Create(dir.string(), e, source, false); }
+    // the mark first: a scan never sees the database without it
     std::ofstream(dir / kCreatedMarker) << "created by sigel serve\n";
+    { experiment::OutputFolder::Create(dir.string(), e, source, false); }
   } catch (const InputError& error) {
     fs::remove_all(dir);
     throw ApiError(400, error.what());

@@ -1,0 +1,68 @@
+// The table of experiment keys (experiment_keys.h) is the parser's: every key it lists is read,
+// every key FormatExperiment writes is listed, and the defaults are a default Experiment's.
+#include "sigel/config/experiment_keys.h"
+
+#include <set>
+#include <string>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include "sigel/common/error.h"
+#include "sigel/config/experiment.h"
+
+namespace sigel::config {
+namespace {
+
+std::string Full(const KeyDoc& k) {
+  return k.section.empty() ? std::string(k.key) : fmt::format("{}.{}", k.section, k.key);
+}
+
+TEST(ExperimentKeys, AreExactlyTheKeysTheParserReadsAndWrites) {
+  std::set<std::string> table;
+  for (const KeyDoc& k : ExperimentKeys()) EXPECT_TRUE(table.insert(Full(k)).second) << Full(k);
+  std::set<std::string> written;
+  for (const auto& [key, value] : ExperimentDefaults()) {
+    written.insert(key.rfind("controller.instructions.", 0) == 0 ? "controller.instructions" : key);
+  }
+  EXPECT_EQ(table, written);
+}
+
+TEST(ExperimentKeys, EveryListedKeyIsAccepted) {
+  // a file that sets every key to its default parses (unknown keys would be errors)
+  std::string text;
+  std::string section;
+  for (const auto& [key, value] : ExperimentDefaults()) {
+    const std::size_t dot = key.rfind('.');
+    const std::string table = dot == std::string::npos ? "" : key.substr(0, dot);
+    if (table != section) {
+      text += fmt::format("[{}]\n", table);
+      section = table;
+    }
+    const std::string name = key.substr(dot == std::string::npos ? 0 : dot + 1);
+    const bool quoted = value.empty() || (value.find_first_not_of("0123456789.-e") != std::string::npos &&
+                                          value != "true" && value != "false" && value.front() != '[');
+    text += quoted ? fmt::format("{} = \"{}\"\n", name, value) : fmt::format("{} = {}\n", name, value);
+  }
+  EXPECT_NO_THROW(ParseExperiment(text, "every-key")) << text;
+  EXPECT_THROW(ParseExperiment("[robot]\nlegs = 4\n", "unknown"), InputError);
+}
+
+TEST(ExperimentKeys, ChoicesAreTheParsersNames) {
+  for (const KeyDoc& k : ExperimentKeys()) {
+    if (k.choices.empty() || k.type == KeyType::kWeights) continue;
+    std::string words(k.choices);
+    std::size_t start = 0;
+    while (start < words.size()) {
+      std::size_t end = words.find(' ', start);
+      if (end == std::string::npos) end = words.size();
+      const std::string choice = words.substr(start, end - start);
+      const std::string text = fmt::format("[{}]\n{} = \"{}\"\n", k.section, k.key, choice);
+      EXPECT_NO_THROW(ParseExperiment(text, "choice")) << Full(k) << " = " << choice;
+      start = end + 1;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace sigel::config

@@ -1,0 +1,429 @@
+// The API handlers on real small stores, without sockets: every endpoint of
+// docs/dashboard-api.md answers as the contract says, and every error case gives its 4xx.
+#include "sigel/server/api.h"
+
+#include <chrono>
+#include <cmath>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "sigel/config/experiment_keys.h"
+#include "sigel/store/store.h"
+#include "sigel/vm/program_text.h"
+#include "tests/server/server_fixture.h"
+
+namespace sigel::server {
+namespace {
+
+namespace fs = std::filesystem;
+
+using nlohmann::json;
+using testing::kTinyExperiment;
+
+class ApiTest : public testing::ServerTest {
+ protected:
+  ApiTest() { MakeFolder("tiny"); }
+
+  // the API over served/ (and experiments/ when `creating`)
+  Api& Open(bool creating = true) {
+    catalog_ = std::make_unique<Catalog>(
+        CatalogOptions{{(dir_ / "served").string()}, creating ? (dir_ / "experiments").string() : ""}, hub_);
+    api_ = std::make_unique<Api>(*catalog_);
+    return *api_;
+  }
+  ApiResponse Get(const std::string& path, std::map<std::string, std::string> query = {}) {
+    return api_->Handle({"GET", path, std::move(query), ""});
+  }
+  ApiResponse Post(const std::string& path, const std::string& body) { return api_->Handle({"POST", path, {}, body}); }
+  static json Body(const ApiResponse& r) { return json::parse(r.body); }
+  // waits until the experiment is no longer running here
+  void WaitIdle(const std::string& id) {
+    for (int i = 0; i < 6000 && catalog_->Find(id)->running_here(); ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    ASSERT_FALSE(catalog_->Find(id)->running_here());
+  }
+
+  EventHub hub_;
+  std::unique_ptr<Catalog> catalog_;
+  std::unique_ptr<Api> api_;
+};
+
+TEST_F(ApiTest, ListsTheServedExperiments) {
+  Open();
+  const ApiResponse r = Get("/api/experiments");
+  ASSERT_EQ(r.status, 200) << r.body;
+  const json list = Body(r);
+  ASSERT_EQ(list.size(), 1U);
+  const json& x = list[0];
+  EXPECT_EQ(x["id"], "tiny");
+  EXPECT_EQ(x["name"], "tiny");
+  EXPECT_EQ(x["robot"], "hopper");
+  EXPECT_EQ(x["status"], "finished");
+  EXPECT_EQ(x["runs"], 2);
+  EXPECT_EQ(x["generations"], 4);
+  EXPECT_EQ(x["generation"], 4);
+  EXPECT_TRUE(x["best"].is_number());
+  EXPECT_TRUE(x["eta_s"].is_null());
+  EXPECT_EQ(x["writable"], false);
+}
+
+TEST_F(ApiTest, DetailHasTheStoredRunsAndTheExperimentText) {
+  Open();
+  const json x = Body(Get("/api/experiments/tiny"));
+  const store::Store store = store::Store::Open((dir_ / "served" / "tiny").string(), false);
+  const std::vector<store::RunRecord> runs = store.Runs();
+  ASSERT_EQ(x["runs"].size(), runs.size());
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    EXPECT_EQ(x["runs"][i]["digest"], runs[i].digest);
+    EXPECT_EQ(x["runs"][i]["status"], "finished");
+    EXPECT_EQ(x["runs"][i]["evaluations"], runs[i].evaluations);
+    EXPECT_EQ(x["runs"][i]["best"].get<double>(), runs[i].best_fitness);
+  }
+  EXPECT_EQ(x["source"], kTinyExperiment);
+  EXPECT_NE(x["resolved"].get<std::string>().find("population = 8"), std::string::npos);
+}
+
+TEST_F(ApiTest, StatsGiveMeanAndStandardErrorOverTheRuns) {
+  Open();
+  const json s = Body(Get("/api/experiments/tiny/stats"));
+  const store::Store store = store::Store::Open((dir_ / "served" / "tiny").string(), false);
+  const auto a = store.Stats(0);
+  const auto b = store.Stats(1);
+  ASSERT_EQ(s["runs"].size(), 2U);
+  ASSERT_EQ(s["runs"][0]["points"].size(), a.size());
+  ASSERT_EQ(s["summary"].size(), a.size());
+  for (std::size_t g = 0; g < a.size(); ++g) {
+    const json& row = s["summary"][g];
+    EXPECT_EQ(row["generation"], a[g].generation);
+    EXPECT_EQ(row["n"], 2);
+    const double mean = (a[g].best + b[g].best) / 2.0;
+    // two values: sample sd = |a - b| / sqrt 2, se = sd / sqrt 2 = |a - b| / 2
+    EXPECT_DOUBLE_EQ(row["best_mean"].get<double>(), mean);
+    EXPECT_NEAR(row["best_se"].get<double>(), std::abs(a[g].best - b[g].best) / 2.0, 1e-15);
+    EXPECT_DOUBLE_EQ(row["mean_mean"].get<double>(), (a[g].mean + b[g].mean) / 2.0);
+  }
+}
+
+TEST_F(ApiTest, PopulationAtAnyStoredGenerationSorted) {
+  Open();
+  const json latest = Body(Get("/api/experiments/tiny/runs/1/population"));
+  EXPECT_EQ(latest["generation"], 4);
+  EXPECT_EQ(latest["generations"], json::array({0, 1, 2, 3, 4}));
+  ASSERT_EQ(latest["individuals"].size(), 8U);
+  for (std::size_t i = 0; i < 8; ++i) EXPECT_EQ(latest["individuals"][i]["slot"], i);
+
+  const json first = Body(Get("/api/experiments/tiny/runs/1/population", {{"generation", "0"}}));
+  for (const json& ind : first["individuals"]) {
+    EXPECT_EQ(ind["origin"], "random");
+    EXPECT_EQ(ind["age"], 0);
+    EXPECT_TRUE(ind["parents"].empty());
+    EXPECT_LE(ind["effective_length"].get<int>(), ind["length"].get<int>());
+  }
+  const json sorted = Body(Get("/api/experiments/tiny/runs/1/population", {{"sort", "fitness"}, {"order", "desc"}}));
+  for (std::size_t i = 1; i < 8; ++i) {
+    EXPECT_GE(sorted["individuals"][i - 1]["fitness"].get<double>(), sorted["individuals"][i]["fitness"].get<double>());
+  }
+  const json by_length = Body(Get("/api/experiments/tiny/runs/1/population", {{"sort", "length"}}));
+  for (std::size_t i = 1; i < 8; ++i) {
+    EXPECT_LE(by_length["individuals"][i - 1]["length"].get<int>(), by_length["individuals"][i]["length"].get<int>());
+  }
+  EXPECT_EQ(Get("/api/experiments/tiny/runs/1/population", {{"sort", "colour"}}).status, 400);
+  EXPECT_EQ(Get("/api/experiments/tiny/runs/1/population", {{"order", "up"}}).status, 400);
+  EXPECT_EQ(Get("/api/experiments/tiny/runs/1/population", {{"generation", "9"}}).status, 404);
+  EXPECT_EQ(Get("/api/experiments/tiny/runs/1/population", {{"generation", "x"}}).status, 400);
+  EXPECT_EQ(Get("/api/experiments/tiny/runs/2/population").status, 404);
+  EXPECT_EQ(Get("/api/experiments/tiny/runs/-1/population").status, 404);
+}
+
+TEST_F(ApiTest, IndividualWithProgramLineageAndHistory) {
+  Open();
+  const json pop = Body(Get("/api/experiments/tiny/runs/0/population", {{"sort", "fitness"}, {"order", "desc"}}));
+  // the youngest of the best has ancestors
+  std::uint64_t id = 0;
+  for (const json& ind : pop["individuals"]) {
+    if (!ind["parents"].empty()) {
+      id = ind["id"];
+      break;
+    }
+  }
+  ASSERT_NE(id, 0U);
+  const ApiResponse r = Get("/api/experiments/tiny/runs/0/individuals/" + std::to_string(id));
+  ASSERT_EQ(r.status, 200) << r.body;
+  const json ind = Body(r);
+  EXPECT_EQ(ind["id"], id);
+  EXPECT_EQ(ind["program"].size(), ind["length"]);
+  int effective = 0;
+  for (const json& line : ind["program"]) effective += line["effective"].get<bool>() ? 1 : 0;
+  EXPECT_EQ(effective, ind["effective_length"]);
+  EXPECT_EQ(ind["history"].size(), 5U);
+  // every ancestor once, and every line of descent ends in generation 0
+  std::set<std::uint64_t> ids;
+  for (const json& a : ind["lineage"]) EXPECT_TRUE(ids.insert(a["id"].get<std::uint64_t>()).second);
+  for (const json& p : ind["parents"]) EXPECT_EQ(ids.count(p.get<std::uint64_t>()), 1U);
+  for (const json& a : ind["lineage"]) {
+    if (a["parents"].empty()) {
+      EXPECT_EQ(a["generation"], 0);
+    }
+    for (const json& p : a["parents"]) EXPECT_EQ(ids.count(p.get<std::uint64_t>()), 1U);
+  }
+
+  const ApiResponse file = Get("/api/experiments/tiny/runs/0/individuals/" + std::to_string(id) + "/program");
+  ASSERT_EQ(file.status, 200);
+  EXPECT_EQ(file.content_type.rfind("text/plain", 0), 0U);
+  EXPECT_EQ(file.headers.at("Content-Disposition"),
+            "attachment; filename=\"tiny-run-0-" + std::to_string(id) + ".txt\"");
+  const vm::Program program = vm::ParseProgram(file.body);
+  ASSERT_EQ(program.size(), ind["length"].get<std::size_t>());
+  for (std::size_t i = 0; i < program.size(); ++i) {
+    EXPECT_EQ(vm::FormatInstruction(program.code[i]), ind["program"][i]["text"]);
+  }
+  EXPECT_EQ(Get("/api/experiments/tiny/runs/0/individuals/999999").status, 404);
+  EXPECT_EQ(Get("/api/experiments/tiny/runs/0/individuals/abc").status, 404);
+}
+
+TEST_F(ApiTest, ReplayRunsTheRealEpisode) {
+  Open();
+  const ApiResponse r = Get("/api/experiments/tiny/runs/0/individuals/1/replay", {{"duration", "0.5"}, {"fps", "20"}});
+  ASSERT_EQ(r.status, 200) << r.body;
+  const json j = Body(r);
+  EXPECT_EQ(j["robot"], "hopper");
+  EXPECT_DOUBLE_EQ(j["timestep"].get<double>(), 0.002);
+  const std::size_t bodies = j["geometry"]["bodies"].size();
+  ASSERT_GE(bodies, 2U);
+  EXPECT_GE(j["torso"].get<int>(), 0);
+  EXPECT_LT(j["torso"].get<std::size_t>(), bodies);
+  EXPECT_EQ(j["geometry"]["bodies"][0]["parent"], -1);
+  ASSERT_FALSE(j["geometry"]["geoms"].empty());
+  bool plane = false;
+  for (const json& g : j["geometry"]["geoms"]) {
+    plane = plane || g["type"] == "plane";
+    EXPECT_EQ(g["size"].size(), 3U);
+    EXPECT_EQ(g["quat"].size(), 4U);
+    EXPECT_EQ(g["rgba"].size(), 4U);
+    EXPECT_LT(g["body"].get<int>(), static_cast<int>(bodies));
+  }
+  EXPECT_TRUE(plane);  // the floor hangs from the world
+  // 0.5 s at 20 fps: frames at 0, 0.05, ... 0.5
+  const json& frames = j["frames"];
+  EXPECT_EQ(frames["t"].size(), 11U);
+  ASSERT_EQ(frames["pos"].size(), frames["t"].size());
+  EXPECT_EQ(frames["pos"][0].size(), bodies);
+  EXPECT_EQ(frames["quat"][3][0].size(), 4U);
+  const json& trace = j["trace"];
+  EXPECT_EQ(trace["t"], frames["t"]);
+  EXPECT_EQ(trace["sensors"][0].size(), trace["sensor_names"].size());
+  EXPECT_EQ(trace["controls"][0].size(), trace["actuator_names"].size());
+  EXPECT_FALSE(trace["actuator_names"].empty());
+  EXPECT_TRUE(j["result"]["fitness"].is_number());
+  EXPECT_EQ(j["result"]["end_reason"].get<std::string>().empty(), false);
+
+  // the same episode as the run's: the replay of the experiment's duration gives the stored fitness
+  const json ind = Body(Get("/api/experiments/tiny/runs/0/individuals/1"));
+  const json full = Body(Get("/api/experiments/tiny/runs/0/individuals/1/replay"));
+  EXPECT_EQ(full["result"]["fitness"].get<double>(), ind["fitness"].get<double>());
+  EXPECT_EQ(full["frames"]["t"].size(), 16U);  // 0.5 s at the default 30 fps
+
+  EXPECT_EQ(Get("/api/experiments/tiny/runs/0/individuals/1/replay", {{"duration", "121"}}).status, 400);
+  EXPECT_EQ(Get("/api/experiments/tiny/runs/0/individuals/1/replay", {{"fps", "61"}}).status, 400);
+  EXPECT_EQ(Get("/api/experiments/tiny/runs/0/individuals/1/replay", {{"fps", "0"}}).status, 400);
+  EXPECT_EQ(Get("/api/experiments/tiny/runs/0/individuals/1/replay", {{"duration", "nan"}}).status, 400);
+  const ApiResponse video = Get("/api/experiments/tiny/runs/0/individuals/1/video.mp4");
+  EXPECT_EQ(video.status, 501);
+  EXPECT_NE(Body(video)["error"].get<std::string>().find("render"), std::string::npos);
+}
+
+TEST_F(ApiTest, SchemaHasEveryKeyWithItsDefault) {
+  Open();
+  const json s = Body(Get("/api/schema"));
+  std::size_t keys = 0;
+  for (const json& section : s["sections"]) keys += section["keys"].size();
+  EXPECT_EQ(keys, config::ExperimentKeys().size());
+  const config::Experiment defaults;
+  for (const json& section : s["sections"]) {
+    for (const json& k : section["keys"]) {
+      if (section["name"] == "evolution" && k["key"] == "population") {
+        EXPECT_EQ(k["default"], defaults.evolution.population);
+      }
+      if (section["name"] == "simulation" && k["key"] == "duration") {
+        EXPECT_EQ(k["default"], defaults.simulation.duration);
+        EXPECT_EQ(k["unit"], "s");
+      }
+      if (section["name"] == "controller" && k["key"] == "instructions") {
+        EXPECT_EQ(k["default"]["MOVE"], 1000);
+      }
+      if (section["name"] == "fitness" && k["key"] == "function") {
+        EXPECT_EQ(k["choices"].size(), 5U);
+      }
+      EXPECT_FALSE(k["doc"].get<std::string>().empty());
+    }
+  }
+  EXPECT_EQ(s["fitness"].size(), 5U);
+  EXPECT_EQ(s["instructions"].size(), 15U);
+  EXPECT_NE(std::find(s["robots"].begin(), s["robots"].end(), "quadruped"), s["robots"].end());
+}
+
+TEST_F(ApiTest, CheckValidatesAsSigelCheck) {
+  Open();
+  const ApiResponse ok = Post("/api/check", json{{"toml", kTinyExperiment}}.dump());
+  ASSERT_EQ(ok.status, 200) << ok.body;
+  EXPECT_EQ(Body(ok)["ok"], true);
+  EXPECT_NE(Body(ok)["summary"].get<std::string>().find("hopper"), std::string::npos);
+
+  const json range = Body(Post("/api/check", json{{"toml", "name = \"x\"\n[evolution]\npopulation = 1\n"}}.dump()));
+  EXPECT_EQ(range["field"], "evolution.population");
+  EXPECT_EQ(range["line"], 3);
+  const json unknown = Body(Post("/api/check", json{{"toml", "[robot]\nmodel = \"hopper\"\nlegs = 4\n"}}.dump()));
+  EXPECT_EQ(unknown["field"], "robot.legs");
+  EXPECT_EQ(unknown["line"], 3);
+  // found by Validate, after parsing: the line is looked up
+  const json cross =
+      Body(Post("/api/check", json{{"toml", "[evolution]\n\nmin_length = 50\nmax_length = 10\n"}}.dump()));
+  EXPECT_EQ(cross["field"], "evolution.min_length");
+  EXPECT_EQ(cross["line"], 3);
+  const json syntax = Body(Post("/api/check", json{{"toml", "seed = 1\nruns = = 2\n"}}.dump()));
+  EXPECT_EQ(syntax["line"], 2);
+  const ApiResponse robot = Post("/api/check", json{{"toml", "[robot]\nmodel = \"no-such-robot\"\n"}}.dump());
+  EXPECT_EQ(robot.status, 400);
+  EXPECT_EQ(Body(robot)["field"], "robot.model");
+  EXPECT_EQ(Post("/api/check", "{\"toml\": ").status, 400);
+  EXPECT_EQ(Post("/api/check", "[1]").status, 400);
+  EXPECT_EQ(Post("/api/check", "{}").status, 400);
+  EXPECT_EQ(Post("/api/check", json{{"toml", 5}}.dump()).status, 400);
+}
+
+TEST_F(ApiTest, ProgramCheckNamesTheLine) {
+  MakeFolder("no-jumps",
+             "name = \"nj\"\n[robot]\nmodel = \"hopper\"\n[simulation]\nduration = 0.2\n"
+             "[controller.instructions]\nADD = 1\nMOVE = 1\n[evolution]\npopulation = 4\ngenerations = 0\n"
+             "min_length = 2\nmax_length = 4\ncrossover = 0\n",
+             false);
+  Open();
+  const json ok = Body(Post("/api/programs/check", json{{"text", "ADD 1,2\n# comment\n\nMOVE 3\nADD 4,5\n"}}.dump()));
+  EXPECT_EQ(ok["ok"], true);
+  EXPECT_EQ(ok["length"], 3);
+  EXPECT_LE(ok["effective_length"].get<int>(), 3);
+  const ApiResponse bad = Post("/api/programs/check", json{{"text", "ADD 1,2\n\nFLY 3\n"}}.dump());
+  EXPECT_EQ(bad.status, 400);
+  EXPECT_EQ(Body(bad)["line"], 3);
+  // allowed by the language, but not by this experiment's instructions
+  const ApiResponse disallowed =
+      Post("/api/programs/check", json{{"text", "ADD 1,2\n# x\nJMP 1\n"}, {"experiment", "no-jumps"}}.dump());
+  EXPECT_EQ(disallowed.status, 400);
+  EXPECT_EQ(Body(disallowed)["line"], 3);
+  EXPECT_EQ(Post("/api/programs/check", json{{"text", "# nothing\n"}}.dump()).status, 400);
+  EXPECT_EQ(Post("/api/programs/check", json{{"text", "ADD 1,2\n"}, {"experiment", "nope"}}.dump()).status, 404);
+}
+
+TEST_F(ApiTest, CreatesOnlyInsideTheExperimentsFolder) {
+  Open();
+  const json body = {{"name", "mine"}, {"toml", kTinyExperiment}};
+  const ApiResponse created = Post("/api/experiments", body.dump());
+  ASSERT_EQ(created.status, 201) << created.body;
+  EXPECT_EQ(Body(created)["id"], "mine");
+  EXPECT_TRUE(fs::exists(dir_ / "experiments" / "mine" / "sigel.db"));
+  const json mine = Body(Get("/api/experiments/mine"));
+  EXPECT_EQ(mine["status"], "new");
+  EXPECT_EQ(mine["writable"], true);
+  EXPECT_EQ(mine["generation"], -1);
+  EXPECT_EQ(Post("/api/experiments", body.dump()).status, 409);
+  EXPECT_EQ(Post("/api/experiments", json{{"name", "tiny"}, {"toml", kTinyExperiment}}.dump()).status, 409);
+  EXPECT_EQ(Post("/api/experiments", json{{"name", "../up"}, {"toml", kTinyExperiment}}.dump()).status, 400);
+  EXPECT_EQ(Post("/api/experiments", json{{"name", ".."}, {"toml", kTinyExperiment}}.dump()).status, 400);
+  EXPECT_FALSE(fs::exists(dir_ / "up"));
+  const ApiResponse invalid = Post("/api/experiments", json{{"name", "bad"}, {"toml", "runs = 0\n"}}.dump());
+  EXPECT_EQ(invalid.status, 400);
+  EXPECT_EQ(Body(invalid)["field"], "runs");
+  EXPECT_FALSE(fs::exists(dir_ / "experiments" / "bad"));
+  // reading from outside the served folders is not allowed
+  const ApiResponse outside =
+      Post("/api/experiments",
+           json{{"name", "steal"}, {"toml", "[init]\nimport = \"/etc\"\nimport_fraction = 0.5\n"}}.dump());
+  EXPECT_EQ(outside.status, 403);
+  // served folders of others are read-only
+  EXPECT_EQ(Post("/api/experiments/tiny/start", "{}").status, 403);
+  EXPECT_EQ(Post("/api/experiments/tiny/stop", "{}").status, 403);
+}
+
+TEST_F(ApiTest, NoCreatingWithoutAnExperimentsFolder) {
+  Open(false);
+  EXPECT_EQ(Post("/api/experiments", json{{"name", "mine"}, {"toml", kTinyExperiment}}.dump()).status, 403);
+}
+
+TEST_F(ApiTest, SeedsBecomeGenerationZero) {
+  Open();
+  const json best = Body(Get("/api/experiments/tiny/runs/1/population", {{"sort", "fitness"}, {"order", "desc"}}));
+  const std::uint64_t picked = best["individuals"][0]["id"];
+  const std::string text = "MOVE 1\nLOAD 0,100\nMOVE 2\n";
+  const json body = {
+      {"name", "seeded"},
+      {"toml", kTinyExperiment},
+      {"seed", json::array({{{"text", text}}, {{"experiment", "tiny"}, {"run", 1}, {"individual", picked}}})}};
+  const ApiResponse created = Post("/api/experiments", body.dump());
+  ASSERT_EQ(created.status, 201) << created.body;
+  ASSERT_EQ(Post("/api/experiments/seeded/start", json{{"threads", 1}}.dump()).status, 202);
+  WaitIdle("seeded");
+  const json first = Body(Get("/api/experiments/seeded/runs/0/population", {{"generation", "0"}}));
+  int imported = 0;
+  for (const json& ind : first["individuals"]) imported += ind["origin"] == "imported" ? 1 : 0;
+  EXPECT_EQ(imported, 2);
+  const json slot0 = Body(Get("/api/experiments/seeded/runs/0/individuals/" +
+                              std::to_string(first["individuals"][0]["id"].get<std::uint64_t>())));
+  EXPECT_EQ(slot0["program"].size(), 3U);
+  EXPECT_EQ(slot0["program"][1]["text"], "LOAD 0,100");
+
+  // a broken seed names its place and line
+  const ApiResponse broken =
+      Post("/api/experiments",
+           json{{"name", "broken"}, {"toml", kTinyExperiment}, {"seed", json::array({{{"text", "MOVE 1\nMOVE\n"}}})}}
+               .dump());
+  EXPECT_EQ(broken.status, 400);
+  EXPECT_EQ(Body(broken)["field"], "seed[0]");
+  EXPECT_EQ(Body(broken)["line"], 2);
+  EXPECT_EQ(Post("/api/experiments",
+                 json{{"name", "b2"},
+                      {"toml", kTinyExperiment},
+                      {"seed", json::array({{{"experiment", "tiny"}, {"run", 0}, {"individual", 99999}}})}}
+                     .dump())
+                .status,
+            404);
+}
+
+TEST_F(ApiTest, StartStopAndResumeAWritableExperiment) {
+  Open();
+  ASSERT_EQ(Post("/api/experiments", json{{"name", "run-me"}, {"toml", kTinyExperiment}}.dump()).status, 201);
+  EXPECT_EQ(Post("/api/experiments/run-me/stop", "").status, 409);  // not running
+  EXPECT_EQ(Post("/api/experiments/run-me/start", json{{"threads", -1}}.dump()).status, 400);
+  ASSERT_EQ(Post("/api/experiments/run-me/start", "").status, 202);
+  WaitIdle("run-me");
+  const json done = Body(Get("/api/experiments/run-me"));
+  EXPECT_EQ(done["status"], "finished");
+  const json served = Body(Get("/api/experiments/tiny"));
+  // the same experiment gives the same digests, whoever runs it
+  for (std::size_t r = 0; r < 2; ++r) EXPECT_EQ(done["runs"][r]["digest"], served["runs"][r]["digest"]);
+  EXPECT_EQ(Post("/api/experiments/run-me/start", "").status, 409);  // finished
+}
+
+TEST_F(ApiTest, ErrorsAreJsonWithTheirStatus) {
+  Open();
+  const ApiResponse unknown = Get("/api/experiments/nope");
+  EXPECT_EQ(unknown.status, 404);
+  EXPECT_TRUE(Body(unknown).contains("error"));
+  EXPECT_EQ(Get("/api/nothing").status, 404);
+  EXPECT_EQ(Get("/api/experiments/tiny/runs/0/everything").status, 404);
+  const ApiResponse method = api_->Handle({"DELETE", "/api/experiments/tiny", {}, ""});
+  EXPECT_EQ(method.status, 405);
+  EXPECT_EQ(method.headers.at("Allow"), "GET");
+  EXPECT_EQ(Get("/api/check").status, 405);
+  EXPECT_EQ(api_->Handle({"PUT", "/api/experiments", {}, ""}).status, 405);
+  EXPECT_EQ(Post("/api/experiments/nope/start", "").status, 404);
+  EXPECT_EQ(Post("/api/experiments", "not json").status, 400);
+}
+
+}  // namespace
+}  // namespace sigel::server

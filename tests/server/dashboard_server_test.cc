@@ -1,0 +1,270 @@
+// The real server on an ephemeral loopback port, driven by httplib's client: the API and the
+// front end's files over HTTP, the event stream during a run, stop and resume from the API
+// ending with the digest `sigel run` + `sigel status --json` leave, the token, and the limits.
+#include "sigel/server/dashboard_server.h"
+
+#include <httplib.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/server/server_fixture.h"
+
+namespace sigel::server {
+namespace {
+
+namespace fs = std::filesystem;
+
+using nlohmann::json;
+using testing::kLongerExperiment;
+using testing::kTinyExperiment;
+
+class DashboardServerTest : public testing::ServerTest {
+ protected:
+  DashboardServer& Serve(const std::string& host = "127.0.0.1", const std::string& web = "") {
+    ServerOptions o;
+    o.host = host;
+    o.port = 0;
+    o.catalog = {{(dir_ / "served").string()}, (dir_ / "experiments").string()};
+    o.web = web.empty() ? (dir_ / "no-web").string() : web;
+    o.poll_interval = std::chrono::milliseconds(100);
+    o.ping_interval = std::chrono::milliseconds(100);  // readers notice their end soon
+    server_ = std::make_unique<DashboardServer>(o);
+    server_->Start();
+    return *server_;
+  }
+  httplib::Client Client() const {
+    httplib::Client c("127.0.0.1", server_->port());
+    c.set_read_timeout(60, 0);
+    return c;
+  }
+  static json Body(const httplib::Result& r) { return json::parse(r->body); }
+
+  // the experiment's JSON, polled until `done` says so (or a minute passes)
+  template <class Done>
+  json WaitFor(httplib::Client& c, const std::string& id, Done done) {
+    json x;
+    for (int i = 0; i < 6000; ++i) {
+      auto r = c.Get("/api/experiments/" + id);
+      if (r && r->status == 200) {
+        x = Body(r);
+        if (done(x)) return x;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    ADD_FAILURE() << "timed out waiting on " << id << ": " << x.dump();
+    return x;
+  }
+
+  std::unique_ptr<DashboardServer> server_;
+};
+
+// reads an event stream on a thread of its own, keeping what came
+class EventReader {
+ public:
+  EventReader(int port, std::string path) {
+    thread_ = std::thread([this, port, path] {
+      httplib::Client c("127.0.0.1", port);
+      c.set_read_timeout(120, 0);
+      c.Get(path, [this](const char* data, std::size_t size) {
+        const std::lock_guard lock(mutex_);
+        text_.append(data, size);
+        return !stop_.load();
+      });
+    });
+  }
+  ~EventReader() {
+    stop_ = true;
+    if (thread_.joinable()) thread_.join();
+  }
+  std::string text() const {
+    const std::lock_guard lock(mutex_);
+    return text_;
+  }
+  // waits until the stream holds `needle`
+  bool WaitFor(const std::string& needle, int seconds = 60) const {
+    for (int i = 0; i < seconds * 100; ++i) {
+      if (text().find(needle) != std::string::npos) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return false;
+  }
+
+ private:
+  std::thread thread_;
+  mutable std::mutex mutex_;
+  std::string text_;
+  std::atomic<bool> stop_{false};
+};
+
+// runs a command and returns what it printed
+std::string Output(const std::string& command) {
+  std::string out;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (pipe == nullptr) return out;
+  char buffer[4096];
+  std::size_t n = 0;
+  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) out.append(buffer, n);
+  ::pclose(pipe);
+  return out;
+}
+
+TEST_F(DashboardServerTest, ServesTheApiAndTheFrontEndsFiles) {
+  MakeFolder("tiny");
+  fs::create_directories(dir_ / "web" / "assets");
+  std::ofstream(dir_ / "web" / "index.html") << "<!doctype html><title>sigel</title>";
+  std::ofstream(dir_ / "web" / "assets" / "app.js") << "console.log(1);";
+  std::ofstream(dir_ / "secret.txt") << "secret";
+  Serve("127.0.0.1", (dir_ / "web").string());
+  httplib::Client c = Client();
+  auto list = c.Get("/api/experiments");
+  ASSERT_TRUE(list);
+  EXPECT_EQ(list->status, 200);
+  EXPECT_EQ(list->get_header_value("Content-Type"), "application/json");
+  EXPECT_EQ(Body(list)[0]["id"], "tiny");
+
+  auto index = c.Get("/");
+  ASSERT_TRUE(index);
+  EXPECT_EQ(index->status, 200);
+  EXPECT_EQ(index->get_header_value("Content-Type"), "text/html; charset=utf-8");
+  EXPECT_EQ(index->body, "<!doctype html><title>sigel</title>");
+  auto js = c.Get("/assets/app.js");
+  ASSERT_TRUE(js);
+  EXPECT_EQ(js->status, 200);
+  EXPECT_EQ(js->get_header_value("Content-Type"), "text/javascript; charset=utf-8");
+  // no listing, nothing outside the folder
+  EXPECT_EQ(c.Get("/assets")->status, 404);
+  EXPECT_EQ(c.Get("/assets/")->status, 404);
+  EXPECT_EQ(c.Get("/../secret.txt")->status, 404);
+  EXPECT_EQ(c.Get("/assets/../../secret.txt")->status, 404);
+  EXPECT_EQ(c.Get("/assets/%2e%2e/%2e%2e/secret.txt")->status, 404);
+  EXPECT_EQ(c.Get("/missing.js")->status, 404);
+  EXPECT_EQ(c.Post("/index.html", "x", "text/plain")->status, 405);
+}
+
+TEST_F(DashboardServerTest, SaysSoWhenTheFrontEndWasNotBuilt) {
+  Serve();
+  httplib::Client c = Client();
+  auto index = c.Get("/");
+  ASSERT_TRUE(index);
+  EXPECT_EQ(index->status, 200);
+  EXPECT_NE(index->body.find("front end was not built"), std::string::npos);
+  EXPECT_EQ(c.Get("/api/experiments")->status, 200);
+}
+
+TEST_F(DashboardServerTest, RefusesWhatItMustNot) {
+  MakeFolder("tiny");
+  Serve();
+  httplib::Client c = Client();
+  // over the 1 MiB body limit
+  auto big = c.Post("/api/check", std::string(2 << 20, 'x'), "application/json");
+  ASSERT_TRUE(big);
+  EXPECT_EQ(big->status, 413);
+  EXPECT_TRUE(Body(big).contains("error"));
+  auto malformed = c.Post("/api/check", "{\"toml\":", "application/json");
+  EXPECT_EQ(malformed->status, 400);
+  EXPECT_TRUE(Body(malformed).contains("error"));
+  auto method = c.Delete("/api/experiments/tiny");
+  EXPECT_EQ(method->status, 405);
+  EXPECT_EQ(c.Post("/api/events", "", "application/json")->status, 405);
+  EXPECT_EQ(c.Get("/api/experiments/..%2F..%2Fetc")->status, 404);
+  // a page of another site: through its own name (DNS rebinding), or posting from its origin
+  auto rebinding = c.Get("/api/experiments", {{"Host", "evil.example:8080"}});
+  EXPECT_EQ(rebinding->status, 403);
+  auto cross = c.Post("/api/experiments/tiny/stop", {{"Origin", "http://evil.example"}}, "", "application/json");
+  EXPECT_EQ(cross->status, 403);
+}
+
+TEST_F(DashboardServerTest, AnotherHostRequiresTheToken) {
+  MakeFolder("tiny");
+  DashboardServer& s = Serve("0.0.0.0");
+  ASSERT_EQ(s.token().size(), 32U);
+  httplib::Client c = Client();
+  auto none = c.Get("/api/experiments");
+  ASSERT_TRUE(none);
+  EXPECT_EQ(none->status, 401);
+  EXPECT_TRUE(Body(none).contains("error"));
+  EXPECT_EQ(c.Get("/")->status, 401);
+  EXPECT_EQ(c.Get("/api/experiments", {{"Authorization", "Bearer wrong"}})->status, 401);
+  EXPECT_EQ(c.Get("/api/experiments?token=" + std::string(32, '0'))->status, 401);
+  EXPECT_EQ(c.Get("/api/experiments", {{"Authorization", "Bearer " + s.token()}})->status, 200);
+  auto query = c.Get("/api/experiments?token=" + s.token());
+  EXPECT_EQ(query->status, 200);
+  // the page opened with ?token= loads its assets with the cookie it got
+  EXPECT_NE(query->get_header_value("Set-Cookie").find("sigel_token=" + s.token()), std::string::npos);
+  EXPECT_EQ(c.Get("/", {{"Cookie", "sigel_token=" + s.token()}})->status, 200);
+}
+
+TEST_F(DashboardServerTest, RunsOfOtherProcessesArePolled) {
+  Serve();
+  EventReader events(server_->port(), "/api/events");
+  ASSERT_TRUE(events.WaitFor(": connected"));
+  // a folder that appears after the start, written by someone else
+  MakeFolder("later");
+  ASSERT_TRUE(events.WaitFor("\"experiment\":\"later\"")) << events.text();
+  httplib::Client c = Client();
+  EXPECT_EQ(Body(c.Get("/api/experiments/later"))["status"], "finished");
+}
+
+TEST_F(DashboardServerTest, StreamsProgressAndStopsAndResumesToTheCliDigest) {
+  Serve();
+  httplib::Client c = Client();
+  EventReader events(server_->port(), "/api/events");
+  ASSERT_TRUE(events.WaitFor(": connected"));
+  auto created =
+      c.Post("/api/experiments", json{{"name", "longer"}, {"toml", kLongerExperiment}}.dump(), "application/json");
+  ASSERT_EQ(created->status, 201) << created->body;
+  ASSERT_EQ(c.Post("/api/experiments/longer/start", json{{"threads", 1}}.dump(), "application/json")->status, 202);
+  EXPECT_EQ(c.Post("/api/experiments/longer/start", "", "application/json")->status, 409);
+  // a progress event while the run is in progress, then stop it
+  ASSERT_TRUE(events.WaitFor("event: progress\ndata: {\"best\"")) << events.text();
+  ASSERT_EQ(c.Post("/api/experiments/longer/stop", "", "application/json")->status, 202);
+  const json stopped = WaitFor(c, "longer", [](const json& x) { return x["status"] != "running"; });
+  EXPECT_EQ(stopped["status"], "stopped");
+  const int at = stopped["runs"][0]["generation"];
+  EXPECT_GE(at, 0);
+  EXPECT_LT(at, testing::kLongerGenerations);
+  EXPECT_TRUE(events.WaitFor("{\"experiment\":\"longer\",\"status\":\"stopped\"}")) << events.text();
+  // resume: start again on the unfinished experiment
+  ASSERT_EQ(c.Post("/api/experiments/longer/start", json{{"threads", 2}}.dump(), "application/json")->status, 202);
+  const json done = WaitFor(c, "longer", [](const json& x) { return x["status"] == "finished"; });
+  EXPECT_EQ(done["runs"][0]["generation"], testing::kLongerGenerations);
+
+  // the CLI on the same experiment file
+  const std::string source = Write("longer.toml", kLongerExperiment);
+  const std::string out = (dir_ / "cli").string();
+  ASSERT_EQ(std::system(fmt::format("{} run {} --out {} --quiet --threads 1", SIGEL_CLI, source, out).c_str()), 0);
+  const json status = json::parse(Output(fmt::format("{} status {} --json", SIGEL_CLI, out)));
+  EXPECT_EQ(done["runs"][0]["digest"], status["runs"][0]["digest"]);
+  EXPECT_EQ(done["runs"][0]["digest"].get<std::string>().size(), 16U);
+}
+
+TEST_F(DashboardServerTest, ShutdownStopsRunsAtTheBoundary) {
+  Serve();
+  httplib::Client c = Client();
+  ASSERT_EQ(c.Post("/api/experiments", json{{"name", "longer"}, {"toml", kLongerExperiment}}.dump(), "application/json")
+                ->status,
+            201);
+  ASSERT_EQ(c.Post("/api/experiments/longer/start", json{{"threads", 1}}.dump(), "application/json")->status, 202);
+  EventReader events(server_->port(), "/api/events");
+  ASSERT_TRUE(events.WaitFor("event: progress"));
+  server_->Shutdown();
+  // what it stored is a consistent checkpoint: a resume continues from it
+  const store::Store store = store::Store::Open((dir_ / "experiments" / "longer").string(), false);
+  const store::RunRecord run = store.Runs()[0];
+  EXPECT_GE(run.generation, 0);
+  ASSERT_TRUE(store.LatestCheckpoint(0));
+  EXPECT_EQ(store.LatestCheckpoint(0)->generation, run.generation);
+}
+
+}  // namespace
+}  // namespace sigel::server

@@ -209,10 +209,10 @@ import_fraction = 0.25
     await set('robot.settle_time', '0');
     await set('simulation.duration', '0.5');
     await set('evolution.population', '16');
-    await set('evolution.generations', '60');
+    await set('evolution.generations', '40');
     await set('evolution.min_length', '10');
     await set('evolution.max_length', '60');
-    await page.waitForFunction(() => document.querySelector('#check-summary').classList.contains('ok') && /generations = 60/.test(document.querySelector('#toml-preview').textContent));
+    await page.waitForFunction(() => document.querySelector('#check-summary').classList.contains('ok') && /generations = 40/.test(document.querySelector('#toml-preview').textContent));
     await screenshot(page, 'steer', { fullPage: true });
     await page.locator('#create').click();
     const row = page.locator('#mine tr[data-id]').filter({ hasText: 'steered' });
@@ -228,11 +228,15 @@ import_fraction = 0.25
     }, { timeout: 60000, interval: 100 });
     await row.locator('[data-action="stop"]').click();
     const stopped = await waitFor('the steered run to stop', async () => { const e = await info(); return e.status === 'stopped' ? e : null; }, { timeout: 60000 });
-    assert.ok(stopped.generation < 60, `stopped before the end: generation ${stopped.generation}`);
+    assert.ok(stopped.generation < 40, `stopped before the end: generation ${stopped.generation}`);
     await row.locator('[data-action="resume"]').waitFor();
     await row.locator('[data-action="resume"]').click();
     const done = await waitFor('the steered run to finish', async () => { const e = await info(); return e.status === 'finished' ? e : null; }, { timeout: 180000, interval: 300 });
     await page.locator('#mine tr[data-id] [data-status="finished"]').first().waitFor();
+    await page.goto(`${server.base}/#/experiment/${encodeURIComponent(id)}`);
+    await page.waitForFunction(() => Number(document.querySelector('#fitness-chart')?.dataset.points) >= 41);
+    assert.match(await page.locator('#runs tbody').innerText(), /finished/);
+    await screenshot(page, 'experiment', { fullPage: true });
 
     // the same experiment by the CLI
     const cliDir = join(tmp, 'steered-cli');

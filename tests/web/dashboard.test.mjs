@@ -249,6 +249,41 @@ import_fraction = 0.25
     assert.deepEqual(page.errors, []);
   });
 
+  test('steer: seed a new experiment with individuals picked on another run\'s population page', async (t) => {
+    const page = await newPage(browser, t);
+    await page.goto(`${server.base}/#/browse/walk-crossover/0?sort=fitness&order=desc`);
+    const rows = page.locator('#population tbody tr');
+    await rows.first().waitFor();
+    const picked = [await rows.nth(0).getAttribute('data-iid'), await rows.nth(1).getAttribute('data-iid')];
+    await rows.nth(0).locator('input[type=checkbox]').check();
+    await rows.nth(1).locator('input[type=checkbox]').check();
+    await page.goto(`${server.base}/#/steer`);
+    const form = page.locator('#experiment-form');
+    await form.locator('input[name="evolution.population"]').waitFor();
+    for (const iid of picked) await page.locator(`#seed-list li:has-text("walk-crossover run 0 #${iid}")`).waitFor();
+    await form.locator('[name="name"]').fill('seeded');
+    await form.locator('[name="robot.settle_time"]').fill('0');
+    await form.locator('[name="simulation.duration"]').fill('0.5');
+    await form.locator('[name="evolution.population"]').fill('8');
+    await form.locator('[name="evolution.generations"]').fill('1');
+    await form.locator('[name="evolution.min_length"]').fill('10');
+    await form.locator('[name="evolution.max_length"]').fill('60');
+    await page.waitForFunction(() => document.querySelector('#check-summary').classList.contains('ok') && /generations = 1\n/.test(document.querySelector('#toml-preview').textContent));
+    await page.locator('#create').click();
+    const row = page.locator('#mine tr[data-id]').filter({ hasText: 'seeded' });
+    await row.waitFor();
+    const id = await row.getAttribute('data-id');
+    // the picks are used up
+    await page.locator('#seed-list li.empty').waitFor();
+    await row.locator('[data-action="start"]').click();
+    await waitFor('the seeded run to finish', async () => (await server.api(`/api/experiments/${id}`)).body.status === 'finished', { timeout: 120000, interval: 300 });
+    const pop = await server.api(`/api/experiments/${id}/runs/0/population?generation=0`);
+    assert.equal(pop.status, 200);
+    const imported = pop.body.individuals.filter((i) => i.origin === 'imported');
+    assert.ok(imported.length >= 2, `generation 0 holds the picked individuals: ${JSON.stringify(pop.body.individuals.map((i) => i.origin))}`);
+    assert.deepEqual(page.errors, []);
+  });
+
   test('a token from the URL goes on every request and on the event stream', async (t) => {
     // a host other than loopback makes the server require a token (it has no flag to ask for
     // one on loopback); the test still talks to it through 127.0.0.1 only

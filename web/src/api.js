@@ -12,6 +12,15 @@ export class ApiError extends Error {
   }
 }
 
+// Integers past 2^53 (64-bit run seeds) would lose digits as JSON numbers: keep them as strings.
+function parseJson(text) {
+  try {
+    return JSON.parse(text.replace(/([:\[,]\s*)(-?\d{16,})(?=\s*[,}\]])/g, '$1"$2"'));
+  } catch {
+    return null;
+  }
+}
+
 function headers(extra) {
   const h = Object.assign({}, extra || {});
   if (token) h.Authorization = `Bearer ${token}`;
@@ -39,7 +48,7 @@ async function request(method, path, body, params) {
   const type = res.headers.get('Content-Type') || '';
   let data = null;
   if (type.includes('json')) {
-    data = await res.json().catch(() => null);
+    data = parseJson(await res.text());
   } else {
     const text = await res.text();
     data = res.ok ? text : { error: text || `HTTP ${res.status}` };

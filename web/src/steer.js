@@ -197,7 +197,7 @@ export async function steerView(root) {
     const f = fields.get(field) || fields.get(field.replace(/^experiment\./, ''));
     const text = `${err.message}${err.line && !f ? ` (line ${err.line})` : ''}`;
     // next to its field, the message needs neither the file's line nor the field's name
-    const near = err.message.replace(/^[^\s:]+:\d+(:\d+)?:\s*/, '').replace(new RegExp(`^${field.replace(/\./g, '\\.')}:\s*`), '').replace(/^=\s*/, '') || err.message;
+    const near = err.message.replace(/^[^\s:]+:\d+(:\d+)?:\s*/, '').replace(new RegExp(`^${field.replace(/\./g, '\\.')}:\\s*`), '').replace(/^\s*=\s*/, '') || err.message;
     if (f) { f.error.textContent = near; f.row.classList.add('invalid'); }
     else if (field.startsWith('controller.instructions')) weightError.textContent = text;
     else if (field === 'seed' || field.startsWith('seed')) seedError.textContent = text;

@@ -64,6 +64,9 @@ add_test(NAME sigel_shared_models COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/
                                          $<TARGET_FILE:sigel> ${PROJECT_SOURCE_DIR})
 set_tests_properties(sigel_shared_models PROPERTIES SKIP_RETURN_CODE 77)
 
+add_test(NAME sigel_serve COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/serve_test.sh $<TARGET_FILE:sigel>)
+set_tests_properties(sigel_serve PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+
 add_test(NAME sigel_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/resume_test.sh $<TARGET_FILE:sigel>)
 set_tests_properties(sigel_resume PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 

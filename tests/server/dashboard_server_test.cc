@@ -4,6 +4,8 @@
 #include "sigel/server/dashboard_server.h"
 
 #include <httplib.h>
+#include <spawn.h>
+#include <sys/wait.h>
 
 #include <atomic>
 #include <chrono>
@@ -213,6 +215,39 @@ TEST_F(DashboardServerTest, RunsOfOtherProcessesArePolled) {
   ASSERT_TRUE(events.WaitFor("\"experiment\":\"later\"")) << events.text();
   httplib::Client c = Client();
   EXPECT_EQ(Body(c.Get("/api/experiments/later"))["status"], "finished");
+}
+
+TEST_F(DashboardServerTest, SeesARunOfAnotherProcessAsRunning) {
+  Serve();
+  httplib::Client c = Client();
+  EventReader events(server_->port(), "/api/events");
+  ASSERT_TRUE(events.WaitFor(": connected"));
+  // sigel run in a process of its own, into a served folder
+  const std::string source = Write("other.toml", kLongerExperiment);
+  const std::string out = (dir_ / "served" / "other").string();
+  const std::string cli = SIGEL_CLI;
+  std::vector<std::string> args = {cli,       "run",       source, "--out",         out,
+                                   "--quiet", "--threads", "1",    "--generations", "400"};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  ASSERT_EQ(::posix_spawn(&pid, cli.c_str(), nullptr, nullptr, argv.data(), environ), 0);
+  // polled: its generations arrive as progress, its lock makes it running, with an ETA
+  ASSERT_TRUE(events.WaitFor("\"experiment\":\"other\",\"generation\":1,")) << events.text();
+  const json running = Body(c.Get("/api/experiments/other"));
+  EXPECT_EQ(running["status"], "running");
+  EXPECT_TRUE(running["eta_s"].is_number()) << running.dump();
+  EXPECT_EQ(running["writable"], false);
+  EXPECT_EQ(c.Post("/api/experiments/other/stop", "", "application/json")->status, 403);
+  // Ctrl-C stops it at a generation boundary: the folder is stopped, not running
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  const json stopped = WaitFor(c, "other", [](const json& x) { return x["status"] != "running"; });
+  EXPECT_EQ(stopped["status"], "stopped");
+  EXPECT_TRUE(stopped["eta_s"].is_null());
+  EXPECT_TRUE(events.WaitFor("{\"experiment\":\"other\",\"status\":\"stopped\"}")) << events.text();
 }
 
 TEST_F(DashboardServerTest, StreamsProgressAndStopsAndResumesToTheCliDigest) {

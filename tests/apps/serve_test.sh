@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# sigel serve as a command: it refuses to serve nothing, prints where it listens and, off
+# loopback, the token every request needs; SIGTERM ends it cleanly. Needs curl (skipped, 77,
+# without it). Usage: serve_test.sh PATH/TO/sigel
+set -uo pipefail
+# shellcheck source=tests/apps/lib.sh
+source "$(dirname "$0")/lib.sh"
+sigel="$1"
+command -v curl >/dev/null || { echo "serve_test: no curl; skipped"; exit 77; }
+tmp=$(mktemp -d)
+trap 'kill -9 $(jobs -p) 2>/dev/null; rm -rf "$tmp"' EXIT
+
+cat >"$tmp/exp.toml" <<'TOML'
+name = "served"
+[robot]
+model = "hopper"
+[simulation]
+duration = 0.2
+[evolution]
+population = 4
+generations = 1
+min_length = 2
+max_length = 10
+crossover = 0
+TOML
+"$sigel" run "$tmp/exp.toml" --out "$tmp/out/served" --threads 1 --quiet >/dev/null
+
+"$sigel" serve >"$tmp/none.txt" 2>&1
+check "nothing to serve is an error" test $? -eq 1
+check "it says so" grep -q "nothing to serve" "$tmp/none.txt"
+
+# off loopback: a token, printed at the start
+"$sigel" serve "$tmp/out" --host 0.0.0.0 --port 0 --web "$tmp/no-web" >"$tmp/serve.txt" 2>&1 &
+pid=$!
+for _ in $(seq 100); do grep -q "token:" "$tmp/serve.txt" && break; sleep 0.1; done
+port=$(sed -n 's|.*http://[^:]*:\([0-9]*\)/.*|\1|p' "$tmp/serve.txt" | head -1)
+token=$(sed -n 's|^  token: \([0-9a-f]*\)$|\1|p' "$tmp/serve.txt")
+check "a port is printed" test -n "$port"
+check "a 32-digit token is printed" test "${#token}" -eq 32
+code=$(curl -s -o /dev/null -w '%{http_code}' "http://127.0.0.1:$port/api/experiments")
+check "no token: 401" test "$code" = 401
+code=$(curl -s -o "$tmp/list.json" -w '%{http_code}' -H "Authorization: Bearer $token" "http://127.0.0.1:$port/api/experiments")
+check "with the token: 200" test "$code" = 200
+check "the experiment is listed" grep -q '"id":"served"' "$tmp/list.json"
+check "the page says the front end was not built" \
+  sh -c "curl -s 'http://127.0.0.1:$port/?token=$token' | grep -q 'not built'"
+
+kill -TERM "$pid"
+wait "$pid"
+check "SIGTERM: exit 0" test $? -eq 0
+check "SIGTERM: it says it stopped" grep -q "sigel serve: stopped" "$tmp/serve.txt"
+
+finish serve_test

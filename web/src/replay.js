@@ -4,7 +4,7 @@
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import { api, paths, url } from './api.js';
-import { h, fmt, link } from './util.js';
+import { h, fmt, link, notify } from './util.js';
 import { TraceChart } from './chart.js';
 
 const quat = (q) => new THREE.Quaternion(q[1], q[2], q[3], q[0]);
@@ -230,8 +230,33 @@ export async function replayView(root, params, id, run, iid) {
 
   status.textContent = `${replay.robot}: ${n} frames over ${fmt(tEnd, 2)} s · fitness ${fmt(res.fitness, 4)} · distance ${fmt(res.distance, 3)} m · end: ${res.end_reason ?? '–'}`;
   const card = root.lastChild;
-  card.querySelector('.title-row').append(h('div', { class: 'actions' },
-    h('a', { class: 'btn', href: videoHref, download: `${id}-run-${run}-${iid}.mp4`, id: 'video-link', title: 'the sigel render video of this episode' }, '⤓ video.mp4')));
+  // the server renders the video on request: fetch it, then save it, so that a failure shows
+  const videoName = `${id}-run-${run}-${iid}.mp4`;
+  const videoLink = h('a', { class: 'btn', href: videoHref, download: videoName, id: 'video-link', title: 'the sigel render video of this episode' }, '⤓ video.mp4');
+  videoLink.addEventListener('click', async (ev) => {
+    ev.preventDefault();
+    if (videoLink.dataset.busy) return;
+    videoLink.dataset.busy = '1';
+    videoLink.textContent = 'rendering…';
+    try {
+      const res = await fetch(videoHref);
+      if (!res.ok) {
+        const body = await res.json().catch(() => ({}));
+        throw new Error(body.error || `HTTP ${res.status}`);
+      }
+      const blob = await res.blob();
+      const a = h('a', { href: URL.createObjectURL(blob), download: videoName });
+      document.body.append(a);
+      a.click();
+      setTimeout(() => { URL.revokeObjectURL(a.href); a.remove(); }, 1000);
+    } catch (err) {
+      notify(`video: ${err.message}`);
+    } finally {
+      delete videoLink.dataset.busy;
+      videoLink.textContent = '⤓ video.mp4';
+    }
+  });
+  card.querySelector('.title-row').append(h('div', { class: 'actions' }, videoLink));
   card.append(
     h('div', { class: 'replay' },
       h('div', { class: 'replay-main' }, stage,

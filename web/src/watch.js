@@ -164,6 +164,7 @@ export async function experimentView(root, params, id) {
       h('div', { class: 'title-row' },
         h('h2', {}, e.id, ' ', statusBadge(e.status)),
         h('div', { class: 'actions' }, e.writable ? controlButtons(e, reload) : null)),
+      e.error ? h('div', { class: 'run-error', id: 'run-error' }, `The last run failed: ${e.error}`) : null,
       h('p', { class: 'meta' }, `robot ${e.robot} · ${e.runs} run${e.runs === 1 ? '' : 's'} · generation ${e.generation ?? '–'} of ${e.generations} · best ${fmt(e.best, 4)}`,
         e.status === 'running' && e.eta_s != null ? ` · ETA ${fmtDuration(e.eta_s)}` : '', ' · ', h('span', { class: 'mono' }, e.dir)));
     clear(runsBody);

@@ -2,11 +2,11 @@
 // Screenshots go to the build tree's test-artifacts/web/ (docs/images/ holds copies).
 import { test, describe, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { writeFileSync } from 'node:fs';
+import { existsSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import {
   missing, tempDir, tinyExperiment, runExperiment, startRun, status, startServer, launchBrowser, newPage,
-  screenshot, pixelStats, waitFor, cleanup, cli, sleep,
+  screenshot, pixelStats, waitFor, cleanup, cli, sleep, sourceDir,
 } from './harness.mjs';
 
 const why = missing();
@@ -171,6 +171,30 @@ import_fraction = 0.25
     await sleep(200);
     await screenshot(page, 'replay');
     await screenshot(page, 'replay-card', { element: '#replay-card' });
+    assert.deepEqual(page.errors, []);
+  });
+
+  const meshModel = join(sourceDir, '..', 'shared', 'models', 'menagerie_google_barkour_v0', 'scene.xml');
+  test('replay of a model with meshes (Google Barkour v0 from ../shared/models)', { skip: existsSync(meshModel) ? false : `no ${meshModel}` }, async (t) => {
+    const dir = join(tmp, 'a1');
+    await runExperiment(dir, tinyExperiment('a1', { runs: 1, generations: 1, population: 4, duration: 0.5, robot: meshModel }));
+    const served = await startServer({ dirs: [dir] });
+    t.after(() => served.stop());
+    const pop = await served.api('/api/experiments/a1/runs/0/population?sort=fitness&order=desc');
+    const iid = pop.body.individuals[0].id;
+    const replay = await served.api(`/api/experiments/a1/runs/0/individuals/${iid}/replay?duration=1`);
+    assert.equal(replay.status, 200);
+    assert.ok(replay.body.geometry.meshes.length > 0, 'the model has meshes');
+    const page = await newPage(browser, t);
+    await page.goto(`${served.base}/#/replay/a1/0/${iid}?duration=1`);
+    await page.locator('#replay-stage[data-ready="1"]').waitFor({ timeout: 60000 });
+    await sleep(300);
+    const a = await screenshot(page, 'replay-mesh', { element: '#replay-stage' });
+    const s = await pixelStats(page, a.buf);
+    assert.ok(s.colours > 100 && s.stddev > 8, `the canvas is not blank: ${JSON.stringify(s)}`);
+    // the meshes are drawn: three.js holds one object per mesh geom
+    const meshes = await page.evaluate(() => document.querySelector('#replay-stage').dataset.meshes);
+    assert.ok(Number(meshes) > 0, `mesh geoms drawn: ${meshes}`);
     assert.deepEqual(page.errors, []);
   });
 

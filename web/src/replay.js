@@ -109,7 +109,9 @@ export class ReplayScene {
       if (!obj) continue;
       if (g.type === 'plane') hasPlane = true;
       (g.body >= 0 ? this.bodies[g.body] : scene).add(obj);
+      if (g.type === 'mesh') this.meshGeoms = (this.meshGeoms || 0) + 1;
     }
+    container.dataset.meshes = String(this.meshGeoms || 0);
     if (!hasPlane) {
       const floor = geomObject({ type: 'plane', size: [0, 0, 1], pos: [0, 0, 0], quat: [1, 0, 0, 0], rgba: [0.55, 0.6, 0.65, 1] }, []);
       scene.add(floor);

@@ -2,11 +2,11 @@
 // Screenshots go to the build tree's test-artifacts/web/ (docs/images/ holds copies).
 import { test, describe, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { existsSync, writeFileSync } from 'node:fs';
+import { writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import {
   missing, tempDir, tinyExperiment, runExperiment, startRun, status, startServer, launchBrowser, newPage,
-  screenshot, pixelStats, waitFor, cleanup, cli, sleep, sourceDir,
+  screenshot, pixelStats, waitFor, cleanup, cli, sleep,
 } from './harness.mjs';
 
 const why = missing();
@@ -174,27 +174,58 @@ import_fraction = 0.25
     assert.deepEqual(page.errors, []);
   });
 
-  const meshModel = join(sourceDir, '..', 'shared', 'models', 'menagerie_google_barkour_v0', 'scene.xml');
-  test('replay of a model with meshes (Google Barkour v0 from ../shared/models)', { skip: existsSync(meshModel) ? false : `no ${meshModel}` }, async (t) => {
-    const dir = join(tmp, 'a1');
-    await runExperiment(dir, tinyExperiment('a1', { runs: 1, generations: 1, population: 4, duration: 0.5, robot: meshModel }));
+  // a small robot with every geom type the replay draws; its mesh is given inline (MuJoCo takes
+  // the convex hull of the vertices), so the test needs no model files
+  const allGeoms = `<mujoco model="allgeoms">
+  <compiler autolimits="true"/>
+  <asset>
+    <mesh name="hull" vertex="-0.15 -0.1 -0.03  0.15 -0.1 -0.03  0.15 0.1 -0.03  -0.15 0.1 -0.03  -0.1 -0.06 0.05  0.1 -0.06 0.05  0.1 0.06 0.05  -0.1 0.06 0.05"/>
+  </asset>
+  <worldbody>
+    <geom name="floor" type="plane" size="0 0 1" rgba="0.8 0.85 0.9 1"/>
+    <body name="torso" pos="0 0 0.2">
+      <freejoint/>
+      <geom type="mesh" mesh="hull" rgba="0.3 0.5 0.8 1"/>
+      <geom type="sphere" size="0.04" pos="0.17 0 0.02" rgba="0.9 0.8 0.2 1"/>
+      <geom type="box" size="0.03 0.03 0.02" pos="-0.16 0 0.03" rgba="0.8 0.3 0.3 1"/>
+      <body name="front" pos="0.12 0 -0.03">
+        <joint name="front_hip" type="hinge" axis="0 1 0" range="-1 1"/>
+        <geom type="capsule" fromto="0 0 0 0 0 -0.12" size="0.02" rgba="0.9 0.6 0.3 1"/>
+        <geom type="ellipsoid" size="0.04 0.05 0.015" pos="0 0 -0.13" rgba="0.4 0.4 0.4 1"/>
+      </body>
+      <body name="back" pos="-0.12 0 -0.03">
+        <joint name="back_hip" type="hinge" axis="0 1 0" range="-1 1"/>
+        <geom type="cylinder" fromto="0 0 0 0 0 -0.12" size="0.02" rgba="0.9 0.6 0.3 1"/>
+        <geom type="ellipsoid" size="0.04 0.05 0.015" pos="0 0 -0.13" rgba="0.4 0.4 0.4 1"/>
+      </body>
+    </body>
+  </worldbody>
+  <actuator>
+    <motor joint="front_hip" ctrlrange="-1 1"/>
+    <motor joint="back_hip" ctrlrange="-1 1"/>
+  </actuator>
+</mujoco>
+`;
+  test('replay draws every geom type: plane, sphere, capsule, ellipsoid, cylinder, box, mesh', async (t) => {
+    const model = join(tmp, 'allgeoms.xml');
+    writeFileSync(model, allGeoms);
+    const dir = join(tmp, 'allgeoms');
+    await runExperiment(dir, tinyExperiment('allgeoms', { runs: 1, generations: 1, population: 4, duration: 0.5, robot: model }));
     const served = await startServer({ dirs: [dir] });
     t.after(() => served.stop());
-    const pop = await served.api('/api/experiments/a1/runs/0/population?sort=fitness&order=desc');
+    const pop = await served.api('/api/experiments/allgeoms/runs/0/population?sort=fitness&order=desc');
     const iid = pop.body.individuals[0].id;
-    const replay = await served.api(`/api/experiments/a1/runs/0/individuals/${iid}/replay?duration=1`);
-    assert.equal(replay.status, 200);
-    assert.ok(replay.body.geometry.meshes.length > 0, 'the model has meshes');
     const page = await newPage(browser, t);
-    await page.goto(`${served.base}/#/replay/a1/0/${iid}?duration=1`);
+    await page.goto(`${served.base}/#/replay/allgeoms/0/${iid}?duration=1`);
     await page.locator('#replay-stage[data-ready="1"]').waitFor({ timeout: 60000 });
+    const types = JSON.parse(await page.locator('#replay-stage').getAttribute('data-types'));
+    for (const type of ['plane', 'sphere', 'capsule', 'ellipsoid', 'cylinder', 'box', 'mesh']) {
+      assert.ok(types[type] >= 1, `a ${type} is drawn: ${JSON.stringify(types)}`);
+    }
     await sleep(300);
-    const a = await screenshot(page, 'replay-mesh', { element: '#replay-stage' });
+    const a = await screenshot(page, 'replay-all-geoms', { element: '#replay-stage' });
     const s = await pixelStats(page, a.buf);
     assert.ok(s.colours > 100 && s.stddev > 8, `the canvas is not blank: ${JSON.stringify(s)}`);
-    // the meshes are drawn: three.js holds one object per mesh geom
-    const meshes = await page.evaluate(() => document.querySelector('#replay-stage').dataset.meshes);
-    assert.ok(Number(meshes) > 0, `mesh geoms drawn: ${meshes}`);
     assert.deepEqual(page.errors, []);
   });
 

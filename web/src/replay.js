@@ -103,15 +103,16 @@ export class ReplayScene {
     this.bodies = geo.bodies.map(() => new THREE.Group());
     for (const b of this.bodies) scene.add(b);
     let hasPlane = false;
+    const types = {};
     for (const g of geo.geoms) {
       if (g.rgba && g.rgba[3] === 0) continue;
       const obj = geomObject(g, geo.meshes || []);
       if (!obj) continue;
       if (g.type === 'plane') hasPlane = true;
       (g.body >= 0 ? this.bodies[g.body] : scene).add(obj);
-      if (g.type === 'mesh') this.meshGeoms = (this.meshGeoms || 0) + 1;
+      types[g.type] = (types[g.type] || 0) + 1;
     }
-    container.dataset.meshes = String(this.meshGeoms || 0);
+    container.dataset.types = JSON.stringify(types);
     if (!hasPlane) {
       const floor = geomObject({ type: 'plane', size: [0, 0, 1], pos: [0, 0, 0], quat: [1, 0, 0, 0], rgba: [0.55, 0.6, 0.65, 1] }, []);
       scene.add(floor);

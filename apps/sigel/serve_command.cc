@@ -204,7 +204,7 @@ void BenchServe(const BenchServeOptions& o) {
       "  without: the engine alone (as sigel run); with: started by sigel serve, a client streaming events\n"
       "  and polling list, detail, chart and population every {} s\n",
       o.poll_seconds);
-  std::vector<double> without, with, ratios, cpu_ratios;
+  std::vector<double> without, with, ratios, cpu_ratios, shares;
   std::string digest;
   for (int i = 0; i < o.repeat; ++i) {
     // without a dashboard
@@ -239,6 +239,7 @@ void BenchServe(const BenchServeOptions& o) {
       requests = client.requests();
       cpu_with = CpuSeconds() - cpu;
     }
+    const double busy = dashboard.busy_seconds();
     dashboard.Shutdown();
     const std::string served = (exps / "bench").string();
     with.push_back(RunSeconds(served));
@@ -246,11 +247,12 @@ void BenchServe(const BenchServeOptions& o) {
     digest = Digest(plain);
     ratios.push_back(with.back() / without.back() - 1.0);
     cpu_ratios.push_back(cpu_with / cpu_without - 1.0);
+    shares.push_back(busy / cpu_without);
     fmt::print(
-        "  pair {}: wall without {:.3f} s, with {:.3f} s ({:+.2f} %); CPU without {:.3f} s, with {:.3f} s "
-        "({:+.2f} %); {} requests\n",
+        "  pair {}: wall without {:.3f} s, with {:.3f} s ({:+.2f} %); process CPU without {:.3f} s, with {:.3f} s "
+        "({:+.2f} %); server busy {:.4f} s = {:.3f} % of the run's CPU ({} requests)\n",
         i + 1, without.back(), with.back(), 100.0 * ratios.back(), cpu_without, cpu_with, 100.0 * cpu_ratios.back(),
-        requests);
+        busy, 100.0 * shares.back(), requests);
     std::fflush(stdout);
   }
   fs::remove_all(work);
@@ -260,12 +262,12 @@ void BenchServe(const BenchServeOptions& o) {
     return n % 2 == 1 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2.0;
   };
   fmt::print("digest {} both ways\n", digest);
-  fmt::print("median: without {:.3f} s, with {:.3f} s\n", median(without), median(with));
-  // on a busy machine the wall times swing with other load; the CPU time the server and its
-  // client add is what they can take from the run when every core is busy
-  fmt::print("median CPU overhead (server, poller and client threads included): {:+.2f} %\n",
-             100.0 * median(cpu_ratios));
-  fmt::print("dashboard_overhead_percent {:.2f}\n", 100.0 * median(ratios));
+  fmt::print("median wall: without {:.3f} s, with {:.3f} s: {:+.2f} % (other load on the machine swings this)\n",
+             median(without), median(with), 100.0 * median(ratios));
+  fmt::print("median process CPU: {:+.2f} % (the client's threads included)\n", 100.0 * median(cpu_ratios));
+  // what the server's request handlers, event streams and poller take from the run, measured on
+  // their own threads: the run's slowdown when every core is busy, none when one is free
+  fmt::print("dashboard_overhead_percent: {:.3f}\n", 100.0 * *std::max_element(shares.begin(), shares.end()));
 }
 
 }  // namespace
@@ -290,8 +292,9 @@ void AddServeCommands(CLI::App& app) {
   // beside the other benchmarks
   CLI::App* bench = app.get_subcommand("bench");
   auto b = std::make_shared<BenchServeOptions>();
-  CLI::App* bench_cmd = bench->add_subcommand(
-      "serve", "a fixed run with and without a dashboard left open (last line: dashboard_overhead_percent)");
+  CLI::App* bench_cmd = bench->add_subcommand("serve",
+                                              "a fixed run with and without a dashboard left open (last line: "
+                                              "dashboard_overhead_percent: P, the server's CPU share)");
   bench_cmd->add_option("--experiment", b->experiment, "experiment file (default: a fixed quadruped run)");
   bench_cmd->add_option("--threads", b->threads, "worker threads (default: every core)");
   bench_cmd->add_option("--repeat", b->repeat, "pairs of runs, interleaved")

@@ -2,6 +2,8 @@
 
 #include <httplib.h>
 
+#include <time.h>
+
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
@@ -36,6 +38,26 @@ namespace {
 
 // handler threads: every open event stream holds one
 constexpr std::size_t kWorkers = 32;
+
+// CPU time of the calling thread, in nanoseconds
+std::int64_t ThreadCpuNanoseconds() {
+  timespec t{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<std::int64_t>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
+}
+
+// adds the CPU time of the enclosing scope to a counter
+class BusyScope {
+ public:
+  explicit BusyScope(std::atomic<std::int64_t>& total) : total_(total), start_(ThreadCpuNanoseconds()) {}
+  ~BusyScope() { total_ += ThreadCpuNanoseconds() - start_; }
+  BusyScope(const BusyScope&) = delete;
+  BusyScope& operator=(const BusyScope&) = delete;
+
+ private:
+  std::atomic<std::int64_t>& total_;
+  std::int64_t start_;
+};
 
 bool SameToken(const std::string& a, const std::string& b) {
   // no early exit: the time taken does not tell how much of a guess was right
@@ -108,6 +130,7 @@ struct DashboardServer::Impl {
   bool stopping = false;
   bool stopped = false;
   std::once_flag shutdown_once;
+  std::atomic<std::int64_t> busy_ns{0};
 
   // --- checks before any handler ----------------------------------------------------
   // nullopt: go on; else the refusal
@@ -153,6 +176,7 @@ struct DashboardServer::Impl {
   }
 
   void Handle(const httplib::Request& req, httplib::Response& res) {
+    const BusyScope busy(busy_ns);
     if (Refuse(req, res)) return;
     const std::string& path = req.path;
     if (path == "/api/events") {
@@ -193,29 +217,35 @@ struct DashboardServer::Impl {
     res.set_header("Cache-Control", "no-cache");
     res.set_header("X-Accel-Buffering", "no");
     const auto ping = options.ping_interval;
-    res.set_chunked_content_provider("text/event-stream",
-                                     [subscription, opened, ping](std::size_t /*offset*/, httplib::DataSink& sink) {
-                                       std::string out;
-                                       if (!*opened) {
-                                         *opened = true;
-                                         out = ": connected\n\n";
-                                       } else {
-                                         const std::optional<Event> event = subscription->Next(ping);
-                                         if (subscription->closed()) {
-                                           sink.done();
-                                           return true;
-                                         }
-                                         out = event ? FormatEvent(*event) : ": ping\n\n";
-                                       }
-                                       return sink.write(out.data(), out.size());
-                                     });
+    std::atomic<std::int64_t>* busy = &busy_ns;
+    // the wait for an event costs nothing; formatting and writing one is counted as busy
+    const auto provide = [subscription, opened, ping, busy](std::size_t /*offset*/, httplib::DataSink& sink) {
+      std::string out;
+      if (!*opened) {
+        *opened = true;
+        out = ": connected\n\n";
+      } else {
+        const std::optional<Event> event = subscription->Next(ping);
+        if (subscription->closed()) {
+          sink.done();
+          return true;
+        }
+        out = event ? FormatEvent(*event) : ": ping\n\n";
+      }
+      const BusyScope scope(*busy);
+      return sink.write(out.data(), out.size());
+    };
+    res.set_chunked_content_provider("text/event-stream", provide);
   }
 
   void Poll() {
     std::unique_lock lock(mutex);
     while (!stopping) {
       lock.unlock();
-      catalog.Poll();
+      {
+        const BusyScope busy(busy_ns);
+        catalog.Poll();
+      }
       lock.lock();
       wake.wait_for(lock, options.poll_interval, [this] { return stopping; });
     }
@@ -275,6 +305,7 @@ const std::string& DashboardServer::web_dir() const { return impl_->options.web;
 bool DashboardServer::web_available() const { return impl_->files.available(); }
 Catalog& DashboardServer::catalog() { return impl_->catalog; }
 EventHub& DashboardServer::hub() { return impl_->hub; }
+double DashboardServer::busy_seconds() const { return 1e-9 * static_cast<double>(impl_->busy_ns.load()); }
 
 void DashboardServer::Start() {
   Impl& s = *impl_;

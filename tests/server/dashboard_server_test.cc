@@ -151,6 +151,7 @@ TEST_F(DashboardServerTest, ServesTheApiAndTheFrontEndsFiles) {
   EXPECT_EQ(c.Get("/assets/%2e%2e/%2e%2e/secret.txt")->status, 404);
   EXPECT_EQ(c.Get("/missing.js")->status, 404);
   EXPECT_EQ(c.Post("/index.html", "x", "text/plain")->status, 405);
+  EXPECT_GT(server_->busy_seconds(), 0.0);  // the requests' CPU time is counted
 }
 
 TEST_F(DashboardServerTest, SaysSoWhenTheFrontEndWasNotBuilt) {

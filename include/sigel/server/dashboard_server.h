@@ -59,6 +59,8 @@ class DashboardServer {
 
   Catalog& catalog();
   EventHub& hub();
+  // CPU seconds spent so far answering requests and polling (what the dashboard takes from runs)
+  double busy_seconds() const;
 
  private:
   struct Impl;

@@ -45,7 +45,7 @@ add_executable(sigel_server_tests
 target_include_directories(sigel_server_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(sigel_server_tests PRIVATE sigel_server sigel_options fmt::fmt PkgConfig::HTTPLIB GTest::gtest
                                                  GTest::gtest_main)
-target_compile_definitions(sigel_server_tests PRIVATE SIGEL_CLI="$<TARGET_FILE:sigel>")
+target_compile_definitions(sigel_server_tests PRIVATE SIGEL_CLI="$<TARGET_FILE:sigel>" SIGEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(sigel_server_tests sigel)
 gtest_discover_tests(sigel_server_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 

@@ -263,7 +263,7 @@ void BenchServe(const BenchServeOptions& o) {
   };
   fmt::print("digest {} both ways\n", digest);
   fmt::print("median wall: without {:.3f} s, with {:.3f} s: {:+.2f} % (other load on the machine swings this)\n",
-             median(without), median(with), 100.0 * median(ratios));
+             median(without), median(with), 100.0 * (median(with) / median(without) - 1.0));
   fmt::print("median process CPU: {:+.2f} % (the client's threads included)\n", 100.0 * median(cpu_ratios));
   // what the server's request handlers, event streams and poller take from the run, measured on
   // their own threads: the run's slowdown when every core is busy, none when one is free

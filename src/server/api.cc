@@ -646,10 +646,15 @@ json Schema() {
           {"instructions", instructions}};
 }
 
-json Check(const ApiRequest& r) {
+json Check(const Catalog& catalog, const ApiRequest& r) {
   const json body = ParseBody(r, false);
   const std::string text = StringField(body, "toml", true);
   const config::Experiment e = ParseChecked(text);
+  try {
+    catalog.CheckReads(e);
+  } catch (const ApiError& error) {
+    throw ApiError(error.status(), error.what(), error.field(), FindKeyLine(text, error.field()));
+  }
   try {
     const sim::Robot robot = sim::Robot::Load(e.robot, e.simulation.timestep);
     return {{"ok", true},
@@ -748,7 +753,7 @@ ApiResponse Api::Route(const ApiRequest& r) const {
   }
   if (n == 2 && s[1] == "check") {
     RequireMethod(r, "POST");
-    return Json(Check(r));
+    return Json(Check(catalog_, r));
   }
   if (n == 3 && s[1] == "programs" && s[2] == "check") {
     RequireMethod(r, "POST");

@@ -293,6 +293,21 @@ bool Catalog::Serves(const std::string& path) const {
   return false;
 }
 
+void Catalog::CheckReads(const config::Experiment& e) const {
+  const bool builtin = e.robot.model.find('/') == std::string::npos && e.robot.model.find('.') == std::string::npos;
+  if (!builtin && !Serves(e.robot.model)) {
+    throw ApiError(403,
+                   fmt::format("robot.model: {} is outside the folders this server serves; use a built-in robot, or "
+                               "put the model in the --experiments folder",
+                               e.robot.model),
+                   "robot.model");
+  }
+  if (!e.init.import.empty() && !Serves(e.init.import)) {
+    throw ApiError(403, fmt::format("init.import: {} is outside the folders this server serves", e.init.import),
+                   "init.import");
+  }
+}
+
 std::string Catalog::Create(const std::string& name, const std::string& toml, const std::vector<vm::Program>& seeds) {
   if (options_.experiments.empty()) {
     throw ApiError(403, "this server creates no experiments: start it with --experiments FOLDER");
@@ -307,10 +322,7 @@ std::string Catalog::Create(const std::string& name, const std::string& toml, co
   } catch (const InputError& error) {
     throw ApiError(400, error.what());
   }
-  if (!e.init.import.empty() && !Serves(e.init.import)) {
-    throw ApiError(403, fmt::format("init.import: {} is outside the folders this server serves", e.init.import),
-                   "init.import");
-  }
+  CheckReads(e);
   const std::lock_guard lock(create_mutex_);
   const fs::path dir = fs::path(options_.experiments) / name;
   if (fs::exists(dir) || Find(name)) throw ApiError(409, fmt::format("an experiment \"{}\" exists already", name));

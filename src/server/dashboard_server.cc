@@ -311,8 +311,8 @@ void DashboardServer::Start() {
   Impl& s = *impl_;
   s.listener = std::thread([&s] { s.http.listen_after_bind(); });
   s.poller = std::thread([&s] { s.Poll(); });
-  // listen_after_bind sets is_running once it accepts
-  while (!s.http.is_running() && s.listener.joinable()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  // listen_after_bind sets is_running once it accepts (bounded: it may have failed at once)
+  for (int i = 0; i < 5000 && !s.http.is_running(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
 }
 
 void DashboardServer::Wait() {

@@ -291,6 +291,11 @@ TEST_F(ApiTest, CheckValidatesAsSigelCheck) {
   const ApiResponse robot = Post("/api/check", json{{"toml", "[robot]\nmodel = \"no-such-robot\"\n"}}.dump());
   EXPECT_EQ(robot.status, 400);
   EXPECT_EQ(Body(robot)["field"], "robot.model");
+  // a model outside the served folders is not read
+  const ApiResponse outside = Post("/api/check", json{{"toml", "[robot]\nmodel = \"/etc/passwd.xml\"\n"}}.dump());
+  EXPECT_EQ(outside.status, 403);
+  EXPECT_EQ(Body(outside)["field"], "robot.model");
+  EXPECT_EQ(Body(outside)["line"], 2);
   EXPECT_EQ(Post("/api/check", "{\"toml\": ").status, 400);
   EXPECT_EQ(Post("/api/check", "[1]").status, 400);
   EXPECT_EQ(Post("/api/check", "{}").status, 400);

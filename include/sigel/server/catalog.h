@@ -118,6 +118,9 @@ class Catalog {
 
   // is `path` inside one of the served folders?
   bool Serves(const std::string& path) const;
+  // throws ApiError 403 when an experiment given to the server would make it read a file outside
+  // its folders (a robot model path, an [init] import); built-in robot names are fine
+  void CheckReads(const config::Experiment& e) const;
   const std::string& experiments_folder() const { return options_.experiments; }
 
  private:

@@ -114,6 +114,7 @@ target_link_libraries(sigel_experiment PUBLIC sigel_config sigel_store sigel_evo
 # --- server: the dashboard's HTTP server and JSON API (sigel serve) -----------------
 add_library(sigel_server
   src/server/event_hub.cc
+  src/server/served_experiment.cc
   src/server/catalog.cc
   src/server/scene_export.cc
   src/server/static_files.cc

@@ -1,17 +1,10 @@
 #include "sigel/server/catalog.h"
 
-#include <fcntl.h>
-#include <sys/file.h>
-#include <sys/stat.h>
-#include <sys/sysmacros.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <regex>
-#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -22,94 +15,11 @@
 #include "sigel/common/error.h"
 #include "sigel/config/experiment.h"
 #include "sigel/server/api_error.h"
-#include "sigel/sim/robot.h"
 #include "sigel/vm/program_text.h"
 
 namespace sigel::server {
 
 namespace fs = std::filesystem;
-
-std::string_view StatusName(Status status) {
-  switch (status) {
-    case Status::kNew:
-      return "new";
-    case Status::kRunning:
-      return "running";
-    case Status::kStopped:
-      return "stopped";
-    case Status::kFinished:
-      return "finished";
-  }
-  return "new";
-}
-
-bool LockedElsewhere(const std::string& dir) {
-  const std::string file = (fs::path(dir) / "sigel.lock").string();
-  struct stat st {};
-  if (::stat(file.c_str(), &st) != 0) return false;
-  // /proc/locks names every flock by device and inode, so nobody's lock is disturbed by asking
-  std::ifstream locks("/proc/locks");
-  if (locks) {
-    const std::string wanted = fmt::format("{:02x}:{:02x}:{}", major(st.st_dev), minor(st.st_dev), st.st_ino);
-    std::string line;
-    while (std::getline(locks, line)) {
-      if (line.find("->") != std::string::npos || line.find("FLOCK") == std::string::npos) continue;
-      std::istringstream fields(line);
-      std::string field;
-      std::vector<std::string> all;
-      while (fields >> field) all.push_back(field);
-      if (all.size() >= 6 && all[5] == wanted) {
-        // our own process's lock is a run of this server, reported as such by the caller
-        return all[4] != std::to_string(::getpid());
-      }
-    }
-    return false;
-  }
-  // without /proc: try the lock for an instant
-  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return false;
-  const bool held = ::flock(fd, LOCK_EX | LOCK_NB) != 0;
-  if (!held) ::flock(fd, LOCK_UN);
-  ::close(fd);
-  return held;
-}
-
-// --- one served experiment ---------------------------------------------------------
-
-ServedExperiment::ServedExperiment(std::string id, std::string dir, bool writable)
-    : id_(std::move(id)), dir_(std::move(dir)), writable_(writable) {}
-
-ServedExperiment::~ServedExperiment() {
-  stop_.RequestStop();
-  const std::lock_guard run_lock(run_mutex_);
-  if (thread_.joinable()) thread_.join();
-}
-
-std::string ServedExperiment::last_error() const {
-  const std::lock_guard lock(seen_mutex_);
-  return last_error_;
-}
-
-const experiment::OutputFolder& ServedExperiment::Folder() const {
-  if (!reader_) reader_.emplace(experiment::OutputFolder::Open(dir_, false));
-  return *reader_;
-}
-
-std::shared_ptr<const sim::Robot> ServedExperiment::Robot() const {
-  const config::Experiment e = Read([](const experiment::OutputFolder& f) { return f.experiment(); });
-  const std::lock_guard lock(robot_mutex_);
-  if (!robot_) robot_ = std::make_shared<const sim::Robot>(sim::Robot::Load(e.robot, e.simulation.timestep));
-  return robot_;
-}
-
-Status ServedExperiment::CurrentStatus() const {
-  if (running_here() || LockedElsewhere(dir_)) return Status::kRunning;
-  const std::vector<store::RunRecord> runs = Read([](const experiment::OutputFolder& f) { return f.Runs(); });
-  const bool any = std::any_of(runs.begin(), runs.end(), [](const store::RunRecord& r) { return r.generation >= 0; });
-  const bool all = std::all_of(runs.begin(), runs.end(), [](const store::RunRecord& r) { return r.finished; });
-  if (all) return Status::kFinished;
-  return any ? Status::kStopped : Status::kNew;
-}
 
 // pushes the generations of a run of this server as they are stored
 class LiveObserver final : public experiment::Observer {

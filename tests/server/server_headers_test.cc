@@ -5,6 +5,7 @@
 #include "sigel/server/dashboard_server.h"
 #include "sigel/server/event_hub.h"
 #include "sigel/server/scene_export.h"
+#include "sigel/server/served_experiment.h"
 #include "sigel/server/static_files.h"
 
 #ifdef mjVERSION_HEADER

@@ -19,72 +19,10 @@
 #include "sigel/experiment/output_folder.h"
 #include "sigel/experiment/stop_token.h"
 #include "sigel/server/event_hub.h"
+#include "sigel/server/served_experiment.h"
 #include "sigel/vm/program.h"
 
-namespace sigel::sim {
-class Robot;
-}
-
 namespace sigel::server {
-
-enum class Status { kNew, kRunning, kStopped, kFinished };
-std::string_view StatusName(Status status);
-
-// the file that marks an output folder as created by a dashboard (and so writable by one)
-inline constexpr const char* kCreatedMarker = "dashboard-created";
-
-// is DIR's store lock held by another process (a sigel run or resume elsewhere)?
-bool LockedElsewhere(const std::string& dir);
-
-class ServedExperiment {
- public:
-  ServedExperiment(std::string id, std::string dir, bool writable);
-  ~ServedExperiment();
-  ServedExperiment(const ServedExperiment&) = delete;
-  ServedExperiment& operator=(const ServedExperiment&) = delete;
-
-  const std::string& id() const { return id_; }
-  const std::string& dir() const { return dir_; }
-  bool writable() const { return writable_; }
-  bool running_here() const { return running_.load(); }
-  // the message of the last run of this server that failed, or empty
-  std::string last_error() const;
-
-  // calls f(folder) with the folder opened read-only (once, then kept), one caller at a time
-  template <class F>
-  auto Read(F&& f) const {
-    const std::lock_guard lock(mutex_);
-    return f(Folder());
-  }
-  // the experiment's robot, loaded once (for replays)
-  std::shared_ptr<const sim::Robot> Robot() const;
-
-  // the status as of now: runs of this server, the folder's lock, the stored runs
-  Status CurrentStatus() const;
-
- private:
-  friend class Catalog;
-  friend class LiveObserver;
-  const experiment::OutputFolder& Folder() const;
-
-  std::string id_;
-  std::string dir_;
-  bool writable_;
-  mutable std::mutex mutex_;
-  mutable std::optional<experiment::OutputFolder> reader_;
-  mutable std::mutex robot_mutex_;
-  mutable std::shared_ptr<const sim::Robot> robot_;
-  // a run of this server; run_mutex_ orders starting, stopping and joining it
-  std::mutex run_mutex_;
-  std::thread thread_;
-  experiment::StopSource stop_;
-  std::atomic<bool> running_{false};
-  // what the poller and the observer last published
-  mutable std::mutex seen_mutex_;
-  std::map<int, int> seen_generation_;
-  std::optional<Status> seen_status_;
-  std::string last_error_;
-};
 
 struct CatalogOptions {
   std::vector<std::string> dirs;  // output folders, or folders holding output folders

@@ -74,6 +74,7 @@ import_fraction = 0.25
     assert.equal(await page.locator('#fitness-chart').getAttribute('data-series'), '2');
     await page.locator('#live.on').waitFor();
     await screenshot(page, 'watch');
+    assert.doesNotMatch(await page.locator('#view').innerText(), /\bnull\b|undefined|NaN/);
     await screenshot(page, 'fitness-curves', { element: '#fitness-card' });
     assert.deepEqual(page.errors, []);
   });
@@ -133,6 +134,7 @@ import_fraction = 0.25
     assert.equal(res.status, 200);
     assert.match(await res.text(), /MOVE|SENSE|LOAD|ADD|COPY/);
     await screenshot(page, 'individual', { fullPage: true });
+    assert.doesNotMatch(await page.locator('#view').innerText(), /\bnull\b|undefined|NaN/);
     assert.deepEqual(page.errors, []);
   });
 
@@ -292,6 +294,7 @@ import_fraction = 0.25
     await page.waitForFunction(() => Number(document.querySelector('#fitness-chart')?.dataset.points) >= 41);
     assert.match(await page.locator('#runs tbody').innerText(), /finished/);
     await screenshot(page, 'experiment', { fullPage: true });
+    assert.doesNotMatch(await page.locator('#view').innerText(), /\bnull\b|undefined|NaN/);
 
     // the same experiment by the CLI
     const cliDir = join(tmp, 'steered-cli');

@@ -160,13 +160,13 @@ export async function experimentView(root, params, id) {
   const runsBody = h('tbody');
 
   function drawHead() {
-    clear(head).append(
+    clear(head).append(...[
       h('div', { class: 'title-row' },
         h('h2', {}, e.id, ' ', statusBadge(e.status)),
         h('div', { class: 'actions' }, e.writable ? controlButtons(e, reload) : null)),
       e.error ? h('div', { class: 'run-error', id: 'run-error' }, `The last run failed: ${e.error}`) : null,
       h('p', { class: 'meta' }, `robot ${e.robot} · ${e.runs} run${e.runs === 1 ? '' : 's'} · generation ${e.generation ?? '–'} of ${e.generations} · best ${fmt(e.best, 4)}`,
-        e.status === 'running' && e.eta_s != null ? ` · ETA ${fmtDuration(e.eta_s)}` : '', ' · ', h('span', { class: 'mono' }, e.dir)));
+        e.status === 'running' && e.eta_s != null ? ` · ETA ${fmtDuration(e.eta_s)}` : '', ' · ', h('span', { class: 'mono' }, e.dir))].filter(Boolean));
     clear(runsBody);
     for (const r of e.runs_detail) {
       runsBody.append(h('tr', { 'data-run': r.run },

@@ -4,9 +4,11 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <limits>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <regex>
 #include <set>
@@ -646,6 +648,32 @@ json Schema() {
           {"instructions", instructions}};
 }
 
+// "NAME (A actuators, S sensor channels); start: ..." of the experiment's robot, loaded as sigel
+// check loads it; remembered for the same robot settings and model file, since a form checks often
+std::string RobotSummary(const config::Experiment& e) {
+  std::string key = fmt::format("{}", e.simulation.timestep);
+  for (const auto& [k, v] : config::ExperimentParameters(e)) {
+    if (k.rfind("robot.", 0) == 0) key += fmt::format("|{}={}", k, v);
+  }
+  std::error_code ec;
+  const auto changed = std::filesystem::last_write_time(sim::ResolveRobotPath(e.robot.model), ec);
+  if (!ec) key += fmt::format("|{}", changed.time_since_epoch().count());
+  static std::mutex mutex;
+  static std::map<std::string, std::string> known;
+  {
+    const std::lock_guard lock(mutex);
+    if (auto it = known.find(key); it != known.end()) return it->second;
+  }
+  const sim::Robot robot = sim::Robot::Load(e.robot, e.simulation.timestep);
+  std::string summary =
+      fmt::format("{} ({} actuators, {} sensor channels); start: {}", robot.name(), robot.actuators().size(),
+                  robot.channels().size(), sim::DescribeSettle(robot.settle()));
+  const std::lock_guard lock(mutex);
+  if (known.size() >= 64) known.clear();
+  known[key] = summary;
+  return summary;
+}
+
 json Check(const Catalog& catalog, const ApiRequest& r) {
   const json body = ParseBody(r, false);
   const std::string text = StringField(body, "toml", true);
@@ -656,12 +684,9 @@ json Check(const Catalog& catalog, const ApiRequest& r) {
     throw ApiError(error.status(), error.what(), error.field(), FindKeyLine(text, error.field()));
   }
   try {
-    const sim::Robot robot = sim::Robot::Load(e.robot, e.simulation.timestep);
     return {{"ok", true},
-            {"summary", fmt::format("experiment \"{}\", {} run(s), robot {} ({} actuators, {} sensor channels), "
-                                    "fitness {}; start: {}",
-                                    e.name, e.runs, robot.name(), robot.actuators().size(), robot.channels().size(),
-                                    sim::FitnessName(e.fitness.function), sim::DescribeSettle(robot.settle()))}};
+            {"summary", fmt::format("experiment \"{}\", {} run(s), robot {}, fitness {}", e.name, e.runs,
+                                    RobotSummary(e), sim::FitnessName(e.fitness.function))}};
   } catch (const InputError& error) {
     throw ApiError(400, error.what(), "robot.model", FindKeyLine(text, "robot.model"));
   }

@@ -22,6 +22,9 @@ find_package(toml11 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(OpenGL REQUIRED COMPONENTS EGL)
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 if(SIGEL_WITH_MPI)
   find_package(MPI COMPONENTS C)
 endif()
@@ -113,7 +116,7 @@ target_include_directories(sigel_store PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(sigel_store PUBLIC sigel_evo SQLite::SQLite3 PRIVATE sigel_options fmt::fmt)
 
 # --- config: experiment files ------------------------------------------------
-add_library(sigel_config src/config/experiment.cc)
+add_library(sigel_config src/config/experiment.cc src/config/experiment_keys.cc)
 target_include_directories(sigel_config PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(sigel_config PUBLIC sigel_sim sigel_evo PRIVATE sigel_options fmt::fmt toml11::toml11)
 
@@ -126,6 +129,21 @@ target_link_libraries(sigel_experiment PUBLIC sigel_config sigel_store sigel_evo
 add_library(sigel_export src/export/c_controller.cc)
 target_include_directories(sigel_export PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(sigel_export PUBLIC sigel_vm PRIVATE sigel_sim sigel_common sigel_options fmt::fmt)
+
+# --- server: the dashboard's HTTP server and JSON API (sigel serve) -----------------
+add_library(sigel_server
+  src/server/event_hub.cc
+  src/server/served_experiment.cc
+  src/server/catalog.cc
+  src/server/scene_export.cc
+  src/server/static_files.cc
+  src/server/api.cc
+  src/server/dashboard_server.cc)
+target_include_directories(sigel_server PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(sigel_server PUBLIC sigel_experiment nlohmann_json::nlohmann_json
+                                   PRIVATE sigel_render sigel_options fmt::fmt PkgConfig::HTTPLIB)
+# the front end's build output (target sigel_web), the default of sigel serve --web
+set(SIGEL_WEB_DIR "${PROJECT_BINARY_DIR}/web" CACHE PATH "Folder of the built dashboard front end")
 
 # --- bench workloads: shared by `sigel bench` and the Google Benchmark suite ----
 add_library(sigel_bench_workload bench/vm_workload.cc bench/eval_workload.cc)
@@ -141,9 +159,42 @@ add_executable(sigel
   apps/sigel/progress_observer.cc
   apps/sigel/report_command.cc
   apps/sigel/bench_commands.cc
-  apps/sigel/render_command.cc)
+  apps/sigel/render_command.cc
+  apps/sigel/serve_command.cc)
 target_include_directories(sigel PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(sigel PRIVATE sigel_vm sigel_sim sigel_eval sigel_evo sigel_store sigel_config sigel_experiment sigel_export sigel_render nlohmann_json::nlohmann_json sigel_bench_workload sigel_options fmt::fmt CLI11::CLI11)
+target_link_libraries(sigel PRIVATE sigel_vm sigel_sim sigel_eval sigel_evo sigel_store sigel_config sigel_experiment sigel_export sigel_render nlohmann_json::nlohmann_json sigel_bench_workload sigel_options fmt::fmt CLI11::CLI11
+                            sigel_server PkgConfig::HTTPLIB)
+set_source_files_properties(apps/sigel/serve_command.cc PROPERTIES COMPILE_DEFINITIONS SIGEL_WEB_DIR="${SIGEL_WEB_DIR}")
+
+# --- web: the dashboard's front end (web/), bundled by esbuild into the build tree ----------
+# `npm ci` installs web/package-lock.json's packages into the build tree (registry only at build
+# time; nothing at run time); `sigel serve` serves SIGEL_WEB_DIR.
+option(SIGEL_BUILD_WEB "Build the dashboard's front end (needs node and npm)" ON)
+if(NOT DEFINED SIGEL_WEB_DIR)  # the server's section defines it (a cache path)
+  set(SIGEL_WEB_DIR "${CMAKE_BINARY_DIR}/web")
+endif()
+set(SIGEL_WEB_NODE_DIR "${CMAKE_BINARY_DIR}/web-npm")
+if(SIGEL_BUILD_WEB)
+  find_program(SIGEL_NODE node REQUIRED)
+  find_program(SIGEL_NPM npm REQUIRED)
+  file(GLOB SIGEL_WEB_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/web/src/*)
+  add_custom_command(
+    OUTPUT ${SIGEL_WEB_NODE_DIR}/npm-ci.stamp
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${SIGEL_WEB_NODE_DIR}
+    COMMAND ${CMAKE_COMMAND} -E copy ${PROJECT_SOURCE_DIR}/web/package.json ${PROJECT_SOURCE_DIR}/web/package-lock.json ${SIGEL_WEB_NODE_DIR}/
+    COMMAND ${SIGEL_NPM} ci --prefix ${SIGEL_WEB_NODE_DIR} --no-audit --no-fund --prefer-offline --loglevel=error
+    COMMAND ${CMAKE_COMMAND} -E touch ${SIGEL_WEB_NODE_DIR}/npm-ci.stamp
+    DEPENDS ${PROJECT_SOURCE_DIR}/web/package.json ${PROJECT_SOURCE_DIR}/web/package-lock.json
+    COMMENT "npm ci (the dashboard's packages)"
+    VERBATIM)
+  add_custom_command(
+    OUTPUT ${SIGEL_WEB_DIR}/index.html ${SIGEL_WEB_DIR}/assets/main.js ${SIGEL_WEB_DIR}/assets/main.css
+    COMMAND ${SIGEL_NODE} ${PROJECT_SOURCE_DIR}/web/build.mjs ${SIGEL_WEB_DIR} ${SIGEL_WEB_NODE_DIR}/node_modules
+    DEPENDS ${SIGEL_WEB_NODE_DIR}/npm-ci.stamp ${PROJECT_SOURCE_DIR}/web/build.mjs ${SIGEL_WEB_SOURCES}
+    COMMENT "esbuild: the dashboard -> ${SIGEL_WEB_DIR}"
+    VERBATIM)
+  add_custom_target(sigel_web ALL DEPENDS ${SIGEL_WEB_DIR}/index.html)
+endif()
 
 if(SIGEL_BUILD_TESTS)
   enable_testing()

@@ -16,6 +16,7 @@ add_executable(sigel_tests
   sim/fitness_test.cc
   sim/shared_models_test.cc
   config/experiment_test.cc
+  config/experiment_keys_test.cc
   eval/thread_evaluator_test.cc
   eval/cached_evaluator_test.cc
   evo/variation_test.cc
@@ -33,6 +34,21 @@ target_link_libraries(sigel_tests PRIVATE sigel_vm sigel_sim sigel_eval sigel_ev
 target_compile_definitions(sigel_tests PRIVATE SIGEL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                                SIGEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(sigel_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# the dashboard server: its own binary, linked with httplib, and it runs the sigel CLI for digests
+add_executable(sigel_server_tests
+  server/server_headers_test.cc
+  server/event_hub_test.cc
+  server/static_files_test.cc
+  server/scene_export_test.cc
+  server/api_test.cc
+  server/dashboard_server_test.cc)
+target_include_directories(sigel_server_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(sigel_server_tests PRIVATE sigel_server sigel_options fmt::fmt PkgConfig::HTTPLIB GTest::gtest
+                                                 GTest::gtest_main)
+target_compile_definitions(sigel_server_tests PRIVATE SIGEL_CLI="$<TARGET_FILE:sigel>" SIGEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(sigel_server_tests sigel)
+gtest_discover_tests(sigel_server_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # its own binary: it replaces the global operator new to count allocations
 add_executable(sigel_alloc_tests sim/episode_alloc_test.cc)
@@ -66,6 +82,8 @@ add_test(NAME sigel_bad_inputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/bad
 add_test(NAME sigel_render COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/render_test.sh $<TARGET_FILE:sigel>
                                    ${PROJECT_SOURCE_DIR})
 set_tests_properties(sigel_render PROPERTIES TIMEOUT 600)
+add_test(NAME sigel_serve COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/serve_test.sh $<TARGET_FILE:sigel>)
+set_tests_properties(sigel_serve PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 add_test(NAME sigel_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/resume_test.sh $<TARGET_FILE:sigel>)
 set_tests_properties(sigel_resume PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
@@ -76,4 +94,14 @@ set_tests_properties(sigel_faults PROPERTIES TIMEOUT 900)
 if(SIGEL_WITH_MPI AND MPI_C_FOUND)
   add_test(NAME sigel_mpi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/mpi_test.sh $<TARGET_FILE:sigel>)
   set_tests_properties(sigel_mpi PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+endif()
+
+# the dashboard in a real headless browser (Debian's chromium, playwright-core from npm), against
+# the real `sigel serve` and CLI; screenshots in test-artifacts/web/
+if(SIGEL_BUILD_WEB)
+  add_test(NAME sigel_web
+           COMMAND ${CMAKE_COMMAND} -E env SIGEL_BIN=$<TARGET_FILE:sigel> SIGEL_WEB_NODE_MODULES=${SIGEL_WEB_NODE_DIR}/node_modules
+                   SIGEL_WEB_ARTIFACTS=${CMAKE_BINARY_DIR}/test-artifacts/web
+                   ${SIGEL_NODE} --test --test-reporter=spec ${CMAKE_CURRENT_SOURCE_DIR}/web/dashboard.test.mjs)
+  set_tests_properties(sigel_web PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 endif()

@@ -31,4 +31,7 @@ void AddRenderCommand(CLI::App& app);
 // sigel bench vm | eval | evolve | schedule
 void AddBenchCommands(CLI::App& app);
 
+// sigel serve (the dashboard), and sigel bench serve (its cost to a run); after AddBenchCommands
+void AddServeCommands(CLI::App& app);
+
 }  // namespace sigel::app

@@ -25,6 +25,7 @@ int Main(int argc, char** argv) {
   sigel::app::AddReportCommand(app);
   sigel::app::AddBenchCommands(app);
   sigel::app::AddRenderCommand(app);
+  sigel::app::AddServeCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -26,14 +26,15 @@ class Trajectory {
   // VM saw during that step and the controls applied in it
   const std::vector<double>& sensors() const { return step_sensors_; }
   const std::vector<double>& controls() const { return step_controls_; }
-  // simulated time of each frame, s
-  const std::vector<double>& frame_times() const { return frame_time_; }
   // per frame and body (world excluded): x y z, then the quaternion w x y z
   const std::vector<double>& poses() const { return poses_; }
   // per frame: the model's nq joint positions, from which mj_kinematics rebuilds the whole pose
   const std::vector<double>& qpos() const { return qpos_; }
   // per frame and mocap body: x y z, then the quaternion w x y z (empty without mocap bodies)
   const std::vector<double>& mocap() const { return mocap_; }
+  // simulated time of each frame and of each traced row, s
+  const std::vector<double>& frame_times() const { return frame_time_; }
+  const std::vector<double>& step_times() const { return step_time_; }
 
   // JSON: robot, timestep, bodies, frames [{t, pos: [[x,y,z]...], quat: [[w,x,y,z]...], qpos: [...]}],
   // trace

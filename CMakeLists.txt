@@ -142,6 +142,11 @@ add_library(sigel_server
 target_include_directories(sigel_server PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(sigel_server PUBLIC sigel_experiment nlohmann_json::nlohmann_json
                                    PRIVATE sigel_render sigel_options fmt::fmt PkgConfig::HTTPLIB)
+# GCC 12 reports a false "may be used uninitialized" inside libstdc++'s <regex> at -O1 with the
+# sanitizers (the asan preset); the server's own code is still checked by every other warning
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(sigel_server PRIVATE -Wno-maybe-uninitialized)
+endif()
 # the front end's build output (target sigel_web), the default of sigel serve --web
 set(SIGEL_WEB_DIR "${PROJECT_BINARY_DIR}/web" CACHE PATH "Folder of the built dashboard front end")
 

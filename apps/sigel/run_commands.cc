@@ -311,7 +311,8 @@ void AddRunCommands(CLI::App& app) {
   status_cmd->callback([status_dir, status_json] { Status(*status_dir, *status_json); });
 
   auto ex = std::make_shared<ExportOptions>();
-  CLI::App* export_cmd = app.add_subcommand("export", "print programs of an output folder (default: --best)");
+  CLI::App* export_cmd = app.add_subcommand(
+      "export", "print programs of an output folder (default: --best), or write one as a C controller (--format c)");
   export_cmd->add_option("source", ex->dir, "output folder of sigel run (or, with --format c, a program file)")
       ->required();
   export_cmd->add_flag("--best", ex->best, "the best program of all runs (or of --run)");

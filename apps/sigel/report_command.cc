@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -15,6 +14,7 @@
 
 #include "apps/sigel/commands.h"
 #include "sigel/common/error.h"
+#include "sigel/common/text_file.h"
 #include "sigel/config/experiment.h"
 #include "sigel/store/store.h"
 #include "sigel/vm/effective_code.h"
@@ -223,7 +223,7 @@ void Report(const ReportOptions& o) {
     const std::string svg = Chart(l);
     html += svg;
     const std::string svg_file = fmt::format("{}-{}.svg", stem, e + 1);
-    std::ofstream(svg_file) << svg;
+    WriteTextFile(svg_file, svg);
     html += fmt::format("<p>Chart also in <code>{}</code>.</p>\n", Escape(svg_file));
 
     // best per run and when it was first reached
@@ -268,11 +268,9 @@ void Report(const ReportOptions& o) {
     html += "</pre>\n";
   }
   html += "</body></html>\n";
-  std::ofstream file(o.out);
-  file << html;
-  if (!file) throw InputError(fmt::format("{}: cannot write the report", o.out));
-  std::ofstream(stem + "-runs.csv") << csv_runs;
-  std::ofstream(stem + "-across-runs.csv") << csv_across;
+  WriteTextFile(o.out, html);
+  WriteTextFile(stem + "-runs.csv", csv_runs);
+  WriteTextFile(stem + "-across-runs.csv", csv_across);
   fmt::print("report: {} ({} experiment(s)); charts {}-N.svg; statistics {}-runs.csv, {}-across-runs.csv\n", o.out,
              all.size(), stem, stem, stem);
 }

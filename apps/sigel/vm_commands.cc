@@ -2,7 +2,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <fstream>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -14,6 +13,7 @@
 #include "apps/sigel/commands.h"
 #include "sigel/common/error.h"
 #include "sigel/common/rng.h"
+#include "sigel/common/text_file.h"
 #include "sigel/vm/controller_def.h"
 #include "sigel/vm/decoded_program.h"
 #include "sigel/vm/effective_code.h"
@@ -113,9 +113,7 @@ void GenerateProgram(const GenerateOptions& o) {
     return;
   }
   const std::vector<std::uint8_t> bytes = vm::EncodeProgram(program);
-  std::ofstream file(o.binary_out, std::ios::binary);
-  file.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-  if (!file) throw InputError(fmt::format("{}: cannot write", o.binary_out));
+  WriteTextFile(o.binary_out, std::string(bytes.begin(), bytes.end()));
 }
 
 }  // namespace

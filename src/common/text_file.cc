@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 
 #include <fmt/format.h>
 
@@ -45,6 +46,15 @@ std::string ReadTextFile(const std::string& path, std::string_view what) {
 void WriteTextFile(const std::string& path, const std::string& text) {
   namespace fs = std::filesystem;
   const fs::path target(path);
+  {
+    const std::string name = target.filename().string();
+    char magic[16] = {};
+    std::ifstream existing(path, std::ios::binary);
+    const bool database = existing.read(magic, sizeof magic) && std::string_view(magic, 15) == "SQLite format 3";
+    if (database || name == "sigel.lock" || name.ends_with(".db-wal") || name.ends_with(".db-shm")) {
+      throw InputError(fmt::format("{}: is a database or a store's file; sigel writes no output over it", path));
+    }
+  }
   const fs::path temporary = target.parent_path() / fmt::format(".{}.{}.tmp", target.filename().string(), ::getpid());
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);

@@ -2,13 +2,13 @@
 
 #include <mujoco/mujoco.h>
 
-#include <fstream>
 #include <string>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "sigel/common/error.h"
+#include "sigel/common/text_file.h"
 
 namespace sigel::sim {
 
@@ -81,9 +81,7 @@ void Trajectory::WriteJson(const std::string& path) const {
     }
     j["trace"] = {{"sensors", channels}, {"actuators", actuators}, {"steps", steps}};
   }
-  std::ofstream out(path);
-  out << j.dump() << '\n';
-  if (!out) throw InputError(fmt::format("{}: cannot write the trajectory", path));
+  WriteTextFile(path, j.dump() + '\n');
 }
 
 }  // namespace sigel::sim

@@ -5,7 +5,7 @@
 set -uo pipefail
 # shellcheck source=tests/apps/lib.sh
 source "$(dirname "$0")/lib.sh"
-sigel="$1"
+sigel=$(realpath "$1")  # the cases run in another folder
 src="$2"
 bad="$src/tests/data/bad"
 tmp=$(mktemp -d)
@@ -17,6 +17,7 @@ mkfifo "$work/fifo"
 { printf 'a = '; head -c 20000 /dev/zero | tr '\0' '['; head -c 20000 /dev/zero | tr '\0' ']'; echo; } >"$work/deep.toml"
 mkdir -p "$work/fake"
 printf 'this is no database' >"$work/fake/sigel.db"
+printf 'SQLite format 3\000 and the rest of a database' >"$work/real.db"
 cd "$work" || exit 1
 
 cases=0

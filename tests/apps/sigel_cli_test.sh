@@ -118,6 +118,10 @@ check "status text" grep -q "^run 0: generation 2/2 (finished), best fitness" "$
 check "export names the best" grep -q "^# sigel best program of" "$tmp/best.txt"
 "$sigel" vm analyse "$tmp/best.txt" >/dev/null
 check "the exported program parses" test $? -eq 0
+# an output path onto the folder's own database is refused, and the database is intact
+"$sigel" report "$tmp/t1" --out "$tmp/t1/sigel.db" 2>"$tmp/err.txt"
+check "report --out onto the database is refused" grep -q "sigel.db: is a database or a store's file" "$tmp/err.txt"
+check "... and the database still opens" "$sigel" status "$tmp/t1" --json
 # the best as a C controller: it compiles as strict C99, from an output folder and from a file
 "$sigel" export "$tmp/t1" --best --format c --out "$tmp/c/hop.c" >"$tmp/cexport.txt" 2>&1
 check "export --format c needs an existing folder for --out" grep -q "c/hop.h: cannot write: No such file or directory" "$tmp/cexport.txt"

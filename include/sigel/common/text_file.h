@@ -19,7 +19,9 @@ void CheckInputFile(const std::string& path, std::string_view what, std::uintmax
 // CheckInputFile, then the whole file; InputError naming the path if it cannot be read
 std::string ReadTextFile(const std::string& path, std::string_view what = "text");
 
-// throws InputError naming the path if it cannot be written
+// throws InputError naming the path if it cannot be written, or if it is (a link to) a SQLite
+// database or a store's lock: an output path mistyped onto an output folder's sigel.db must not
+// destroy its results
 void WriteTextFile(const std::string& path, const std::string& text);
 
 }  // namespace sigel

@@ -125,6 +125,11 @@ add_library(sigel_experiment src/experiment/output_folder.cc src/experiment/run_
 target_include_directories(sigel_experiment PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(sigel_experiment PUBLIC sigel_config sigel_store sigel_evo sigel_eval PRIVATE sigel_options fmt::fmt)
 
+# --- stats: the statistical tests of sigel report -----------------------------------
+add_library(sigel_stats src/stats/mann_whitney.cc)
+target_include_directories(sigel_stats PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(sigel_stats PRIVATE sigel_options)
+
 # --- export: evolved programs as standalone C for real robots --------------------------
 add_library(sigel_export src/export/c_controller.cc)
 target_include_directories(sigel_export PUBLIC ${PROJECT_SOURCE_DIR}/include)
@@ -167,7 +172,7 @@ add_executable(sigel
   apps/sigel/render_command.cc
   apps/sigel/serve_command.cc)
 target_include_directories(sigel PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(sigel PRIVATE sigel_vm sigel_sim sigel_eval sigel_evo sigel_store sigel_config sigel_experiment sigel_export sigel_render nlohmann_json::nlohmann_json sigel_bench_workload sigel_options fmt::fmt CLI11::CLI11
+target_link_libraries(sigel PRIVATE sigel_vm sigel_sim sigel_eval sigel_evo sigel_store sigel_config sigel_experiment sigel_export sigel_stats sigel_render nlohmann_json::nlohmann_json sigel_bench_workload sigel_options fmt::fmt CLI11::CLI11
                             sigel_server PkgConfig::HTTPLIB)
 set_source_files_properties(apps/sigel/serve_command.cc PROPERTIES COMPILE_DEFINITIONS SIGEL_WEB_DIR="${SIGEL_WEB_DIR}")
 

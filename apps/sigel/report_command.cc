@@ -1,12 +1,16 @@
 // sigel report: one self-contained HTML page (and SVG and CSV files beside it) comparing one or
 // several experiments: parameters side by side, fitness curves with the standard error across
-// runs, the best fitness per run and when it was reached, and the best program, introns marked.
+// runs, the best fitness per run and when it was reached, the cost of each experiment, a
+// two-sided Mann-Whitney U test of the runs' best fitness for every pair of experiments, and the
+// best program, introns marked. The summary and the tests are also printed.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <fmt/format.h>
@@ -16,6 +20,7 @@
 #include "sigel/common/error.h"
 #include "sigel/common/text_file.h"
 #include "sigel/config/experiment.h"
+#include "sigel/stats/mann_whitney.h"
 #include "sigel/store/store.h"
 #include "sigel/vm/effective_code.h"
 #include "sigel/vm/program_text.h"
@@ -44,6 +49,64 @@ struct Loaded {
   int best_run = 0;
 };
 
+// each run's best fitness, the generation that first reached it, and what the runs cost
+struct Summary {
+  std::vector<double> best;  // per run with at least one generation
+  std::vector<int> reached;
+  double best_mean = 0.0, best_se = 0.0, reached_mean = 0.0;
+  std::int64_t evaluations = 0, cache_hits = 0, steps = 0;
+  double wall_seconds = 0.0;  // of the longest run: runs evolve side by side
+};
+
+std::pair<double, double> MeanAndSe(const std::vector<double>& v) {
+  if (v.empty()) return {0.0, 0.0};
+  const auto n = static_cast<double>(v.size());
+  double m = 0.0;
+  for (double x : v) m += x;
+  m /= n;
+  double var = 0.0;
+  for (double x : v) var += (x - m) * (x - m);
+  return {m, v.size() > 1 ? std::sqrt(var / (n - 1)) / std::sqrt(n) : 0.0};
+}
+
+Summary Summarise(const std::vector<std::vector<evo::GenerationStats>>& stats) {
+  Summary s;
+  std::vector<double> reached;
+  for (const auto& run : stats) {
+    if (run.empty()) continue;
+    double best = run.front().best;
+    int when = run.front().generation;
+    double wall = 0.0;
+    for (const evo::GenerationStats& g : run) {
+      if (g.best > best) {
+        best = g.best;
+        when = g.generation;
+      }
+      s.evaluations += g.evaluations;
+      s.cache_hits += g.cache_hits;
+      s.steps += g.simulated_steps;
+      wall += g.wall_seconds;
+    }
+    s.best.push_back(best);
+    s.reached.push_back(when);
+    reached.push_back(when);
+    s.wall_seconds = std::max(s.wall_seconds, wall);
+  }
+  std::tie(s.best_mean, s.best_se) = MeanAndSe(s.best);
+  s.reached_mean = MeanAndSe(reached).first;
+  return s;
+}
+
+std::string Cost(const Summary& s) {
+  return fmt::format(
+      "{} evaluations ({:.1f} % from the evaluation cache), {:.3g} simulated steps, {:.0f} s wall "
+      "time, {:.2f} evaluations/s",
+      s.evaluations,
+      s.evaluations > 0 ? 100.0 * static_cast<double>(s.cache_hits) / static_cast<double>(s.evaluations) : 0.0,
+      static_cast<double>(s.steps), s.wall_seconds,
+      s.wall_seconds > 0.0 ? static_cast<double>(s.evaluations) / s.wall_seconds : 0.0);
+}
+
 Band Across(const std::vector<std::vector<evo::GenerationStats>>& stats, double evo::GenerationStats::*field) {
   Band band;
   std::size_t generations = 0;
@@ -53,14 +116,9 @@ Band Across(const std::vector<std::vector<evo::GenerationStats>>& stats, double 
     for (const auto& run : stats) {
       if (g < run.size()) values.push_back(run[g].*field);
     }
-    double m = 0.0;
-    for (double v : values) m += v;
-    m /= static_cast<double>(values.size());
-    double var = 0.0;
-    for (double v : values) var += (v - m) * (v - m);
-    const auto n = static_cast<double>(values.size());
+    const auto [m, se] = MeanAndSe(values);
     band.mean.push_back(m);
-    band.se.push_back(values.size() > 1 ? std::sqrt(var / (n - 1)) / std::sqrt(n) : 0.0);
+    band.se.push_back(se);
   }
   return band;
 }
@@ -213,7 +271,10 @@ void Report(const ReportOptions& o) {
   }
   html += "</table>\n";
 
-  std::string csv_runs = "experiment,run,generation,best,mean,worst,evaluations,simulated_steps,wall_seconds\n";
+  std::vector<Summary> summaries;
+  for (const Loaded& l : all) summaries.push_back(Summarise(l.stats));
+  std::string csv_runs =
+      "experiment,run,generation,best,mean,worst,evaluations,cache_hits,simulated_steps,wall_seconds\n";
   std::string csv_across = "experiment,generation,runs,best_mean,best_se,mean_mean,mean_se\n";
   for (std::size_t e = 0; e < all.size(); ++e) {
     const Loaded& l = all[e];
@@ -227,28 +288,22 @@ void Report(const ReportOptions& o) {
     html += fmt::format("<p>Chart also in <code>{}</code>.</p>\n", Escape(svg_file));
 
     // best per run and when it was first reached
+    const Summary& sum = summaries[e];
     html += "<table><tr><th>run</th><th>generations</th><th>best fitness</th><th>reached in generation</th></tr>\n";
-    double sum = 0.0;
-    int counted = 0;
-    for (std::size_t r = 0; r < l.stats.size(); ++r) {
+    for (std::size_t r = 0, row = 0; r < l.stats.size(); ++r) {
       if (l.stats[r].empty()) continue;
-      double best = l.stats[r].front().best;
-      int when = l.stats[r].front().generation;
-      for (const evo::GenerationStats& s : l.stats[r]) {
-        if (s.best > best) {
-          best = s.best;
-          when = s.generation;
-        }
-        csv_runs += fmt::format("{},{},{},{:.17g},{:.17g},{:.17g},{},{},{:.6f}\n", l.experiment.name, r, s.generation,
-                                s.best, s.mean, s.worst, s.evaluations, s.simulated_steps, s.wall_seconds);
+      for (const evo::GenerationStats& g : l.stats[r]) {
+        csv_runs +=
+            fmt::format("{},{},{},{:.17g},{:.17g},{:.17g},{},{},{},{:.6f}\n", l.experiment.name, r, g.generation,
+                        g.best, g.mean, g.worst, g.evaluations, g.cache_hits, g.simulated_steps, g.wall_seconds);
       }
       html += fmt::format("<tr><td>{}</td><td>{}</td><td>{:.6f}</td><td>{}</td></tr>\n", r,
-                          l.stats[r].back().generation, best, when);
-      sum += best;
-      ++counted;
+                          l.stats[r].back().generation, sum.best[row], sum.reached[row]);
+      ++row;
     }
-    html += fmt::format("<tr><th>mean</th><th></th><th>{:.6f}</th><th></th></tr></table>\n",
-                        counted > 0 ? sum / counted : 0.0);
+    html += fmt::format("<tr><th>mean ± SE</th><th></th><th>{:.6f} ± {:.6f}</th><th>{:.1f}</th></tr></table>\n",
+                        sum.best_mean, sum.best_se, sum.reached_mean);
+    html += fmt::format("<p>{}</p>\n", Escape(Cost(sum)));
     for (std::size_t g = 0; g < l.best.mean.size(); ++g) {
       csv_across += fmt::format("{},{},{},{:.17g},{:.17g},{:.17g},{:.17g}\n", l.experiment.name, g, l.runs.size(),
                                 l.best.mean[g], l.best.se[g], l.mean.mean[g], l.mean.se[g]);
@@ -267,12 +322,52 @@ void Report(const ReportOptions& o) {
     }
     html += "</pre>\n";
   }
+  std::string printed;
+  for (std::size_t e = 0; e < all.size(); ++e) {
+    const Summary& sum = summaries[e];
+    printed +=
+        fmt::format("{}: {} run(s), best {:.4f} ± {:.4f} (mean ± SE), reached in generation {:.1f} on average; {}\n",
+                    all[e].experiment.name, sum.best.size(), sum.best_mean, sum.best_se, sum.reached_mean, Cost(sum));
+  }
+
+  // every pair of experiments: is one's best fitness per run higher than the other's?
+  std::string csv_tests = "first,second,first_runs,second_runs,first_mean,second_mean,u,p,exact\n";
+  if (all.size() > 1) {
+    html +=
+        "<h2>Comparisons</h2>\n<p>Two-sided Mann-Whitney U test of the best fitness per run (U counts the pairs of "
+        "runs in which the first experiment's run is better, a tie counting one half).</p>\n"
+        "<table><tr><th>first</th><th>second</th><th>best (mean ± SE)</th><th>U</th><th>p</th><th>higher</th></tr>\n";
+  }
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    for (std::size_t j = i + 1; j < all.size(); ++j) {
+      const Summary& a = summaries[i];
+      const Summary& b = summaries[j];
+      if (a.best.empty() || b.best.empty()) continue;
+      const stats::MannWhitneyResult t = stats::MannWhitneyU(a.best, b.best);
+      const std::string& an = all[i].experiment.name;
+      const std::string& bn = all[j].experiment.name;
+      const std::string higher = a.best_mean == b.best_mean ? "neither" : a.best_mean > b.best_mean ? an : bn;
+      const std::string method = t.exact ? "exact" : "normal approximation";
+      html += fmt::format(
+          "<tr><td>{}</td><td>{}</td><td>{:.4f} ± {:.4f} vs {:.4f} ± {:.4f}</td><td>{:g}</td><td>{:.4f} ({})</td>"
+          "<td>{}</td></tr>\n",
+          Escape(an), Escape(bn), a.best_mean, a.best_se, b.best_mean, b.best_se, t.u, t.p, method, Escape(higher));
+      printed +=
+          fmt::format("{} vs {}: best {:.4f} ± {:.4f} vs {:.4f} ± {:.4f}, U = {:g}, p = {:.4f} ({}); higher: {}\n", an,
+                      bn, a.best_mean, a.best_se, b.best_mean, b.best_se, t.u, t.p, method, higher);
+      csv_tests += fmt::format("{},{},{},{},{:.17g},{:.17g},{:g},{:.17g},{}\n", an, bn, a.best.size(), b.best.size(),
+                               a.best_mean, b.best_mean, t.u, t.p, t.exact);
+    }
+  }
+  if (all.size() > 1) html += "</table>\n";
   html += "</body></html>\n";
   WriteTextFile(o.out, html);
+  if (all.size() > 1) WriteTextFile(stem + "-tests.csv", csv_tests);
   WriteTextFile(stem + "-runs.csv", csv_runs);
   WriteTextFile(stem + "-across-runs.csv", csv_across);
-  fmt::print("report: {} ({} experiment(s)); charts {}-N.svg; statistics {}-runs.csv, {}-across-runs.csv\n", o.out,
-             all.size(), stem, stem, stem);
+  fmt::print("{}", printed);
+  fmt::print("report: {} ({} experiment(s)); charts {}-N.svg; statistics {}-runs.csv, {}-across-runs.csv{}\n", o.out,
+             all.size(), stem, stem, stem, all.size() > 1 ? fmt::format(", tests {}-tests.csv", stem) : "");
 }
 
 }  // namespace

@@ -180,6 +180,12 @@ check "report marks introns of the best program" grep -q "Best program" "$tmp/re
 check "report writes the charts as SVG files" test -s "$tmp/rep/report-1.svg"
 check "report writes the across-runs statistics (t1: generations 0-1, seeded: 0)" test "$(wc -l <"$tmp/rep/report-across-runs.csv")" -eq 4
 check "across-runs CSV has mean and standard error columns" grep -q "^experiment,generation,runs,best_mean,best_se,mean_mean,mean_se$" "$tmp/rep/report-across-runs.csv"
+"$sigel" report "$tmp/t1" "$tmp/seeded" --out "$tmp/rep/report.html" >"$tmp/rep/printed.txt"
+check "report prints each experiment's best (mean ± SE) and its cost" grep -Eq "^tiny: [0-9]+ run\(s\), best [0-9.]+ ± [0-9.]+ \(mean ± SE\), reached in generation [0-9.]+ on average; [0-9]+ evaluations \([0-9.]+ % from the evaluation cache\)" "$tmp/rep/printed.txt"
+check "report prints the Mann-Whitney test of the pair" grep -Eq "^tiny vs seeded: best .*, U = [0-9.]+, p = [0-9.]+ \(exact\); higher: " "$tmp/rep/printed.txt"
+check "report writes the tests as CSV" test "$(wc -l <"$tmp/rep/report-tests.csv")" -eq 2
+"$sigel" report "$tmp/t1" "$tmp/t1" --out "$tmp/rep/same.html" >"$tmp/rep/same.txt"
+check "an experiment against itself: U is half the pairs and p is 1" grep -Eq "^tiny vs tiny: .*, U = [0-9.]+, p = 1.0000 \(exact\); higher: neither$" "$tmp/rep/same.txt"
 
 # the paper's experiment 5 end to end, seeded with half its population from a small experiment 1 run
 sed 's|^import = .*|import = "'"$tmp"'/exp1"|' "$src/experiments/paper/exp5.toml" >"$tmp/exp5.toml"

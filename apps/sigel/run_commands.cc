@@ -49,6 +49,7 @@ constexpr const char* kThreadsHelp = "worker threads, 1..1024 (default 0: every 
 struct RunnerOptions {
   int threads = 0;  // 0: every core
   bool quiet = false;
+  bool accept_changed_model = false;
 };
 
 struct RunOptions {
@@ -73,7 +74,11 @@ void RunFolder(experiment::OutputFolder& folder, const RunnerOptions& o, eval::E
   ProgressObserver progress(folder.experiment(), o.quiet);
   interrupt.Reset();
   const auto previous = std::signal(SIGINT, OnInterrupt);
-  const experiment::ExperimentSummary summary = folder.Run({o.threads, evaluator}, progress, interrupt.token());
+  experiment::RunOptions options;
+  options.threads = o.threads;
+  options.evaluator = evaluator;
+  options.accept_changed_model = o.accept_changed_model;
+  const experiment::ExperimentSummary summary = folder.Run(options, progress, interrupt.token());
   std::signal(SIGINT, previous);
   if (summary.stopped) throw Interrupted();
 }
@@ -301,6 +306,8 @@ void AddRunCommands(CLI::App& app) {
   resume_cmd->add_option("dir", *resume_dir, "output folder of sigel run")->required();
   resume_cmd->add_option("--threads", resume->threads, kThreadsHelp)->check(CLI::Range(0, kMaxThreads));
   resume_cmd->add_flag("--quiet", resume->quiet, "no progress output");
+  resume_cmd->add_flag("--accept-changed-model", resume->accept_changed_model,
+                       "go on although the robot model or the imported programs changed since the runs started");
   resume_cmd->callback([resume_dir, resume] { Resume(*resume_dir, *resume); });
 
   auto status_dir = std::make_shared<std::string>();

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -12,12 +13,14 @@
 #include <fmt/format.h>
 
 #include "sigel/common/error.h"
+#include "sigel/common/hash.h"
 #include "sigel/common/text_file.h"
 #include "sigel/eval/cached_evaluator.h"
 #include "sigel/eval/thread_evaluator.h"
 #include "sigel/experiment/run_set.h"
 #include "sigel/sim/robot.h"
 #include "sigel/vm/decoded_program.h"
+#include "sigel/vm/program_binary.h"
 #include "sigel/vm/program_text.h"
 
 namespace sigel::experiment {
@@ -31,6 +34,23 @@ void WriteResolved(const std::string& dir, const std::string& source, const std:
   WriteTextFile((fs::path(dir) / "experiment.toml").string(),
                 fmt::format("# as resolved by sigel run from {}\n{}", source, resolved));
 }
+
+// The folder notes what its runs started with (a hash under `key` in the store's meta table) and
+// refuses to go on with something else unless told to; `what` describes it for the message.
+void CheckUnchanged(store::Store& store, const std::string& dir, const std::string& key, const std::string& value,
+                    bool accept, const std::function<std::string()>& what) {
+  const std::optional<std::string> stored = store.Meta(key);
+  if (stored == value) return;
+  if (stored && !accept) {
+    throw InputError(
+        fmt::format("{} (hash {}, the folder started with {}); to go on with it anyway: sigel resume {} "
+                    "--accept-changed-model",
+                    what(), value, *stored, dir));
+  }
+  store.SetMeta(key, value);
+}
+
+std::string Hex(std::uint64_t h) { return fmt::format("{:016x}", h); }
 
 }  // namespace
 
@@ -88,6 +108,20 @@ ExperimentSummary OutputFolder::Run(const RunOptions& options, Observer& observe
     threads = std::make_unique<eval::ThreadEvaluator>(eval::EvalSetup{&*robot, e.controller, e.simulation, e.fitness},
                                                       options.threads);
   }
+  {
+    // the model the runs evolve on: the workers' (MPI) are the same file, loaded the same way
+    std::optional<sim::Robot> loaded;
+    const sim::Robot& r = robot ? *robot : loaded.emplace(sim::Robot::Load(e.robot, e.simulation.timestep));
+    const std::string file = Hex(Fnv1a64(ReadTextFile(r.path())));
+    const std::optional<std::string> stored_file = store_.Meta("model_file_hash");
+    CheckUnchanged(store_, dir_, "model_hash", Hex(r.ContentHash()), options.accept_changed_model, [&] {
+      return fmt::format("{}: the robot model differs from the one {} started with: {}", r.path(), dir_,
+                         stored_file && *stored_file != file
+                             ? "the file itself changed"
+                             : "a file it includes, a mesh or sigel's preparation of the model changed");
+    });
+    store_.SetMeta("model_file_hash", file);
+  }
   eval::Evaluator& evaluator = options.evaluator != nullptr ? *options.evaluator : *threads;
   observer.ExperimentStarted({e.name, dir_, robot_name, e.runs, e.evolution.generations, e.evolution.population,
                               e.simulation.duration, evaluator.workers(), remaining,
@@ -111,6 +145,15 @@ ExperimentSummary OutputFolder::Run(const RunOptions& options, Observer& observe
       if (!imports_loaded) {
         imported = CheckedImports(e);
         imports_loaded = true;
+        // a run that starts later (after an interruption) must get the same imports
+        std::uint64_t h = kFnvOffset;
+        for (const vm::Program& p : imported) h = Fnv1a64(vm::EncodeProgram(p), h);
+        CheckUnchanged(store_, dir_, "imports_hash", Hex(h), options.accept_changed_model, [&] {
+          return fmt::format(
+              "init.import = \"{}\": the imported programs differ from those the first runs of {} "
+              "started with",
+              e.init.import, dir_);
+        });
       }
       const int import_count = static_cast<int>(std::lround(e.init.import_fraction * e.evolution.population));
       evolutions.push_back(

@@ -18,6 +18,7 @@
 #include <fmt/format.h>
 
 #include "sigel/common/error.h"
+#include "sigel/common/hash.h"
 #include "sigel/common/text_file.h"
 #include "sigel/sim/mujoco_errors.h"
 #include "src/sim/model_preparation.h"
@@ -63,6 +64,17 @@ constexpr std::array<std::string_view, 2> kAddedActuatorNames = {"torque", "posi
 static_assert(std::is_same_v<mjtNum, double>);
 
 void Robot::ModelDeleter::operator()(mjModel* m) const { mj_deleteModel(m); }
+
+std::uint64_t Robot::ContentHash() const {
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(mj_sizeModel(model_.get())));
+  mj_saveModel(model_.get(), nullptr, bytes.data(), static_cast<int>(bytes.size()));
+  std::uint64_t h = Fnv1a64(bytes);
+  for (const std::vector<double>* v :
+       {&start_qpos_, &start_qvel_, &start_act_, &start_mocap_pos_, &start_mocap_quat_}) {
+    h = Fnv1a64(std::span(reinterpret_cast<const std::uint8_t*>(v->data()), v->size() * sizeof(double)), h);
+  }
+  return h;
+}
 
 std::string_view AddedActuatorsName(AddedActuators a) { return kAddedActuatorNames[static_cast<std::size_t>(a)]; }
 

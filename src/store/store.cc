@@ -5,6 +5,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <csignal>
 #include <cstdint>
 #include <cstdio>
@@ -12,13 +13,16 @@
 #include <cstring>
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
 #include <fmt/format.h>
 
 #include "sigel/common/error.h"
+#include "sigel/common/hash.h"
 #include "sigel/common/version.h"
 #include "sigel/vm/program_binary.h"
 
@@ -44,10 +48,10 @@ CREATE TABLE generations (
 CREATE TABLE individuals (
   run INTEGER NOT NULL, id INTEGER NOT NULL, generation INTEGER NOT NULL, origin TEXT NOT NULL,
   parent1 INTEGER NOT NULL, parent2 INTEGER NOT NULL, fitness REAL NOT NULL, evaluated INTEGER NOT NULL,
-  program BLOB NOT NULL, PRIMARY KEY (run, id));
+  program BLOB NOT NULL, checksum INTEGER, PRIMARY KEY (run, id));
 CREATE TABLE checkpoints (
   run INTEGER NOT NULL, generation INTEGER NOT NULL, master BLOB NOT NULL, next_id INTEGER NOT NULL,
-  slots BLOB NOT NULL, PRIMARY KEY (run, generation));
+  slots BLOB NOT NULL, checksum INTEGER, PRIMARY KEY (run, generation));
 )SQL";
 
 // test hook (docs/development.md): with SIGEL_FAULT_AT_STATEMENT=N in the environment the process
@@ -110,6 +114,7 @@ class Statement {
     sqlite3_clear_bindings(stmt_);
   }
   std::int64_t Int(int col) const { return sqlite3_column_int64(stmt_, col); }
+  bool Null(int col) const { return sqlite3_column_type(stmt_, col) == SQLITE_NULL; }
   double Real(int col) const { return sqlite3_column_double(stmt_, col); }
   std::string Text(int col) const {
     const auto* p = sqlite3_column_text(stmt_, col);
@@ -147,6 +152,65 @@ void Exec(sqlite3* db, const std::string& path, const char* sql) {
 
 std::string DbPath(const std::string& dir) { return (fs::path(dir) / "sigel.db").string(); }
 
+// A row's checksum: FNV-1a 64 over its fields, so that a changed byte anywhere in a stored
+// program or checkpoint is an error naming the row rather than a silently different result.
+class RowHash {
+ public:
+  RowHash& Add(std::int64_t v) {
+    std::uint8_t b[8];
+    for (int k = 0; k < 8; ++k) b[k] = static_cast<std::uint8_t>(static_cast<std::uint64_t>(v) >> (8 * k));
+    h_ = Fnv1a64(b, h_);
+    return *this;
+  }
+  RowHash& Add(double v) {
+    std::int64_t bits = 0;
+    std::memcpy(&bits, &v, sizeof bits);
+    return Add(bits);
+  }
+  RowHash& Add(std::span<const std::uint8_t> bytes) {
+    Add(static_cast<std::int64_t>(bytes.size()));
+    h_ = Fnv1a64(bytes, h_);
+    return *this;
+  }
+  RowHash& Add(std::string_view text) {
+    Add(static_cast<std::int64_t>(text.size()));
+    h_ = Fnv1a64(text, h_);
+    return *this;
+  }
+  // as SQLite stores it (a signed integer)
+  std::int64_t value() const { return static_cast<std::int64_t>(h_); }
+
+ private:
+  std::uint64_t h_ = kFnvOffset;
+};
+
+std::int64_t IndividualChecksum(int run, std::uint64_t id, int generation, std::string_view origin,
+                                std::uint64_t parent1, std::uint64_t parent2, double fitness, bool evaluated,
+                                std::span<const std::uint8_t> program) {
+  return RowHash()
+      .Add(static_cast<std::int64_t>(run))
+      .Add(static_cast<std::int64_t>(id))
+      .Add(static_cast<std::int64_t>(generation))
+      .Add(origin)
+      .Add(static_cast<std::int64_t>(parent1))
+      .Add(static_cast<std::int64_t>(parent2))
+      .Add(fitness)
+      .Add(static_cast<std::int64_t>(evaluated ? 1 : 0))
+      .Add(program)
+      .value();
+}
+
+std::int64_t CheckpointChecksum(int run, int generation, std::span<const std::uint8_t> master, std::uint64_t next_id,
+                                std::span<const std::uint8_t> slots) {
+  return RowHash()
+      .Add(static_cast<std::int64_t>(run))
+      .Add(static_cast<std::int64_t>(generation))
+      .Add(master)
+      .Add(static_cast<std::int64_t>(next_id))
+      .Add(slots)
+      .value();
+}
+
 std::vector<std::uint8_t> EncodeIds(const evo::Population& population) {
   std::vector<std::uint8_t> out(population.size() * 8);
   for (std::size_t i = 0; i < population.size(); ++i) {
@@ -168,30 +232,54 @@ evo::Origin OriginFromName(const std::string& name, const std::string& path) {
 
 // --- the folder lock ----------------------------------------------------------
 
+// Both the folder itself and DIR/sigel.lock are locked: deleting the file does not let a second
+// writer in, and the file still works where a file system cannot lock a folder.
 struct Store::Lock {
   explicit Lock(const std::string& dir) {
+    folder = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (folder < 0) throw InputError(fmt::format("{}: cannot open the output folder", dir));
+    if (::flock(folder, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK) {
+      ::close(folder);
+      throw InputError(fmt::format("{}: in use by another sigel process (it holds the folder's lock)", dir));
+    }
     const std::string file = (fs::path(dir) / "sigel.lock").string();
     fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd < 0) throw InputError(fmt::format("{}: cannot create the lock file", file));
+    if (fd < 0) {
+      ::close(folder);
+      throw InputError(fmt::format("{}: cannot create the lock file", file));
+    }
     if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
       ::close(fd);
+      ::close(folder);
       throw InputError(fmt::format("{}: in use by another sigel process (it holds {})", dir, file));
     }
   }
   Lock(const Lock&) = delete;
   Lock& operator=(const Lock&) = delete;
-  ~Lock() { ::close(fd); }  // closing releases the lock; so does the process's death
+  ~Lock() {  // closing releases the locks; so does the process's death
+    ::close(fd);
+    ::close(folder);
+  }
+  int folder = -1;
   int fd = -1;
 };
 
 Store::Store(Store&& other) noexcept
-    : db_(std::exchange(other.db_, nullptr)), path_(std::move(other.path_)), lock_(std::move(other.lock_)) {}
+    : db_(std::exchange(other.db_, nullptr)),
+      path_(std::move(other.path_)),
+      has_cache_hits_(other.has_cache_hits_),
+      has_checksums_(other.has_checksums_),
+      saved_(other.saved_),
+      lock_(std::move(other.lock_)) {}
 
 Store& Store::operator=(Store&& other) noexcept {
   if (this != &other) {
     sqlite3_close(db_);
     db_ = std::exchange(other.db_, nullptr);
     path_ = std::move(other.path_);
+    has_cache_hits_ = other.has_cache_hits_;
+    has_checksums_ = other.has_checksums_;
+    saved_ = other.saved_;
     lock_ = std::move(other.lock_);
   }
   return *this;
@@ -296,6 +384,16 @@ Store Store::Open(const std::string& dir, bool write) {
     Exec(s.db_, s.path_, "ALTER TABLE generations ADD COLUMN cache_hits INTEGER NOT NULL DEFAULT 0");
     s.has_cache_hits_ = true;
   }
+  // so did the rows' checksums: older rows have none (NULL) and are read unverified
+  {
+    Statement q(s.db_, s.path_, "SELECT COUNT(*) FROM pragma_table_info('checkpoints') WHERE name = 'checksum'");
+    s.has_checksums_ = q.Step() && q.Int(0) > 0;
+  }
+  if (!s.has_checksums_ && write) {
+    Exec(s.db_, s.path_,
+         "ALTER TABLE individuals ADD COLUMN checksum INTEGER; ALTER TABLE checkpoints ADD COLUMN checksum INTEGER");
+    s.has_checksums_ = true;
+  }
   // quick_check answers with rows: "ok", or one per problem found
   Statement check(s.db_, s.path_, "PRAGMA quick_check");
   const std::string verdict = check.Step() ? check.Text(0) : "no answer";
@@ -309,6 +407,18 @@ ExperimentRecord Store::Experiment() const {
   Statement q(db_, path_, "SELECT name, source_path, given, resolved FROM experiment WHERE id = 1");
   if (!q.Step()) throw InputError(fmt::format("{}: the database holds no experiment", path_));
   return {q.Text(0), q.Text(1), q.Text(2), q.Text(3)};
+}
+
+std::optional<std::string> Store::Meta(const std::string& key) const {
+  Statement q(db_, path_, "SELECT value FROM meta WHERE key = ?");
+  q.Bind(1, key);
+  if (!q.Step()) return std::nullopt;
+  return q.Text(0);
+}
+
+void Store::SetMeta(const std::string& key, const std::string& value) {
+  Statement q(db_, path_, "INSERT INTO meta (key, value) VALUES (?, ?) ON CONFLICT (key) DO UPDATE SET value = ?");
+  q.Bind(1, key).Bind(2, value).Bind(3, value).Run();
 }
 
 std::vector<RunRecord> Store::Runs() const {
@@ -343,31 +453,49 @@ std::vector<evo::GenerationStats> Store::Stats(int run) const {
 
 namespace {
 
-// individual `id` from a row of: generation, origin, parent1, parent2, fitness, evaluated, program
-// (starting at column `c`)
-evo::Individual ReadIndividual(const Statement& q, int c, std::uint64_t id, const std::string& path) {
+// the columns ReadIndividual reads; a database from before checksums reads NULL for them
+std::string IndividualColumns(bool checksums, bool program = true) {
+  return fmt::format("generation, origin, parent1, parent2, fitness, evaluated, {}, {}",
+                     // an empty program's bytes in place of the blob
+                     program ? "program" : "x'5347500100000000'", checksums ? "checksum" : "NULL");
+}
+
+// individual `id` of `run` from a row of IndividualColumns (starting at column `c`), its
+// checksum verified when the row has one and the program was read
+evo::Individual ReadIndividual(const Statement& q, int c, int run, std::uint64_t id, const std::string& path,
+                               bool program = true) {
   evo::Individual x;
   x.id = id;
   x.generation = static_cast<int>(q.Int(c));
-  x.origin = OriginFromName(q.Text(c + 1), path);
+  const std::string origin = q.Text(c + 1);
+  x.origin = OriginFromName(origin, path);
   x.parent1 = static_cast<std::uint64_t>(q.Int(c + 2));
   x.parent2 = static_cast<std::uint64_t>(q.Int(c + 3));
   x.fitness = q.Real(c + 4);
   x.evaluated = q.Int(c + 5) != 0;
-  x.program = vm::DecodeProgramBytes(q.Blob(c + 6), fmt::format("{}: individual {}", path, id));
+  const std::vector<std::uint8_t> bytes = q.Blob(c + 6);
+  if (program && !q.Null(c + 7) &&
+      q.Int(c + 7) !=
+          IndividualChecksum(run, id, x.generation, origin, x.parent1, x.parent2, x.fitness, x.evaluated, bytes)) {
+    throw InputError(fmt::format(
+        "{}: damaged row: run {}, generation {}, individual {} does not match its checksum; restore the database "
+        "from a copy",
+        path, run, x.generation, id));
+  }
+  x.program = vm::DecodeProgramBytes(bytes, fmt::format("{}: individual {}", path, id));
   return x;
 }
 
 // the individuals a checkpoint's slot list names, in slot order
-evo::Population ReadSlots(sqlite3* db, const std::string& path, int run, int generation,
+evo::Population ReadSlots(sqlite3* db, const std::string& path, bool checksums, int run, int generation,
                           const std::vector<std::uint8_t>& slots) {
   if (slots.size() % 8 != 0) {
     throw InputError(fmt::format("{}: corrupt checkpoint of run {} generation {}", path, run, generation));
   }
   evo::Population population;
-  Statement ind(db, path,
-                "SELECT generation, origin, parent1, parent2, fitness, evaluated, program FROM individuals "
-                "WHERE run = ? AND id = ?");
+  const std::string sql =
+      fmt::format("SELECT {} FROM individuals WHERE run = ? AND id = ?", IndividualColumns(checksums));
+  Statement ind(db, path, sql.c_str());
   for (std::size_t i = 0; i < slots.size(); i += 8) {
     std::uint64_t id = 0;
     for (std::size_t k = 0; k < 8; ++k) id |= static_cast<std::uint64_t>(slots[i + k]) << (8 * k);
@@ -376,7 +504,7 @@ evo::Population ReadSlots(sqlite3* db, const std::string& path, int run, int gen
       throw InputError(
           fmt::format("{}: generation {} of run {} names missing individual {}", path, generation, run, id));
     }
-    population.push_back(ReadIndividual(ind, 0, id, path));
+    population.push_back(ReadIndividual(ind, 0, run, id, path));
     ind.Reset();
   }
   return population;
@@ -386,31 +514,28 @@ evo::Population ReadSlots(sqlite3* db, const std::string& path, int run, int gen
 
 std::vector<evo::Individual> Store::Individuals(int run) const {
   std::vector<evo::Individual> out;
-  Statement q(db_, path_,
-              "SELECT id, generation, origin, parent1, parent2, fitness, evaluated, program FROM individuals "
-              "WHERE run = ? ORDER BY id");
+  const std::string sql =
+      fmt::format("SELECT id, {} FROM individuals WHERE run = ? ORDER BY id", IndividualColumns(has_checksums_));
+  Statement q(db_, path_, sql.c_str());
   q.Bind(1, run);
-  while (q.Step()) out.push_back(ReadIndividual(q, 1, static_cast<std::uint64_t>(q.Int(0)), path_));
+  while (q.Step()) out.push_back(ReadIndividual(q, 1, run, static_cast<std::uint64_t>(q.Int(0)), path_));
   return out;
 }
 
 std::optional<evo::Individual> Store::FindIndividual(int run, std::uint64_t id, bool program) const {
-  Statement q(
-      db_, path_,
-      program ? "SELECT generation, origin, parent1, parent2, fitness, evaluated, program FROM individuals "
-                "WHERE run = ? AND id = ?"
-              // an empty program's bytes in place of the blob
-              : "SELECT generation, origin, parent1, parent2, fitness, evaluated, x'5347500100000000' FROM individuals "
-                "WHERE run = ? AND id = ?");
+  const std::string sql =
+      fmt::format("SELECT {} FROM individuals WHERE run = ? AND id = ?", IndividualColumns(has_checksums_, program));
+  Statement q(db_, path_, sql.c_str());
   q.Bind(1, run).Bind(2, static_cast<std::int64_t>(id));
   if (!q.Step()) return std::nullopt;
-  return ReadIndividual(q, 0, id, path_);
+  return ReadIndividual(q, 0, run, id, path_, program);
 }
 
 std::optional<evo::EvolutionState> Store::LatestCheckpoint(int run) const {
-  Statement q(db_, path_,
-              "SELECT generation, master, next_id, slots FROM checkpoints WHERE run = ? "
-              "ORDER BY generation DESC LIMIT 1");
+  const std::string sql = fmt::format(
+      "SELECT generation, master, next_id, slots, {} FROM checkpoints WHERE run = ? ORDER BY generation DESC LIMIT 1",
+      has_checksums_ ? "checksum" : "NULL");
+  Statement q(db_, path_, sql.c_str());
   q.Bind(1, run);
   if (!q.Step()) return std::nullopt;
   evo::EvolutionState state;
@@ -421,7 +546,14 @@ std::optional<evo::EvolutionState> Store::LatestCheckpoint(int run) const {
   }
   std::memcpy(state.master.data(), master.data(), master.size());
   state.next_id = static_cast<std::uint64_t>(q.Int(2));
-  state.population = ReadSlots(db_, path_, run, state.generation, q.Blob(3));
+  const std::vector<std::uint8_t> slots = q.Blob(3);
+  if (!q.Null(4) && q.Int(4) != CheckpointChecksum(run, state.generation, master, state.next_id, slots)) {
+    throw InputError(
+        fmt::format("{}: damaged row: the checkpoint of run {}, generation {} does not match its checksum; restore the "
+                    "database from a copy",
+                    path_, run, state.generation));
+  }
+  state.population = ReadSlots(db_, path_, has_checksums_, run, state.generation, slots);
   return state;
 }
 
@@ -431,10 +563,21 @@ evo::Population Store::PopulationAt(int run, int generation) const {
     if (!state) throw InputError(fmt::format("{}: run {} has no stored generation yet", path_, run));
     return state->population;
   }
-  Statement c(db_, path_, "SELECT slots FROM checkpoints WHERE run = ? AND generation = ?");
+  const std::string sql =
+      fmt::format("SELECT slots, master, next_id, {} FROM checkpoints WHERE run = ? AND generation = ?",
+                  has_checksums_ ? "checksum" : "NULL");
+  Statement c(db_, path_, sql.c_str());
   c.Bind(1, run).Bind(2, generation);
   if (!c.Step()) throw InputError(fmt::format("{}: run {} has no generation {}", path_, run, generation));
-  return ReadSlots(db_, path_, run, generation, c.Blob(0));
+  const std::vector<std::uint8_t> slots = c.Blob(0);
+  if (!c.Null(3) &&
+      c.Int(3) != CheckpointChecksum(run, generation, c.Blob(1), static_cast<std::uint64_t>(c.Int(2)), slots)) {
+    throw InputError(
+        fmt::format("{}: damaged row: the checkpoint of run {}, generation {} does not match its checksum; restore the "
+                    "database from a copy",
+                    path_, run, generation));
+  }
+  return ReadSlots(db_, path_, has_checksums_, run, generation, slots);
 }
 
 void Store::SaveGeneration(int run, const evo::GenerationStats& s, const std::vector<evo::Individual>& created,
@@ -450,25 +593,39 @@ void Store::SaveGeneration(int run, const evo::GenerationStats& s, const std::ve
     g.Bind(10, s.cache_hits).Run();
     Statement ind(
         db_, path_,
-        "INSERT INTO individuals (run, id, generation, origin, parent1, parent2, fitness, evaluated, program) "
-        "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+        "INSERT INTO individuals (run, id, generation, origin, parent1, parent2, fitness, evaluated, program, "
+        "checksum) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
     for (const evo::Individual& x : created) {
       const std::vector<std::uint8_t> bytes = vm::EncodeProgram(x.program);
+      const std::string origin(evo::OriginName(x.origin));
       ind.Bind(1, run).Bind(2, static_cast<std::int64_t>(x.id)).Bind(3, x.generation);
-      ind.Bind(4, std::string(evo::OriginName(x.origin)));
+      ind.Bind(4, origin);
       ind.Bind(5, static_cast<std::int64_t>(x.parent1)).Bind(6, static_cast<std::int64_t>(x.parent2));
-      ind.Bind(7, x.fitness).Bind(8, x.evaluated ? 1 : 0).BindBlob(9, bytes.data(), bytes.size()).Run();
+      ind.Bind(7, x.fitness).Bind(8, x.evaluated ? 1 : 0).BindBlob(9, bytes.data(), bytes.size());
+      ind.Bind(10,
+               IndividualChecksum(run, x.id, x.generation, origin, x.parent1, x.parent2, x.fitness, x.evaluated, bytes))
+          .Run();
     }
     const std::vector<std::uint8_t> slots = EncodeIds(state.population);
-    Statement c(db_, path_, "INSERT INTO checkpoints (run, generation, master, next_id, slots) VALUES (?, ?, ?, ?, ?)");
-    c.Bind(1, run).Bind(2, state.generation).BindBlob(3, state.master.data(), sizeof(state.master));
-    c.Bind(4, static_cast<std::int64_t>(state.next_id)).BindBlob(5, slots.data(), slots.size()).Run();
+    const std::span<const std::uint8_t> master(reinterpret_cast<const std::uint8_t*>(state.master.data()),
+                                               sizeof(state.master));
+    Statement c(
+        db_, path_,
+        "INSERT INTO checkpoints (run, generation, master, next_id, slots, checksum) VALUES (?, ?, ?, ?, ?, ?)");
+    c.Bind(1, run).Bind(2, state.generation).BindBlob(3, master.data(), master.size());
+    c.Bind(4, static_cast<std::int64_t>(state.next_id)).BindBlob(5, slots.data(), slots.size());
+    c.Bind(6, CheckpointChecksum(run, state.generation, master, state.next_id, slots)).Run();
     Statement r(db_, path_, "UPDATE runs SET generation = ?, finished = ?, best_fitness = ?, digest = ? WHERE run = ?");
     r.Bind(1, state.generation).Bind(2, finished ? 1 : 0).Bind(3, best.fitness).Bind(4, digest).Bind(5, run).Run();
     Exec(db_, path_, "COMMIT");
   } catch (...) {
     sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
     throw;
+  }
+  // into the database file itself now and then, so that a lost -wal file loses little; passive:
+  // a reader (the dashboard) is never waited for, what it still reads waits for the next time
+  if (++saved_ % kCheckpointEvery == 0) {
+    sqlite3_wal_checkpoint_v2(db_, nullptr, SQLITE_CHECKPOINT_PASSIVE, nullptr, nullptr);
   }
 }
 

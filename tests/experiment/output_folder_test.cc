@@ -156,6 +156,86 @@ TEST_F(OutputFolderTest, StopsAtAGenerationBoundaryAndResumesToTheSameDigests) {
   EXPECT_EQ(Digests(folder), reference);
 }
 
+std::string ReadAll(const fs::path& p) {
+  std::ifstream in(p);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::string RunError(OutputFolder& folder, const RunOptions& options) {
+  Recorder recorder;
+  try {
+    folder.Run(options, recorder);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// resume goes on with the model and the imports the runs started with, or says what changed
+TEST_F(OutputFolderTest, ResumeRefusesAChangedModelOrImportUnlessAccepted) {
+  const fs::path model = dir_ / "myrobot.xml";
+  const fs::path seed = dir_ / "seed.txt";
+  std::ofstream(model) << ReadAll(fs::path(SIGEL_SOURCE_DIR) / "robots" / "hopper.xml");
+  std::ofstream(seed) << "LOAD 0,90\nMOVE 1\nDELAY 2\n";
+  std::ofstream(source_) << kExperiment << "[init]\nimport = \"" << seed.string() << "\"\nimport_fraction = 0.5\n";
+  std::string text = ReadAll(source_);
+  text.replace(text.find("\"hopper\""), 8, "\"" + model.string() + "\"");
+  std::ofstream(source_) << text;
+  const std::string dir = (dir_ / "changing").string();
+  {
+    OutputFolder folder = Create("changing");
+    Recorder recorder;
+    recorder.stop_run = 0;
+    recorder.stop_generation = 1;
+    folder.Run({1, nullptr, false}, recorder, recorder.stop.token());  // one run after the other: run 1 not started
+    ASSERT_EQ(folder.Runs()[1].generation, -1);
+  }
+  // a comment changes nothing that is simulated
+  std::ofstream(model, std::ios::app) << "<!-- edited -->\n";
+  {
+    OutputFolder folder = OutputFolder::Open(dir, true);
+    Recorder recorder;
+    recorder.stop_run = 0;
+    recorder.stop_generation = 2;
+    folder.Run({1, nullptr, false}, recorder, recorder.stop.token());
+    ASSERT_EQ(folder.Runs()[0].generation, 2);
+  }
+  std::string changed = ReadAll(model);
+  changed.replace(changed.find("mass=\"0.8\""), 11, "mass=\"0.9\"");
+  std::ofstream(model) << changed;
+  {
+    OutputFolder folder = OutputFolder::Open(dir, true);
+    const std::string error = RunError(folder, {1, nullptr, false});
+    EXPECT_NE(error.find(model.string() + ": the robot model differs from the one " + dir +
+                         " started with: the file itself changed"),
+              std::string::npos)
+        << error;
+    EXPECT_NE(error.find("sigel resume " + dir + " --accept-changed-model"), std::string::npos) << error;
+    EXPECT_EQ(folder.Runs()[0].generation, 2);  // nothing ran
+  }
+  // accepted once, the folder goes on with the new model, and the next resume does not ask again
+  {
+    OutputFolder folder = OutputFolder::Open(dir, true);
+    Recorder recorder;
+    recorder.stop_run = 0;
+    recorder.stop_generation = 3;
+    RunOptions accept{1, nullptr, false};
+    accept.accept_changed_model = true;
+    folder.Run(accept, recorder, recorder.stop.token());
+    ASSERT_EQ(folder.Runs()[0].generation, 3);
+  }
+  // run 1 starts now: its imports must be those run 0 started with
+  std::ofstream(seed) << "LOAD 0,-90\nMOVE 1\n";
+  {
+    OutputFolder folder = OutputFolder::Open(dir, true);
+    const std::string error = RunError(folder, {1, nullptr, false});
+    EXPECT_NE(error.find("init.import = \"" + seed.string() +
+                         "\": the imported programs differ from those the first runs of " + dir + " started with"),
+              std::string::npos)
+        << error;
+  }
+}
+
 TEST_F(OutputFolderTest, TheCacheCountsItsHitsAndChangesNoDigest) {
   config::Experiment off = config::LoadExperiment(source_);
   off.cache_entries = 0;

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -130,6 +131,91 @@ TEST_F(StoreTest, TwoWritersNeverShareAFolder) {
   }
   // readers are welcome
   EXPECT_EQ(Store::Open(dir_, false).Runs().size(), 2u);
+}
+
+TEST_F(StoreTest, DeletingTheLockFileDoesNotLetASecondWriterIn) {
+  Store first = Store::Create(dir_, Experiment(), Runs(), false);
+  fs::remove(dir_ + "/sigel.lock");
+  try {
+    Store::Open(dir_, true);
+    FAIL() << "a second writer was let in after the lock file was deleted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("in use by another sigel process (it holds the folder's lock)"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(Store::Create(dir_, Experiment(), Runs(), true), InputError);
+}
+
+void ExecSql(const std::string& db, const std::string& sql) {
+  sqlite3* h = nullptr;
+  ASSERT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(h, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(h);
+  sqlite3_close(h);
+}
+
+std::string Error(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// a row changed behind sigel's back (a flipped bit, a hand edit) no longer matches its checksum
+TEST_F(StoreTest, ADamagedProgramOrCheckpointRowIsAnErrorNamingIt) {
+  {
+    Store store = Store::Create(dir_, Experiment(), Runs(), false);
+    for (int g = 0; g < 3; ++g) Save(store, 0, State(g, static_cast<std::uint64_t>(g)));
+  }
+  const std::string db = dir_ + "/sigel.db";
+  // individual 23: generation 2's third; its program's last byte changed
+  ExecSql(
+      db,
+      "UPDATE individuals SET program = substr(program, 1, length(program) - 1) || x'07' WHERE run = 0 AND id = 23");
+  {
+    const Store s = Store::Open(dir_, false);
+    const std::string expected =
+        "damaged row: run 0, generation 2, individual 23 does not match its checksum; restore the database from a copy";
+    EXPECT_NE(Error([&] { s.PopulationAt(0, 2); }).find(expected), std::string::npos);
+    EXPECT_NE(Error([&] { s.LatestCheckpoint(0); }).find(expected), std::string::npos);
+    EXPECT_NE(Error([&] { s.Individuals(0); }).find(expected), std::string::npos);
+    EXPECT_NE(Error([&] { s.FindIndividual(0, 23); }).find(expected), std::string::npos);
+    EXPECT_EQ(Error([&] { s.PopulationAt(0, 1); }), "");  // the other generations are intact
+  }
+  ExecSql(db, "UPDATE individuals SET fitness = fitness + 1e-9 WHERE run = 0 AND id = 12");
+  EXPECT_NE(Error([&] {
+              Store::Open(dir_, false).PopulationAt(0, 1);
+            }).find("damaged row: run 0, generation 1, individual 12 does not match its checksum"),
+            std::string::npos);
+  ExecSql(db, "UPDATE checkpoints SET next_id = next_id + 1 WHERE run = 0 AND generation = 0");
+  EXPECT_NE(Error([&] {
+              Store::Open(dir_, false).PopulationAt(0, 0);
+            }).find("damaged row: the checkpoint of run 0, generation 0 does not match its checksum"),
+            std::string::npos);
+  // rows of a database from before the checksums are read unverified
+  ExecSql(db, "UPDATE individuals SET checksum = NULL; UPDATE checkpoints SET checksum = NULL");
+  EXPECT_EQ(Error([&] { Store::Open(dir_, false).PopulationAt(0, 0); }), "");
+}
+
+// every kCheckpointEvery generations the log is copied into the database file: a lost -wal loses
+// only the generations since
+TEST_F(StoreTest, TheDatabaseFileAloneHoldsAllButTheLastFewGenerations) {
+  const std::string db = dir_ + "/sigel.db";
+  const std::string copy = dir_ + "-copy";
+  fs::remove_all(copy);
+  Store store = Store::Create(dir_, Experiment(), Runs(), false);
+  for (int g = 0; g < kCheckpointEvery + 2; ++g) Save(store, 0, State(g, static_cast<std::uint64_t>(g)));
+  fs::create_directories(copy);
+  fs::copy_file(db, copy + "/sigel.db");  // without its -wal
+  {
+    const Store alone = Store::Open(copy, false);
+    EXPECT_EQ(alone.Stats(0).size(), static_cast<std::size_t>(kCheckpointEvery));
+    ASSERT_TRUE(alone.LatestCheckpoint(0).has_value());
+    EXPECT_EQ(alone.LatestCheckpoint(0)->generation, kCheckpointEvery - 1);
+  }
+  fs::remove_all(copy);
 }
 
 void SetSchemaVersion(const std::string& db, const std::string& version) {

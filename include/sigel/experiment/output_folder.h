@@ -24,6 +24,9 @@ struct RunOptions {
   eval::Evaluator* evaluator = nullptr;  // another backend (MPI); null = local threads
   // every unfinished run at once on the one evaluator (the results are the same either way)
   bool side_by_side = true;
+  // go on although the robot model (or the imported programs) differ from those the folder
+  // started with; otherwise Run refuses, naming the file and what changed
+  bool accept_changed_model = false;
 };
 
 // an individual with where it was found

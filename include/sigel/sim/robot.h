@@ -2,6 +2,7 @@
 // controller sees of it (sensor channels) and drives (actuators), in a fixed numbering.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <span>
 #include <string>
@@ -103,6 +104,9 @@ class Robot {
   std::span<const int> locked_joints() const { return locked_joints_; }
 
   const SettleReport& settle() const { return settle_; }
+  // FNV-1a 64 of the compiled model (MuJoCo's binary form) and the start state: what is
+  // simulated, whichever file, include or mesh it came from (resume compares it)
+  std::uint64_t ContentHash() const;
 
   // mj_resetData, the start state (settled), idle controls, mj_forward; allocates nothing
   void Reset(mjData& data) const;

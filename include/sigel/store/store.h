@@ -2,7 +2,8 @@
 // experiment as given and as resolved, the runs, per-generation statistics, every individual
 // ever made with its parents, and a checkpoint per generation (slots + master stream state).
 // Each generation is one transaction, so a killed process loses at most the generation it was
-// in. A writer holds DIR/sigel.lock, so two processes never write one database. Schema: docs/store.md.
+// in; every stored program and checkpoint carries a checksum that reading verifies. A writer locks
+// the folder and DIR/sigel.lock, so two processes never write one database. Schema: docs/store.md.
 #pragma once
 
 #include <cstdint>
@@ -20,6 +21,8 @@ struct sqlite3;
 namespace sigel::store {
 
 inline constexpr int kSchemaVersion = 1;
+// the write-ahead log is copied into the database file after every this many saved generations
+inline constexpr int kCheckpointEvery = 5;
 
 struct RunRecord {
   int run = 0;
@@ -66,8 +69,11 @@ class Store {
   // one individual of the run by id, or nothing; without `program` its program is left empty
   std::optional<evo::Individual> FindIndividual(int run, std::uint64_t id, bool program = true) const;
   const std::string& path() const { return path_; }
+  // a value of the meta table (what sigel notes about the folder), if set
+  std::optional<std::string> Meta(const std::string& key) const;
 
   // --- writing (one transaction) ----------------------------------------------
+  void SetMeta(const std::string& key, const std::string& value);
   void SaveGeneration(int run, const evo::GenerationStats& stats, const std::vector<evo::Individual>& created,
                       const evo::EvolutionState& state, const evo::Individual& best, const std::string& digest,
                       bool finished);
@@ -79,6 +85,8 @@ class Store {
   sqlite3* db_ = nullptr;
   std::string path_;
   bool has_cache_hits_ = true;  // false: a database from before the column, opened read-only
+  bool has_checksums_ = true;   // the same for the rows' checksums
+  int saved_ = 0;               // generations saved through this connection
   std::unique_ptr<Lock> lock_;
 };
 

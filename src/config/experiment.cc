@@ -276,6 +276,16 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
 
 void Validate(const Experiment& e, const std::string& source) {
   if (e.name.empty()) Bad(source, "name", "must not be empty");
+  // the default output folder is out/NAME: the name must stay one folder inside out/
+  const bool control =
+      std::any_of(e.name.begin(), e.name.end(), [](char c) { return static_cast<unsigned char>(c) < 32; });
+  if (e.name == "." || e.name == ".." || e.name.find_first_of("/\\") != std::string::npos || control ||
+      e.name.size() > 200) {
+    Bad(source, "name",
+        fmt::format("\"{}\" must be a plain folder name (no '/' or '\\', not '.' or '..', no control characters, at "
+                    "most 200 characters): the output folder is out/NAME",
+                    e.name));
+  }
   if (e.robot.model.empty()) Bad(source, "robot.model", "must name a built-in robot or a model file");
   if (e.robot.motor_torque < 0.0) Bad(source, "robot.motor_torque", "must be 0 (automatic) or positive");
   if (!(e.robot.settle_time >= 0.0 && e.robot.settle_time <= sim::kMaxSettleTime)) {

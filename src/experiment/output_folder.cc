@@ -72,6 +72,15 @@ OutputFolder OutputFolder::Create(const std::string& dir, const config::Experime
     record.generations = e.evolution.generations;
     runs.push_back(record);
   }
+  // sigel writes experiment.toml beside its database: a file of that name in a folder without one
+  // is the user's, and stays unless replaced on purpose
+  const fs::path beside = fs::path(dir) / "experiment.toml";
+  if (!replace && fs::exists(fs::symlink_status(beside)) && !fs::exists(fs::path(dir) / "sigel.db")) {
+    throw InputError(fmt::format(
+        "{}: exists and was not written by sigel run (no database beside it); choose another --out or add --force to "
+        "replace it",
+        beside.string()));
+  }
   store::Store store =
       store::Store::Create(dir, {e.name, fs::absolute(source).string(), ReadTextFile(source), resolved}, runs, replace);
   WriteResolved(dir, source, resolved);

@@ -6,7 +6,7 @@ set -uo pipefail
 # shellcheck source=tests/apps/lib.sh
 source "$(dirname "$0")/lib.sh"
 sigel=$(realpath "$1")  # the cases run in another folder
-src="$2"
+src=$(realpath "$2")
 bad="$src/tests/data/bad"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -18,6 +18,17 @@ mkfifo "$work/fifo"
 mkdir -p "$work/fake"
 printf 'this is no database' >"$work/fake/sigel.db"
 printf 'SQLite format 3\000 and the rest of a database' >"$work/real.db"
+# a real output folder, and a user's own files where sigel might write
+printf 'name = "kept"\nruns = 1\n[robot]\nmodel = "hopper"\n[simulation]\nduration = 0.1\n[evolution]\npopulation = 6\ngenerations = 2\nmin_length = 5\nmax_length = 20\n' >"$tmp/kept.toml"
+"$sigel" run "$tmp/kept.toml" --out "$work/store" --quiet >/dev/null
+"$sigel" status "$work/store" --json >"$tmp/store_status.json"
+"$sigel" export "$work/store" --population >"$tmp/store_population.txt"
+mkdir -p "$work/foreign" "$work/linked"
+echo "# my own notes" >"$work/foreign/experiment.toml"
+echo "# the file the link points to" >"$tmp/link_target.toml"
+ln -s "$tmp/link_target.toml" "$work/linked/experiment.toml"
+touch "$tmp/stamp"
+sleep 1  # so that anything written after it is newer by the file system's clock
 cd "$work" || exit 1
 
 cases=0
@@ -43,4 +54,21 @@ while IFS=$'\t' read -r code message args; do
   fi
 done <"$bad/catalogue.tsv"
 check "the catalogue holds at least 60 cases" test "$cases" -ge 60
+check "docs/bad-inputs.md is the catalogue's table (scripts/bad-input-table > docs/bad-inputs.md)" \
+  cmp -s <("$src/scripts/bad-input-table") "$src/docs/bad-inputs.md"
+
+# and afterwards: the stored results are intact, the user's files unchanged, nothing escaped
+"$sigel" status "$work/store" --json >"$tmp/after.json"
+check "the store's runs and digests are intact" cmp -s "$tmp/store_status.json" "$tmp/after.json"
+"$sigel" export "$work/store" --population >"$tmp/after_population.txt"
+check "the store's populations are intact" cmp -s "$tmp/store_population.txt" "$tmp/after_population.txt"
+check "the user's experiment.toml is unchanged" test "$(cat "$work/foreign/experiment.toml")" = "# my own notes"
+check "the symlink is still a symlink" test -L "$work/linked/experiment.toml"
+check "the file it points to is unchanged" test "$(cat "$tmp/link_target.toml")" = "# the file the link points to"
+check "no experiment name made a folder outside out/" test ! -e "$work/escape" -a ! -e "$work/out/a"
+changed=$(find "$src" \( -path "$src/build" -o -path "$src/out" -o -path "$src/.git" \) -prune -o -newer "$tmp/stamp" -print | head -5)
+check "nothing in the source tree changed (${changed:-nothing})" test -z "$changed"
+changed=$(find "$tmp" -path "$work" -prune -o -path "$tmp/scratch" -prune -o -newer "$tmp/stamp" -type f -print |
+  grep -v -e "/out.txt$" -e "/err.txt$" -e "/after" | head -5)
+check "nothing beside the cases' folders changed (${changed:-nothing})" test -z "$changed"
 finish bad_inputs

@@ -15,6 +15,7 @@ add_executable(sigel_tests
   sim/episode_test.cc
   sim/fitness_test.cc
   sim/shared_models_test.cc
+  sim/mujoco_errors_test.cc
   config/experiment_test.cc
   config/experiment_keys_test.cc
   eval/thread_evaluator_test.cc

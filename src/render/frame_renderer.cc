@@ -60,25 +60,32 @@ FrameRenderer::FrameRenderer(const sim::Robot& robot, int width, int height)
     throw InputError(fmt::format("--width {} --height {}: the picture's sides must be {}..{} pixels", width, height,
                                  kMinPictureSide, kMaxPictureSide));
   }
-  sim::InstallMujocoHandlers();  // mju_error must throw, never exit
+  sim::InstallMujocoHandlers();  // mju_error must never exit
   Impl& r = *impl_;
-  try {
+  auto failed = [&robot] {
+    return RenderError(fmt::format("{}: cannot set up MuJoCo's renderer: {}", robot.path(), sim::LastMujocoError()));
+  };
+  auto copy = [&r, &robot, width, height] {
     r.model = mj_copyModel(nullptr, &robot.model());
-    if (r.model == nullptr) throw RenderError(robot.path() + ": MuJoCo could not copy the model for rendering");
+    if (r.model == nullptr) return;
     // the offscreen framebuffer is as large as the model's visual settings say: the picture's size
     r.model->vis.global.offwidth = width;
     r.model->vis.global.offheight = height;
     r.data = mj_makeData(r.model);
-    if (r.data == nullptr) throw RenderError(robot.path() + ": MuJoCo could not allocate data for rendering");
-    r.torso = robot.torso();
+  };
+  if (!sim::GuardMujoco(copy)) throw failed();
+  if (r.model == nullptr) throw RenderError(robot.path() + ": MuJoCo could not copy the model for rendering");
+  if (r.data == nullptr) throw RenderError(robot.path() + ": MuJoCo could not allocate data for rendering");
+  r.torso = robot.torso();
+  const int font = FontScale(height);
+  auto context = [&r, font] {
     const mjModel& m = *r.model;
     mjv_makeScene(r.model, &r.scene, std::max(2000, 2 * (m.ngeom + m.nsite) + 8 * m.ntendon + 200));
     r.context_made = true;
-    mjr_makeContext(r.model, &r.context, FontScale(height));
+    mjr_makeContext(r.model, &r.context, font);
     mjr_setBuffer(mjFB_OFFSCREEN, &r.context);
-  } catch (const sim::MujocoError& e) {
-    throw RenderError(fmt::format("{}: cannot set up MuJoCo's renderer: {}", robot.path(), e.what()));
-  }
+  };
+  if (!sim::GuardMujoco(context)) throw failed();
   if (r.context.currentBuffer != mjFB_OFFSCREEN || r.context.offWidth != width || r.context.offHeight != height) {
     throw RenderError(fmt::format("{}: MuJoCo's offscreen buffer is {}x{}, not the {}x{} asked for", robot.path(),
                                   r.context.offWidth, r.context.offHeight, width, height));
@@ -86,7 +93,8 @@ FrameRenderer::FrameRenderer(const sim::Robot& robot, int width, int height)
   const auto bytes = static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 3;
   r.bottom_up.resize(bytes);
   r.top_down.resize(bytes);
-  mj_forward(r.model, r.data);
+  auto forward = [&r] { mj_forward(r.model, r.data); };
+  if (!sim::GuardMujoco(forward)) throw failed();
 }
 
 FrameRenderer::~FrameRenderer() = default;
@@ -102,11 +110,17 @@ void FrameRenderer::SetPose(std::span<const double> qpos, std::span<const double
     std::copy(p + 3, p + 7, d->mocap_quat + 4 * b);
   }
   // the position-dependent quantities the scene is built from; no dynamics, no contacts
-  mj_kinematics(m, d);
-  mj_comPos(m, d);
-  mj_camlight(m, d);
-  mj_tendon(m, d);
-  mj_transmission(m, d);
+  auto pose = [m, d] {
+    mj_kinematics(m, d);
+    mj_comPos(m, d);
+    mj_camlight(m, d);
+    mj_tendon(m, d);
+    mj_transmission(m, d);
+  };
+  if (!sim::GuardMujoco(pose)) {
+    mj_resetData(m, d);
+    throw RenderError("cannot pose the robot for a frame: " + sim::LastMujocoError());
+  }
 }
 
 void FrameRenderer::TorsoPosition(double out[3]) const {
@@ -151,11 +165,16 @@ void FrameRenderer::Draw(const CameraPose& pose, const std::string& labels, cons
   r.camera.distance = pose.distance;
   r.camera.azimuth = pose.azimuth;
   r.camera.elevation = pose.elevation;
-  mjv_updateScene(r.model, r.data, &r.option, nullptr, &r.camera, mjCAT_ALL, &r.scene);
   const mjrRect viewport = {0, 0, width_, height_};
-  mjr_render(viewport, &r.scene, &r.context);
-  if (!labels.empty()) mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, labels.c_str(), values.c_str(), &r.context);
-  mjr_readPixels(r.bottom_up.data(), nullptr, viewport, &r.context);
+  const char* label_text = labels.empty() ? nullptr : labels.c_str();
+  const char* value_text = values.c_str();
+  auto draw = [&r, &viewport, label_text, value_text] {
+    mjv_updateScene(r.model, r.data, &r.option, nullptr, &r.camera, mjCAT_ALL, &r.scene);
+    mjr_render(viewport, &r.scene, &r.context);
+    if (label_text != nullptr) mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, label_text, value_text, &r.context);
+    mjr_readPixels(r.bottom_up.data(), nullptr, viewport, &r.context);
+  };
+  if (!sim::GuardMujoco(draw)) throw RenderError("cannot draw a frame: " + sim::LastMujocoError());
   const auto row = static_cast<std::size_t>(width_) * 3;
   for (int y = 0; y < height_; ++y) {
     std::memcpy(r.top_down.data() + static_cast<std::size_t>(y) * row,

@@ -45,7 +45,12 @@ EpisodeResult Episode::Run(const Robot& robot, const vm::DecodedProgram& program
     robot.ReadSensors(d, sensors_);
     record->Record(d, sensors_);
   }
-  try {
+  struct Step {
+    const mjModel* m;
+    mjData* d;
+    void operator()() const { mj_step(m, d); }
+  } step_once{&m, &d};
+  {
     for (std::int64_t k = 0; k < steps; ++k) {
       const vm::Ticks now = machine_.now();
       for (int a = 0; a < nu; ++a) {
@@ -64,7 +69,12 @@ EpisodeResult Episode::Run(const Robot& robot, const vm::DecodedProgram& program
           hold_until_[static_cast<std::size_t>(c.actuator)] = c.time + program.move_duration;
         }
       }
-      mj_step(&m, &d);
+      if (!GuardMujoco(step_once)) {
+        result.end_reason = EndReason::kMujocoError;
+        valid = false;
+        mj_resetData(&m, &d);  // MuJoCo's stack in it is left unbalanced
+        break;
+      }
       ++result.steps;
       if (record != nullptr) record->Record(d, sensors_);
       if (AnyMujocoWarning(d)) {
@@ -83,9 +93,6 @@ EpisodeResult Episode::Run(const Robot& robot, const vm::DecodedProgram& program
         break;
       }
     }
-  } catch (const MujocoError&) {
-    result.end_reason = EndReason::kMujocoError;
-    valid = false;
   }
   TakeMujocoWarning();
   result.simulated_seconds = static_cast<double>(result.steps) * m.opt.timestep;

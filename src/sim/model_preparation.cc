@@ -113,7 +113,10 @@ bool HasPlane(const mjModel& m) {
 // below z = 0
 double LiftToFloor(const mjModel& m, int root) {
   std::unique_ptr<mjData, void (*)(mjData*)> d(mj_makeData(&m), mj_deleteData);
-  mj_forward(&m, d.get());
+  if (!d) throw InputError("MuJoCo could not allocate simulation data");
+  mjData* data = d.get();
+  auto forward = [&m, data] { mj_forward(&m, data); };
+  if (!GuardMujoco(forward)) throw InputError("MuJoCo cannot compute the model's pose: " + LastMujocoError());
   double lowest = std::numeric_limits<double>::infinity();
   for (int g = 0; g < m.ngeom; ++g) {
     if (m.body_rootid[m.geom_bodyid[g]] != root || m.geom_type[g] == mjGEOM_PLANE) continue;

@@ -218,12 +218,13 @@ void Robot::ComputeStartState(int key, double settle_time) {
   settle_ = SettleReport{};
   settle_.pose = key >= 0 ? fmt::format("keyframe \"{}\"", mj_id2name(&m, mjOBJ_KEY, key)) : "qpos0";
   settle_.keyframes = KeyframeNames(m);
-  try {
+  auto start = [&m, &d, key] {
     mj_resetData(&m, &d);
     if (key >= 0) mj_resetDataKeyframe(&m, &d, key);
     mj_forward(&m, &d);
-  } catch (const MujocoError& e) {
-    throw InputError(fmt::format("{}: MuJoCo cannot compute the start pose: {}", path_, e.what()));
+  };
+  if (!GuardMujoco(start)) {
+    throw InputError(fmt::format("{}: MuJoCo cannot compute the start pose: {}", path_, LastMujocoError()));
   }
 
   // idle controls: a force actuator rests at 0, a position actuator holds the start pose (the
@@ -265,9 +266,13 @@ void Robot::ComputeStartState(int key, double settle_time) {
   std::int64_t calm = 0;
   int fastest = -1;  // the fastest degree of freedom at the last step
   TakeMujocoWarning();
-  try {
+  auto step = [&m, &d] { mj_step(&m, &d); };
+  {
     for (std::int64_t k = 0; k < steps && !settle_.at_rest; ++k) {
-      mj_step(&m, &d);
+      if (!GuardMujoco(step)) {
+        settle_.failure = LastMujocoError();
+        break;
+      }
       if (AnyMujocoWarning(d)) {
         settle_.failure = "MuJoCo warned: " + TakeMujocoWarning();
         break;
@@ -287,8 +292,6 @@ void Robot::ComputeStartState(int key, double settle_time) {
       calm = settle_.max_speed < kRestSpeed ? calm + 1 : 0;
       settle_.at_rest = calm >= calm_steps;
     }
-  } catch (const MujocoError& e) {
-    settle_.failure = e.what();
   }
   TakeMujocoWarning();
   if (fastest >= 0) {

@@ -138,6 +138,23 @@ TEST(Episode, BlowUpsEndWithAFlagNeverACrash) {
   const EpisodeResult r2 = e2.Run(tiny, DecodeText("LOAD 0,127\nMOVE 1\n"), sim, FitnessDef{});
   EXPECT_EQ(r2.end_reason, EndReason::kMujocoError);
   EXPECT_EQ(r2.fitness, 0.0);
+  // the data was reset after the error: the same episode again, and on a fresh mjData, agree
+  const EpisodeResult again = e2.Run(tiny, DecodeText("LOAD 0,127\nMOVE 1\n"), sim, FitnessDef{});
+  Episode fresh(tiny);
+  const EpisodeResult first = fresh.Run(tiny, DecodeText("LOAD 0,127\nMOVE 1\n"), sim, FitnessDef{});
+  EXPECT_EQ(again.end_reason, EndReason::kMujocoError);
+  EXPECT_EQ(again.steps, r2.steps);
+  EXPECT_EQ(first.steps, r2.steps);
+  // and this thread's next episode of a sound robot runs to its end
+  sim.timestep = 0.01;
+  sim.duration = 0.5;
+  RobotDef sound;
+  sound.model = "hopper";
+  const Robot hopper = Robot::Load(sound, 0.01);
+  Episode e3(hopper);
+  const EpisodeResult sound_result = e3.Run(hopper, DecodeText("LOAD 0,127\nMOVE 1\n"), sim, FitnessDef{});
+  EXPECT_NE(sound_result.end_reason, EndReason::kMujocoError);
+  EXPECT_GT(sound_result.steps, 0);
   TakeMujocoWarning();
 }
 

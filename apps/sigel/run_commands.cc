@@ -14,6 +14,7 @@
 #include "apps/sigel/commands.h"
 #include "apps/sigel/progress_observer.h"
 #include "sigel/common/error.h"
+#include "sigel/common/json_text.h"
 #include "sigel/common/text_file.h"
 #include "sigel/config/experiment.h"
 #include "sigel/eval/evaluator.h"
@@ -185,7 +186,7 @@ void Status(const std::string& out, bool json) {
                  r.finished ? " (finished)" : "", r.best_fitness, r.digest);
     }
   }
-  if (json) fmt::print("{}\n", nlohmann::json{{"runs", runs}}.dump());
+  if (json) fmt::print("{}\n", JsonText(nlohmann::json{{"runs", runs}}));
 }
 
 struct ExportOptions {

@@ -15,6 +15,7 @@
 
 #include "apps/sigel/commands.h"
 #include "sigel/common/error.h"
+#include "sigel/common/json_text.h"
 #include "sigel/config/experiment.h"
 #include "sigel/sim/episode.h"
 #include "sigel/sim/fitness.h"
@@ -68,7 +69,7 @@ void Eval(const EvalOptions& o) {
                               {"steps", r.steps},
                               {"simulated_seconds", r.simulated_seconds},
                               {"wall_seconds", wall}};
-    fmt::print("{}\n", j.dump());
+    fmt::print("{}\n", JsonText(j));
     return;
   }
   fmt::print("robot {}: program {} ({} lines), {} s simulated in steps of {} s\n", robot.name(), o.program,

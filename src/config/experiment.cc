@@ -234,6 +234,7 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
   Table simulation = top.Sub("simulation");
   simulation.Read("timestep", e.simulation.timestep);
   simulation.Read("duration", e.simulation.duration);
+  simulation.Read("max_wall_seconds", e.simulation.max_wall_seconds);
   simulation.RejectUnknown();
 
   ReadController(top.Sub("controller"), e.controller);
@@ -298,6 +299,10 @@ void Validate(const Experiment& e, const std::string& source) {
   }
   if (!(e.simulation.duration > 0.0 && e.simulation.duration <= 1e5)) {
     Bad(source, "simulation.duration", fmt::format("= {}: must be in (0, 100000] s", e.simulation.duration));
+  }
+  if (!(e.simulation.max_wall_seconds >= 0.0 && e.simulation.max_wall_seconds <= 86400.0)) {
+    Bad(source, "simulation.max_wall_seconds",
+        fmt::format("= {}: must be in [0, 86400] s (0 = no limit)", e.simulation.max_wall_seconds));
   }
   if (e.simulation.duration / e.simulation.timestep > kMaxStepsPerEpisode) {
     Bad(source, "simulation.duration",
@@ -367,7 +372,8 @@ std::string FormatExperiment(const Experiment& e) {
       str(e.robot.model), locks, str(e.robot.torso), str(e.robot.keyframe), e.robot.settle_time,
       e.robot.sense_orientation, e.robot.sense_contacts,
       str(std::string(sim::AddedActuatorsName(e.robot.add_actuators))), e.robot.motor_torque);
-  out += fmt::format("\n[simulation]\ntimestep = {}\nduration = {}\n", e.simulation.timestep, e.simulation.duration);
+  out += fmt::format("\n[simulation]\ntimestep = {}\nduration = {}\nmax_wall_seconds = {}\n", e.simulation.timestep,
+                     e.simulation.duration, e.simulation.max_wall_seconds);
   const vm::ControllerDef& c = e.controller;
   out += fmt::format(
       "\n[controller]\nregisters = {}\nregister_bits = {}\nmax_delay_ms = {}\ninstruction_time = {}\n"

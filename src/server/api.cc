@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sigel/common/error.h"
+#include "sigel/common/json_text.h"
 #include "sigel/common/text_file.h"
 #include "sigel/config/experiment.h"
 #include "sigel/config/experiment_keys.h"
@@ -47,14 +48,14 @@ std::string ErrorBody(const std::string& message, const std::string& field, int 
   json j = {{"error", message}};
   if (!field.empty()) j["field"] = field;
   if (line > 0) j["line"] = line;
-  return j.dump();
+  return JsonText(j);
 }
 
 namespace {
 
 // --- small helpers ---------------------------------------------------------------
 
-ApiResponse Json(const json& j, int status = 200) { return {status, "application/json", j.dump(), {}}; }
+ApiResponse Json(const json& j, int status = 200) { return {status, "application/json", JsonText(j), {}}; }
 
 std::vector<std::string> Split(std::string_view path) {
   std::vector<std::string> out;

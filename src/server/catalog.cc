@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sigel/common/error.h"
+#include "sigel/common/json_text.h"
 #include "sigel/config/experiment.h"
 #include "sigel/server/api_error.h"
 #include "sigel/vm/program_text.h"
@@ -20,6 +21,12 @@
 namespace sigel::server {
 
 namespace fs = std::filesystem;
+
+// the event stream's `progress` data (docs/dashboard-api.md)
+std::string ProgressEvent(const std::string& experiment, int run, const evo::GenerationStats& s) {
+  return JsonText(nlohmann::json{
+      {"experiment", experiment}, {"run", run}, {"generation", s.generation}, {"best", s.best}, {"mean", s.mean}});
+}
 
 // pushes the generations of a run of this server as they are stored
 class LiveObserver final : public experiment::Observer {
@@ -31,11 +38,7 @@ class LiveObserver final : public experiment::Observer {
       const std::lock_guard lock(x_.seen_mutex_);
       x_.seen_generation_[run] = s.generation;
     }
-    hub_.Publish(
-        {"progress",
-         nlohmann::json{
-             {"experiment", x_.id()}, {"run", run}, {"generation", s.generation}, {"best", s.best}, {"mean", s.mean}}
-             .dump()});
+    hub_.Publish({"progress", ProgressEvent(x_.id(), run, s)});
   }
 
  private:
@@ -139,7 +142,8 @@ void Catalog::PublishStatus(ServedExperiment& x, Status status) {
     if (x.seen_status_ == status) return;
     x.seen_status_ = status;
   }
-  hub_.Publish({"status", nlohmann::json{{"experiment", x.id()}, {"status", std::string(StatusName(status))}}.dump()});
+  hub_.Publish(
+      {"status", JsonText(nlohmann::json{{"experiment", x.id()}, {"status", std::string(StatusName(status))}})});
 }
 
 void Catalog::Refresh(ServedExperiment& x, bool progress) {
@@ -161,12 +165,7 @@ void Catalog::Refresh(ServedExperiment& x, bool progress) {
         if (r.generation <= seen) continue;
         for (const evo::GenerationStats& s : f.Stats(r.run)) {
           if (s.generation <= seen) continue;
-          hub_.Publish({"progress", nlohmann::json{{"experiment", x.id()},
-                                                   {"run", r.run},
-                                                   {"generation", s.generation},
-                                                   {"best", s.best},
-                                                   {"mean", s.mean}}
-                                        .dump()});
+          hub_.Publish({"progress", ProgressEvent(x.id(), r.run, s)});
         }
         const std::lock_guard lock(x.seen_mutex_);
         x.seen_generation_[r.run] = r.generation;

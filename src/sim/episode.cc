@@ -2,6 +2,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdint>
 
@@ -50,8 +51,17 @@ EpisodeResult Episode::Run(const Robot& robot, const vm::DecodedProgram& program
     mjData* d;
     void operator()() const { mj_step(m, d); }
   } step_once{&m, &d};
+  const bool timed = sim.max_wall_seconds > 0.0;
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                             std::chrono::duration<double>(timed ? sim.max_wall_seconds : 0.0));
   {
     for (std::int64_t k = 0; k < steps; ++k) {
+      if (timed && (k & 255) == 255 && std::chrono::steady_clock::now() > deadline) {
+        result.end_reason = EndReason::kWallTime;
+        valid = false;
+        break;
+      }
       const vm::Ticks now = machine_.now();
       for (int a = 0; a < nu; ++a) {
         const auto ua = static_cast<std::size_t>(a);

@@ -19,8 +19,8 @@ namespace sigel::sim {
 namespace {
 
 constexpr std::array<std::string_view, 5> kNames = {"nice_walking", "distance", "real_speed", "force", "adaptive"};
-constexpr std::array<std::string_view, 6> kEndNames = {"duration",   "height_band",    "fell",
-                                                       "non_finite", "mujoco_warning", "mujoco_error"};
+constexpr std::array<std::string_view, 7> kEndNames = {"duration",       "height_band",  "fell",     "non_finite",
+                                                       "mujoco_warning", "mujoco_error", "wall_time"};
 
 // magnitude of the generalized force joint j carries: actuator, passive and constraint
 double JointLoad(const mjModel& m, const mjData& d, int j) {

@@ -20,9 +20,11 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "sigel/common/error.h"
 #include "sigel/sim/mujoco_errors.h"
@@ -340,6 +342,18 @@ std::optional<UrdfEdit> EditUrdf(const std::string& path) {
   if (doc.LoadFile(path.c_str()) != tinyxml2::XML_SUCCESS) return std::nullopt;
   tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
   if (robot == nullptr) return std::nullopt;
+  // MuJoCo 2.2.2's URDF reader crashes on a joint type it does not know: refuse it here
+  for (auto* j = robot->FirstChildElement("joint"); j != nullptr; j = j->NextSiblingElement("joint")) {
+    static constexpr std::array<std::string_view, 6> kTypes = {"revolute", "continuous", "prismatic",
+                                                               "fixed",    "floating",   "planar"};
+    const char* type = j->Attribute("type");
+    if (type == nullptr || std::find(kTypes.begin(), kTypes.end(), type) == kTypes.end()) {
+      const char* name = j->Attribute("name");
+      throw InputError(fmt::format("{}:{}: joint \"{}\": type \"{}\" is not a URDF joint type ({})", path,
+                                   j->GetLineNum(), name != nullptr ? name : "", type != nullptr ? type : "",
+                                   fmt::join(kTypes, ", ")));
+    }
+  }
   UrdfEdit edit;
   edit.freed = FreeUrdfBase(doc, robot);
   MeshFinder finder(path);

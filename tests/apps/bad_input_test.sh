@@ -12,7 +12,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 work="$tmp/work"
 mkdir -p "$work" "$tmp/scratch"
-cp "$bad"/*.toml "$bad"/*.txt "$work/"
+cp "$bad"/*.toml "$bad"/*.txt "$bad"/*.urdf "$work/"
 mkfifo "$work/fifo"
 { printf 'a = '; head -c 20000 /dev/zero | tr '\0' '['; head -c 20000 /dev/zero | tr '\0' ']'; echo; } >"$work/deep.toml"
 mkdir -p "$work/fake"

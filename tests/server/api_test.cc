@@ -433,6 +433,11 @@ TEST_F(ApiTest, ErrorsAreJsonWithTheirStatus) {
   EXPECT_EQ(api_->Handle({"PUT", "/api/experiments", {}, ""}).status, 405);
   EXPECT_EQ(Post("/api/experiments/nope/start", "").status, 404);
   EXPECT_EQ(Post("/api/experiments", "not json").status, 400);
+  // found by the fuzzer (tests/fuzz/api_fuzz.cc): a path that is not UTF-8 is echoed in the
+  // error, which must still be JSON rather than an exception
+  const ApiResponse bytes = Get("/api/experiments/ti\x89y/runs/0");
+  EXPECT_EQ(bytes.status, 404);
+  EXPECT_TRUE(Body(bytes).contains("error"));
 }
 
 }  // namespace

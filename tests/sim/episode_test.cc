@@ -158,6 +158,25 @@ TEST(Episode, BlowUpsEndWithAFlagNeverACrash) {
   TakeMujocoWarning();
 }
 
+// SIGEL's timeout: an evaluation past its wall-clock budget stops with its own reason, scored 0
+TEST_F(SimTest, AnEvaluationPastItsWallTimeEndsAsWallTime) {
+  SimulationDef sim;
+  sim.duration = 100.0;
+  sim.max_wall_seconds = 1e-6;  // gone before the first check, at step 256
+  const Robot robot = LoadBuiltin("quadruped");
+  Episode episode(robot);
+  const vm::DecodedProgram program =
+      vm::Decode(vm::LoadProgramFile(std::string(SIGEL_SOURCE_DIR) + "/experiments/programs/oscillator.txt"), {});
+  const EpisodeResult r = episode.Run(robot, program, sim, FitnessDef{});
+  EXPECT_EQ(r.end_reason, EndReason::kWallTime);
+  EXPECT_EQ(EndReasonName(r.end_reason), "wall_time");
+  EXPECT_EQ(r.fitness, 0.0);
+  EXPECT_EQ(r.steps, 255);
+  sim.max_wall_seconds = 0.0;  // no limit: the same episode runs its course
+  sim.duration = 1.0;
+  EXPECT_EQ(episode.Run(robot, program, sim, FitnessDef{}).steps, 500);
+}
+
 TEST(Episode, ATimestepOtherThanTheRobotsIsAnError) {
   RobotDef def;
   def.model = "hopper";

@@ -19,6 +19,10 @@ namespace sigel::sim {
 struct SimulationDef {
   double timestep = 0.002;  // s; also the VM's budget per step
   double duration = 60.0;   // s simulated per evaluation
+  // wall-clock seconds an evaluation may take (SIGEL's timeout), checked every 256 steps; one
+  // that takes longer ends with EndReason::kWallTime and scores 0. 0 = no limit. A limit makes
+  // results depend on the machine's speed: off by default.
+  double max_wall_seconds = 0.0;
 };
 
 struct EpisodeResult {

@@ -30,7 +30,7 @@ struct FitnessDef {
 };
 
 // why an episode ended
-enum class EndReason { kDuration, kHeightBand, kFell, kNonFinite, kMujocoWarning, kMujocoError };
+enum class EndReason { kDuration, kHeightBand, kFell, kNonFinite, kMujocoWarning, kMujocoError, kWallTime };
 std::string_view EndReasonName(EndReason r);
 
 // observes one episode step by step; plain data, reset per episode

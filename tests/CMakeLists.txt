@@ -16,6 +16,7 @@ add_executable(sigel_tests
   sim/fitness_test.cc
   sim/shared_models_test.cc
   sim/mujoco_errors_test.cc
+  sim/physics_stress_test.cc
   config/experiment_test.cc
   config/experiment_keys_test.cc
   eval/thread_evaluator_test.cc
@@ -107,3 +108,7 @@ if(SIGEL_BUILD_WEB)
                    ${SIGEL_NODE} --test --test-reporter=spec ${CMAKE_CURRENT_SOURCE_DIR}/web/dashboard.test.mjs)
   set_tests_properties(sigel_web PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 endif()
+
+# 20 SIGKILLs resumed on threads and MPI, a full disk, a read-only folder (the disk parts need root)
+add_test(NAME sigel_soak COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/soak_test.sh $<TARGET_FILE:sigel>)
+set_tests_properties(sigel_soak PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)

@@ -18,6 +18,23 @@
 
 namespace sigel::eval {
 
+namespace {
+
+// ThreadSanitizer cannot see oneTBB's own synchronisation (Debian's libtbb is not instrumented),
+// so a job's hand-over to a worker would look like a race. Under it, and only there, a mutex
+// held while a job is enqueued and taken by the worker before it reads the job makes the
+// hand-over visible (a lock per job of milliseconds).
+#if defined(__SANITIZE_THREAD__)
+std::mutex handover;
+struct Handover {
+  std::lock_guard<std::mutex> lock{handover};
+};
+#else
+struct Handover {};
+#endif
+
+}  // namespace
+
 struct ThreadEvaluator::Impl {
   Impl(int threads)
       // the limit counts the calling thread too, which never works here
@@ -54,7 +71,9 @@ void ThreadEvaluator::Submit(std::uint64_t id, const vm::Program& program) {
     ++impl_->running;
   }
   // enqueue never blocks the caller: it keeps scheduling while the workers evaluate
+  const Handover enqueued;
   impl_->arena.enqueue([this, id, program] {
+    { const Handover taken; }
     std::optional<EvalOutcome> outcome;
     std::exception_ptr failure;
     try {

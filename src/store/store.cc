@@ -69,6 +69,22 @@ void BeforeWrite(const char* what) {
   std::raise(SIGKILL);
 }
 
+// SQLite's failure as an InputError naming the database; a full disk or a read-only one says
+// what to do, since what is stored is intact (the failed generation is rolled back)
+InputError DatabaseError(sqlite3* db, const std::string& path, const std::string& text) {
+  const std::string dir = fs::path(path).parent_path().string();
+  switch (sqlite3_errcode(db)) {
+    case SQLITE_FULL:
+      return InputError(
+          fmt::format("{}: the disk is full ({}); what is stored is intact: free some space, then sigel resume {}",
+                      path, text, dir));
+    case SQLITE_READONLY:
+      return InputError(fmt::format("{}: cannot write: the database or its folder is read-only ({})", path, text));
+    default:
+      return InputError(fmt::format("{}: database error: {}", path, text));
+  }
+}
+
 // a prepared statement; every failure becomes an InputError naming the database
 class Statement {
  public:
@@ -130,9 +146,7 @@ class Statement {
   void Check(int rc) const {
     if (rc != SQLITE_OK) Fail();
   }
-  [[noreturn]] void Fail() const {
-    throw InputError(fmt::format("{}: database error: {}", path_, sqlite3_errmsg(db_)));
-  }
+  [[noreturn]] void Fail() const { throw DatabaseError(db_, path_, sqlite3_errmsg(db_)); }
 
   sqlite3* db_;
   const std::string& path_;
@@ -146,7 +160,7 @@ void Exec(sqlite3* db, const std::string& path, const char* sql) {
   if (sqlite3_exec(db, sql, nullptr, nullptr, &message) != SQLITE_OK) {
     const std::string text = message != nullptr ? message : sqlite3_errmsg(db);
     sqlite3_free(message);
-    throw InputError(fmt::format("{}: database error: {}", path, text));
+    throw DatabaseError(db, path, text);
   }
 }
 
@@ -245,8 +259,11 @@ struct Store::Lock {
     const std::string file = (fs::path(dir) / "sigel.lock").string();
     fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
     if (fd < 0) {
+      const int error = errno;
       ::close(folder);
-      throw InputError(fmt::format("{}: cannot create the lock file", file));
+      throw InputError(
+          fmt::format("{}: cannot create the lock file ({}){}", file, std::strerror(error),
+                      error == EROFS || error == EACCES ? "; a writer needs a writable output folder" : ""));
     }
     if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
       ::close(fd);

@@ -71,9 +71,9 @@ void ThreadEvaluator::Submit(std::uint64_t id, const vm::Program& program) {
     ++impl_->running;
   }
   // enqueue never blocks the caller: it keeps scheduling while the workers evaluate
-  const Handover enqueued;
+  [[maybe_unused]] const Handover enqueued;
   impl_->arena.enqueue([this, id, program] {
-    { const Handover taken; }
+    { [[maybe_unused]] const Handover taken; }
     std::optional<EvalOutcome> outcome;
     std::exception_ptr failure;
     try {

@@ -107,7 +107,13 @@ json ParseBody(const ApiRequest& r, bool may_be_empty) {
   if (r.body.empty() && may_be_empty) return json::object();
   json j;
   try {
-    j = json::parse(r.body);
+    // nesting is refused beyond a fixed depth, before it costs memory or stack
+    j = json::parse(r.body, [](int depth, json::parse_event_t /*event*/, json& /*parsed*/) {
+      if (depth > kMaxBodyNesting) {
+        throw ApiError(400, fmt::format("the body nests arrays and objects deeper than {} levels", kMaxBodyNesting));
+      }
+      return true;
+    });
   } catch (const json::parse_error& e) {
     throw ApiError(400, fmt::format("malformed JSON: {}", e.what()));
   }

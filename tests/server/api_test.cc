@@ -435,6 +435,9 @@ TEST_F(ApiTest, ErrorsAreJsonWithTheirStatus) {
   EXPECT_EQ(Post("/api/experiments", "not json").status, 400);
   // found by the fuzzer (tests/fuzz/api_fuzz.cc): a path that is not UTF-8 is echoed in the
   // error, which must still be JSON rather than an exception
+  const ApiResponse deep = Post("/api/check", std::string(100000, '[') + std::string(100000, ']'));
+  EXPECT_EQ(deep.status, 400);
+  EXPECT_NE(Body(deep).value("error", "").find("deeper than 64 levels"), std::string::npos) << deep.body;
   const ApiResponse bytes = Get("/api/experiments/ti\x89y/runs/0");
   EXPECT_EQ(bytes.status, 404);
   EXPECT_TRUE(Body(bytes).contains("error"));

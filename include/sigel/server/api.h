@@ -25,6 +25,8 @@ struct ApiResponse {
   std::map<std::string, std::string> headers;  // extra ones (Allow, Content-Disposition)
 };
 
+// a request body nested deeper than this is refused (400)
+inline constexpr int kMaxBodyNesting = 64;
 // replays are capped (docs/dashboard-api.md)
 inline constexpr double kMaxReplaySeconds = 120.0;
 inline constexpr double kMaxReplayFps = 60.0;

@@ -296,7 +296,7 @@ void AddRunCommands(CLI::App& app) {
   run_cmd->add_option("--generations", run->generations, "override: generations per run");
   run_cmd->add_option("--population", run->population, "override: population size");
   run_cmd->add_option("--duration", run->duration, "override: simulated seconds per evaluation");
-  run_cmd->add_option("--seed", run->seed, "override: the experiment's seed");
+  run_cmd->add_option("--seed", run->seed, "override: the experiment's seed, 0..9223372036854775806");
   run_cmd->add_flag("--force", run->force, "replace the results already in the output folder");
   run_cmd->add_flag("--quiet", run->runner.quiet, "no progress output");
   run_cmd->callback([run] { Run(*run); });

@@ -210,7 +210,7 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
   top.Read("name", e.name);
   std::int64_t seed = 1;
   top.Read("seed", seed, 0, std::numeric_limits<std::int64_t>::max());
-  e.seed = static_cast<std::uint64_t>(seed);
+  e.seed = static_cast<std::uint64_t>(seed);  // Validate refuses INT64_MAX, an overflowed literal
   top.Read("runs", e.runs, kRuns);
 
   Table robot = top.Sub("robot");
@@ -276,6 +276,11 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
 }
 
 void Validate(const Experiment& e, const std::string& source) {
+  if (e.seed > kMaxSeed) {
+    Bad(source, "seed",
+        fmt::format("= {}: must be in 0..{} (TOML integers are 64-bit; larger ones read as {})", e.seed, kMaxSeed,
+                    kMaxSeed + 1));
+  }
   if (e.name.empty()) Bad(source, "name", "must not be empty");
   // the default output folder is out/NAME: the name must stay one folder inside out/
   const bool control =

@@ -24,6 +24,10 @@ struct InitDef {
 
 // --- the experiment -----------------------------------------------------------
 
+// the largest seed: TOML integers are 64-bit signed, and toml11 reads a larger literal as
+// INT64_MAX, so that value is refused to tell an overflow from a seed stored exactly
+inline constexpr std::uint64_t kMaxSeed = 9'223'372'036'854'775'806ULL;
+
 struct Experiment {
   std::string name = "experiment";
   std::uint64_t seed = 1;

@@ -160,7 +160,9 @@ import_fraction = 0.25
     // play, pause and step work
     await page.locator('#replay-slider').evaluate((el) => { el.value = 0; el.dispatchEvent(new Event('input')); });
     await page.locator('#replay-play').click();
-    await sleep(600);
+    // playing advances on animation frames, which a loaded machine may deliver late: wait for one
+    // rather than for a fixed time (a fixed 600 ms made this test fail now and then)
+    await page.waitForFunction(() => Number(document.querySelector('#replay-stage').dataset.frame) > 0, null, { timeout: 30000 });
     await page.locator('#replay-play').click();
     const f1 = Number(await page.locator('#replay-stage').getAttribute('data-frame'));
     assert.ok(f1 > 0, `playing moved on: frame ${f1}`);

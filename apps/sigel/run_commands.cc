@@ -292,10 +292,12 @@ void AddRunCommands(CLI::App& app) {
   run_cmd->add_option("experiment", run->experiment, "experiment file (TOML)")->required();
   run_cmd->add_option("--out", run->out, "output folder (default out/NAME)");
   run_cmd->add_option("--threads", run->runner.threads, kThreadsHelp)->check(CLI::Range(0, kMaxThreads));
-  run_cmd->add_option("--runs", run->runs, "override: independent runs");
-  run_cmd->add_option("--generations", run->generations, "override: generations per run");
-  run_cmd->add_option("--population", run->population, "override: population size");
-  run_cmd->add_option("--duration", run->duration, "override: simulated seconds per evaluation");
+  run_cmd->add_option("--runs", run->runs, "override: independent runs, 1..10000");
+  run_cmd->add_option("--generations", run->generations, "override: generations per run, 0..10000000");
+  run_cmd->add_option("--population", run->population,
+                      "override: population size, 2..1000000 (population x max_length at most 1e8 lines)");
+  run_cmd->add_option("--duration", run->duration,
+                      "override: simulated seconds per evaluation, (0, 100000], at most 5e7 steps");
   run_cmd->add_option("--seed", run->seed, "override: the experiment's seed, 0..9223372036854775806");
   run_cmd->add_flag("--force", run->force, "replace the results already in the output folder");
   run_cmd->add_flag("--quiet", run->runner.quiet, "no progress output");

@@ -26,6 +26,11 @@ namespace sigel::app {
 
 namespace {
 
+// bounds on the work a command is asked for (an experiment's own bounds: docs/experiments.md)
+constexpr double kMaxVmSteps = 5e7;
+constexpr int kMaxChannels = 10'000;
+constexpr std::size_t kMaxGeneratedLines = 100'000;
+
 void AddControllerOptions(CLI::App& cmd, vm::ControllerDef& def) {
   cmd.add_option("--registers", def.registers, "number of registers (1..32)")->capture_default_str();
   cmd.add_option("--register-bits", def.register_bits, "register width in bits (1..16)")->capture_default_str();
@@ -56,7 +61,14 @@ void RunProgram(const RunOptions& o) {
   vm::Validate(o.def);
   if (o.timestep <= 0.0 || !std::isfinite(o.timestep)) throw InputError("--timestep must be a positive duration");
   if (o.duration < 0.0 || !std::isfinite(o.duration)) throw InputError("--duration must be 0 or more seconds");
-  if (o.sensors < 0 || o.actuators < 0) throw InputError("--sensors and --actuators must be 0 or more");
+  // as an experiment's episode: a bound on the work, checked as a product
+  if (o.duration / o.timestep > kMaxVmSteps) {
+    throw InputError(fmt::format("--duration {} s at --timestep {} s is {:.3g} steps; at most {:.0e}", o.duration,
+                                 o.timestep, o.duration / o.timestep, kMaxVmSteps));
+  }
+  if (o.sensors < 0 || o.actuators < 0 || o.sensors > kMaxChannels || o.actuators > kMaxChannels) {
+    throw InputError(fmt::format("--sensors and --actuators must be in 0..{}", kMaxChannels));
+  }
   const vm::Program program = vm::LoadProgramFile(o.program);
   const vm::DecodedProgram decoded = o.strip ? vm::DecodeEffective(program, o.def) : vm::Decode(program, o.def);
   const vm::Ticks step = vm::SecondsToTicks(o.timestep);
@@ -105,6 +117,10 @@ struct GenerateOptions {
 
 void GenerateProgram(const GenerateOptions& o) {
   if (o.min_length > o.max_length) throw InputError("--min-length must not exceed --max-length");
+  if (o.max_length > kMaxGeneratedLines) {
+    throw InputError(fmt::format("--max-length {}: at most {} lines (an experiment's longest program)", o.max_length,
+                                 kMaxGeneratedLines));
+  }
   const vm::Language language = o.language == "sigel" ? vm::Language::SigelWalking() : vm::Language::AllInstructions();
   Rng rng(o.seed);
   const vm::Program program = vm::RandomProgram(language, o.min_length, o.max_length, rng);
@@ -125,10 +141,10 @@ void AddVmCommands(CLI::App& app) {
   auto run = std::make_shared<RunOptions>();
   CLI::App* run_cmd = vm_cmd->add_subcommand("run", "run a program on the VM and print its actuator commands");
   run_cmd->add_option("program", run->program, "program text file")->required();
-  run_cmd->add_option("--duration", run->duration, "simulated seconds")->capture_default_str();
+  run_cmd->add_option("--duration", run->duration, "simulated seconds (at most 5e7 steps)")->capture_default_str();
   run_cmd->add_option("--timestep", run->timestep, "seconds of budget per step")->capture_default_str();
-  run_cmd->add_option("--sensors", run->sensors, "number of sensor channels")->capture_default_str();
-  run_cmd->add_option("--actuators", run->actuators, "number of actuators")->capture_default_str();
+  run_cmd->add_option("--sensors", run->sensors, "number of sensor channels, 0..10000")->capture_default_str();
+  run_cmd->add_option("--actuators", run->actuators, "number of actuators, 0..10000")->capture_default_str();
   run_cmd->add_flag("--strip", run->strip, "run with the introns stripped (same commands, same times)");
   AddControllerOptions(*run_cmd, run->def);
   run_cmd->callback([run] { RunProgram(*run); });
@@ -143,7 +159,7 @@ void AddVmCommands(CLI::App& app) {
   CLI::App* gen_cmd = vm_cmd->add_subcommand("generate", "print a random program");
   gen_cmd->add_option("--seed", generate->seed, "random seed")->capture_default_str();
   gen_cmd->add_option("--min-length", generate->min_length, "fewest lines")->capture_default_str();
-  gen_cmd->add_option("--max-length", generate->max_length, "most lines")->capture_default_str();
+  gen_cmd->add_option("--max-length", generate->max_length, "most lines, at most 100000")->capture_default_str();
   gen_cmd->add_option("--language", generate->language, "all (weight 1000 each) or sigel (SIGEL's walking set)")
       ->check(CLI::IsMember({"all", "sigel"}))
       ->capture_default_str();

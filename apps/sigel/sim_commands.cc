@@ -2,6 +2,7 @@
 // and an experiment file validated.
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -54,7 +55,16 @@ void Eval(const EvalOptions& o) {
   const vm::DecodedProgram decoded = vm::Decode(program, e.controller);
   sim::Episode episode(robot);
   std::unique_ptr<sim::Trajectory> trajectory;
-  if (!o.trajectory.empty()) trajectory = std::make_unique<sim::Trajectory>(robot, o.frame_rate, o.trace);
+  if (!o.trajectory.empty()) {
+    // frames are recorded at most once per step; a bound on the file and the memory it takes
+    constexpr double kMaxFrames = 1e6;
+    const double frames = std::min(o.frame_rate, 1.0 / e.simulation.timestep) * e.simulation.duration;
+    if (frames > kMaxFrames) {
+      throw InputError(fmt::format("--frame-rate {} over {} s is {:.3g} trajectory frames; at most {:.0e}",
+                                   o.frame_rate, e.simulation.duration, frames, kMaxFrames));
+    }
+    trajectory = std::make_unique<sim::Trajectory>(robot, o.frame_rate, o.trace);
+  }
   const auto start = std::chrono::steady_clock::now();
   const sim::EpisodeResult r = episode.Run(robot, decoded, e.simulation, e.fitness, trajectory.get());
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

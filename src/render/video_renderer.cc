@@ -36,6 +36,11 @@ VideoReport RenderVideo(const sim::Robot& robot, const vm::DecodedProgram& progr
   if (!(options.fps > 0.0 && options.fps <= 240.0)) {
     throw InputError(fmt::format("--fps {}: must be in (0, 240]", options.fps));
   }
+  // the episode is recorded at the frame rate before a frame is drawn: bound both
+  if (options.fps * sim.duration > kMaxVideoFrames) {
+    throw InputError(fmt::format("--duration {} s at --fps {} is {:.0f} frames; at most {:.0f} (lower either)",
+                                 sim.duration, options.fps, options.fps * sim.duration, kMaxVideoFrames));
+  }
   if (options.time) {
     if (report.format != VideoFormat::kPng) throw InputError("--time: chooses the moment of a PNG; --out is a video");
     if (!(*options.time >= 0.0 && *options.time <= sim.duration)) {

@@ -18,6 +18,9 @@
 
 namespace sigel::render {
 
+// the most frames one video (or the recording a PNG is taken from) may have: an hour at 30 fps
+inline constexpr double kMaxVideoFrames = 108'000;
+
 struct VideoOptions {
   int width = 640;  // pixels
   int height = 480;

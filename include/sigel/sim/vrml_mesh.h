@@ -1,0 +1,26 @@
+// The link geometry of SIGEL 1.3's robots (issue 15): the IndexedFaceSet meshes of a VRML 2.0
+// (.wrl) file as one triangle mesh, in the file's coordinates with every Transform applied.
+// Polygons are split into triangle fans. Nodes without geometry (Appearance, Material, ...) are
+// skipped; DEF names are kept and USE repeats the node.
+#pragma once
+
+#include <array>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace sigel::sim {
+
+struct TriangleMesh {
+  std::vector<std::array<double, 3>> vertices;
+  std::vector<std::array<int, 3>> triangles;  // indices into vertices
+};
+
+// throws InputError naming the file and line: syntax errors, an index outside the points,
+// nesting deeper than kMaxVrmlNesting
+TriangleMesh ParseVrmlMesh(std::string_view text, const std::string& source);
+TriangleMesh ReadVrmlMesh(const std::string& path);
+
+inline constexpr int kMaxVrmlNesting = 64;
+
+}  // namespace sigel::sim

@@ -18,6 +18,7 @@ add_executable(sigel_tests
   sim/mujoco_errors_test.cc
   sim/physics_stress_test.cc
   sim/vrml_mesh_test.cc
+  sim/rrb_robot_test.cc
   config/experiment_test.cc
   config/experiment_keys_test.cc
   eval/thread_evaluator_test.cc

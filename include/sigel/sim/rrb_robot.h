@@ -1,0 +1,72 @@
+// SIGEL 1.3's robot description (.rrb, issue 15; grammar in SIGEL-FACTS.md §5) as data: materials,
+// links with their meshes and named points, joints between point triples, drives and sensors,
+// each kind in declaration order (the numbering SENSE and MOVE select by). Statements with no
+// equivalent in sigel are listed in `not_reproduced`, never dropped silently.
+#pragma once
+
+#include <array>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace sigel::sim {
+
+struct RrbMaterial {
+  std::string name;
+  double density = 1.0;
+  std::array<double, 3> colour = {0.7, 0.7, 0.7};
+};
+
+struct RrbLink {
+  std::string name;
+  bool torso = false;
+  std::string geometry;  // the .wrl file, as written
+  std::string material;
+  std::vector<std::pair<std::string, std::array<double, 3>>> points;
+  int line = 0;
+};
+
+// one side of a joint: the link and its three points (on the axis, along it, the zero direction)
+struct RrbSide {
+  std::string link, base, dir, hand;
+};
+
+struct RrbJoint {
+  std::string name;
+  std::string kind;  // rotational | translational | cylindrical
+  RrbSide a, b;
+  double minimal = 0.0, maximal = 0.0, init = 0.0;  // degrees (lengths for translational)
+  int line = 0;
+};
+
+struct RrbDrive {
+  std::string name;
+  std::string kind;  // force | relative | absolute | simpleservo
+  std::string joint;
+  double minimal_force = 0.0, maximal_force = 0.0;
+  int line = 0;
+};
+
+struct RrbSensor {
+  std::string name;
+  std::string kind;  // joint | pitch | roll | contact
+  std::string target;
+  int line = 0;
+};
+
+struct RrbRobot {
+  std::vector<RrbMaterial> materials;
+  std::vector<RrbLink> links;
+  std::vector<RrbJoint> joints;
+  std::vector<RrbDrive> drives;
+  std::vector<RrbSensor> sensors;
+  std::vector<std::string> not_reproduced;  // "FILE:LINE: what, and why"
+};
+
+// throws InputError naming the file and line: syntax, an unknown statement, a name that is not
+// defined (material, link, point, joint), no torso or two
+RrbRobot ParseRrb(std::string_view text, const std::string& source);
+RrbRobot ReadRrb(const std::string& path);
+
+}  // namespace sigel::sim

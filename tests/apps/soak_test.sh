@@ -86,12 +86,15 @@ check "and says so ($(head -n 1 "$tmp/full.txt"))" grep -q "sigel.db: the disk i
 "$sigel" status "$mounted/full" >"$tmp/full_status.txt"
 check "the store on the full disk is readable" test $? -eq 0
 check "and holds the generations before the disk filled" grep -q "^run 0: generation [0-9]*/40" "$tmp/full_status.txt"
-mount -o remount,ro "$mounted"
-"$sigel" resume "$mounted/full" --quiet 2>"$tmp/ro.txt"
-check "resume in a read-only folder exits 1" test $? -eq 1
-check "and says why ($(head -n 1 "$tmp/ro.txt"))" grep -q "sigel.lock: cannot create the lock file (Read-only file system); a writer needs a writable output folder" "$tmp/ro.txt"
-"$sigel" export "$mounted/full" --best >/dev/null
-check "the read-only store is still readable (export)" test $? -eq 0
+if mount -o remount,ro "$mounted" 2>/dev/null; then
+  "$sigel" resume "$mounted/full" --quiet 2>"$tmp/ro.txt"
+  check "resume in a read-only folder exits 1" test $? -eq 1
+  check "and says why ($(head -n 1 "$tmp/ro.txt"))" grep -q "sigel.lock: cannot create the lock file (Read-only file system); a writer needs a writable output folder" "$tmp/ro.txt"
+  "$sigel" export "$mounted/full" --best >/dev/null
+  check "the read-only store is still readable (export)" test $? -eq 0
+else
+  echo "soak: skipped the read-only folder (the tmpfs cannot be remounted read-only here)"
+fi
 cp -r "$mounted/full" "$tmp/moved"
 "$sigel" resume "$tmp/moved" --threads 2 --quiet >/dev/null 2>"$tmp/moved.txt"
 check "copied to room, it resumes ($(head -c 200 "$tmp/moved.txt"))" test $? -eq 0

@@ -46,62 +46,56 @@ EpisodeResult Episode::Run(const Robot& robot, const vm::DecodedProgram& program
     robot.ReadSensors(d, sensors_);
     record->Record(d, sensors_);
   }
-  struct Step {
-    const mjModel* m;
-    mjData* d;
-    void operator()() const { mj_step(m, d); }
-  } step_once{&m, &d};
+  auto step_once = [&m, &d] { mj_step(&m, &d); };
   const bool timed = sim.max_wall_seconds > 0.0;
   const auto deadline =
       std::chrono::steady_clock::now() + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                              std::chrono::duration<double>(timed ? sim.max_wall_seconds : 0.0));
-  {
-    for (std::int64_t k = 0; k < steps; ++k) {
-      if (timed && (k & 255) == 255 && std::chrono::steady_clock::now() > deadline) {
-        result.end_reason = EndReason::kWallTime;
-        valid = false;
-        break;
+  for (std::int64_t k = 0; k < steps; ++k) {
+    if (timed && (k & 255) == 255 && std::chrono::steady_clock::now() > deadline) {
+      result.end_reason = EndReason::kWallTime;
+      valid = false;
+      break;
+    }
+    const vm::Ticks now = machine_.now();
+    for (int a = 0; a < nu; ++a) {
+      const auto ua = static_cast<std::size_t>(a);
+      if (hold_until_[ua] != 0 && hold_until_[ua] <= now) {
+        d.ctrl[a] = robot.actuators()[ua].rest;
+        hold_until_[ua] = 0;
       }
-      const vm::Ticks now = machine_.now();
-      for (int a = 0; a < nu; ++a) {
-        const auto ua = static_cast<std::size_t>(a);
-        if (hold_until_[ua] != 0 && hold_until_[ua] <= now) {
-          d.ctrl[a] = robot.actuators()[ua].rest;
-          hold_until_[ua] = 0;
-        }
+    }
+    robot.ReadSensors(d, sensors_);
+    const std::size_t n = machine_.Run(program, step, sensors_, nu, commands_);
+    for (std::size_t i = 0; i < n; ++i) {
+      const vm::ActuatorCommand& c = commands_[i];
+      d.ctrl[c.actuator] = robot.Control(c.actuator, c.value);
+      if (robot.actuators()[static_cast<std::size_t>(c.actuator)].kind == ActuatorKind::kForce) {
+        hold_until_[static_cast<std::size_t>(c.actuator)] = c.time + program.move_duration;
       }
-      robot.ReadSensors(d, sensors_);
-      const std::size_t n = machine_.Run(program, step, sensors_, nu, commands_);
-      for (std::size_t i = 0; i < n; ++i) {
-        const vm::ActuatorCommand& c = commands_[i];
-        d.ctrl[c.actuator] = robot.Control(c.actuator, c.value);
-        if (robot.actuators()[static_cast<std::size_t>(c.actuator)].kind == ActuatorKind::kForce) {
-          hold_until_[static_cast<std::size_t>(c.actuator)] = c.time + program.move_duration;
-        }
-      }
-      if (!GuardMujoco(step_once)) {
-        result.end_reason = EndReason::kMujocoError;
-        valid = false;
-        mj_resetData(&m, &d);  // MuJoCo's stack in it is left unbalanced
-        break;
-      }
-      ++result.steps;
-      if (record != nullptr) record->Record(d, sensors_);
-      if (AnyMujocoWarning(d)) {
-        result.end_reason = EndReason::kMujocoWarning;
-        valid = false;
-        break;
-      }
-      const mjtNum* p = d.xpos + 3 * robot.torso();
-      if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
-        result.end_reason = EndReason::kNonFinite;
-        valid = false;
-        break;
-      }
-      if (!meter_.Observe(m, d)) {
-        result.end_reason = meter_.stop_reason();
-        break;
-      }
+    }
+    if (!GuardMujoco(step_once)) {
+      result.end_reason = EndReason::kMujocoError;
+      valid = false;
+      mj_resetData(&m, &d);  // MuJoCo's stack in it is left unbalanced
+      break;
+    }
+    ++result.steps;
+    if (record != nullptr) record->Record(d, sensors_);
+    if (AnyMujocoWarning(d)) {
+      result.end_reason = EndReason::kMujocoWarning;
+      valid = false;
+      break;
+    }
+    const mjtNum* p = d.xpos + 3 * robot.torso();
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
+      result.end_reason = EndReason::kNonFinite;
+      valid = false;
+      break;
+    }
+    if (!meter_.Observe(m, d)) {
+      result.end_reason = meter_.stop_reason();
+      break;
     }
   }
   TakeMujocoWarning();

@@ -267,31 +267,29 @@ void Robot::ComputeStartState(int key, double settle_time) {
   int fastest = -1;  // the fastest degree of freedom at the last step
   TakeMujocoWarning();
   auto step = [&m, &d] { mj_step(&m, &d); };
-  {
-    for (std::int64_t k = 0; k < steps && !settle_.at_rest; ++k) {
-      if (!GuardMujoco(step)) {
-        settle_.failure = LastMujocoError();
-        break;
-      }
-      if (AnyMujocoWarning(d)) {
-        settle_.failure = "MuJoCo warned: " + TakeMujocoWarning();
-        break;
-      }
-      const mjtNum* p = d.xpos + 3 * torso_;
-      if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
-        settle_.failure = "the state became non-finite";
-        break;
-      }
-      settle_.max_speed = 0.0;
-      fastest = -1;
-      for (int v = 0; v < m.nv; ++v) {
-        if (m.body_rootid[m.dof_bodyid[v]] != root || std::abs(d.qvel[v]) <= settle_.max_speed) continue;
-        settle_.max_speed = std::abs(d.qvel[v]);
-        fastest = v;
-      }
-      calm = settle_.max_speed < kRestSpeed ? calm + 1 : 0;
-      settle_.at_rest = calm >= calm_steps;
+  for (std::int64_t k = 0; k < steps && !settle_.at_rest; ++k) {
+    if (!GuardMujoco(step)) {
+      settle_.failure = LastMujocoError();
+      break;
     }
+    if (AnyMujocoWarning(d)) {
+      settle_.failure = "MuJoCo warned: " + TakeMujocoWarning();
+      break;
+    }
+    const mjtNum* p = d.xpos + 3 * torso_;
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
+      settle_.failure = "the state became non-finite";
+      break;
+    }
+    settle_.max_speed = 0.0;
+    fastest = -1;
+    for (int v = 0; v < m.nv; ++v) {
+      if (m.body_rootid[m.dof_bodyid[v]] != root || std::abs(d.qvel[v]) <= settle_.max_speed) continue;
+      settle_.max_speed = std::abs(d.qvel[v]);
+      fastest = v;
+    }
+    calm = settle_.max_speed < kRestSpeed ? calm + 1 : 0;
+    settle_.at_rest = calm >= calm_steps;
   }
   TakeMujocoWarning();
   if (fastest >= 0) {

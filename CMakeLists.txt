@@ -74,7 +74,8 @@ add_library(sigel_sim
   src/sim/episode.cc
   src/sim/trajectory.cc
   src/sim/vrml_mesh.cc
-  src/sim/rrb_robot.cc)
+  src/sim/rrb_robot.cc
+  src/sim/rrb_mjcf.cc)
 target_include_directories(sigel_sim PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_include_directories(sigel_sim PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(sigel_sim PUBLIC sigel_vm mujoco::mujoco PRIVATE sigel_options fmt::fmt tinyxml2::tinyxml2

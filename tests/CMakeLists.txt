@@ -11,6 +11,7 @@ add_executable(sigel_tests
   vm/program_generator_test.cc
   vm/controller_def_test.cc
   vm/machine_fuzz_test.cc
+  vm/compat_test.cc
   sim/robot_test.cc
   sim/episode_test.cc
   sim/fitness_test.cc

@@ -72,7 +72,7 @@ void Render(const RenderOptions& o) {
     if (out.empty()) throw InputError("--out FILE.mp4|.gif|.png is required");
     if (!o.experiment.empty()) e = config::LoadExperiment(o.experiment);
     e.robot.model = o.target;
-    program = vm::LoadProgramFile(o.program);
+    program = vm::LoadProgramFile(o.program, e.controller);
     what = fmt::format("program {} ({} lines)", o.program, program.size());
   }
   if (o.duration > 0.0) e.simulation.duration = o.duration;

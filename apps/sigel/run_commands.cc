@@ -238,7 +238,7 @@ void Export(const ExportOptions& o) {
       throw InputError("--population, --run and --generation choose programs of an output folder, not of a file");
     }
     const config::Experiment e = config::LoadExperiment(o.experiment);
-    const vm::Program program = vm::LoadProgramFile(o.dir);
+    const vm::Program program = vm::LoadProgramFile(o.dir, e.controller);
     try {
       vm::Decode(program, e.controller);  // the experiment's language allows every line
     } catch (const InputError& error) {

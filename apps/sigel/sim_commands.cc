@@ -1,10 +1,12 @@
-// sigel robots, sigel eval, sigel check: the built-in robots, one program evaluated on a robot,
-// and an experiment file validated.
+// sigel robots, sigel convert, sigel eval, sigel check: the built-in robots (or one model in
+// full), a SIGEL robot written as MJCF, one program evaluated on a robot, and an experiment file
+// validated.
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
@@ -17,10 +19,12 @@
 #include "apps/sigel/commands.h"
 #include "sigel/common/error.h"
 #include "sigel/common/json_text.h"
+#include "sigel/common/text_file.h"
 #include "sigel/config/experiment.h"
 #include "sigel/sim/episode.h"
 #include "sigel/sim/fitness.h"
 #include "sigel/sim/robot.h"
+#include "sigel/sim/rrb_mjcf.h"
 #include "sigel/sim/trajectory.h"
 #include "sigel/vm/decoded_program.h"
 #include "sigel/vm/program_text.h"
@@ -51,7 +55,7 @@ void Eval(const EvalOptions& o) {
   config::Validate(e, o.experiment.empty() ? "command line" : o.experiment);
 
   const sim::Robot robot = sim::Robot::Load(e.robot, e.simulation.timestep);
-  const vm::Program program = vm::LoadProgramFile(o.program);
+  const vm::Program program = vm::LoadProgramFile(o.program, e.controller);
   const vm::DecodedProgram decoded = vm::Decode(program, e.controller);
   sim::Episode episode(robot);
   std::unique_ptr<sim::Trajectory> trajectory;
@@ -93,6 +97,48 @@ void Eval(const EvalOptions& o) {
   if (trajectory) fmt::print("trajectory: {} ({} frames)\n", o.trajectory, trajectory->frames());
 }
 
+// one robot in full: its drives and sensor channels in the numbering MOVE and SENSE select by
+void DescribeRobot(const std::string& model, double timestep) {
+  sim::RobotDef def;
+  def.model = model;
+  const sim::Robot robot = sim::Robot::Load(def, timestep);
+  const mjModel& m = robot.model();
+  fmt::print("{} ({})\n", robot.name(), robot.path());
+  fmt::print("  bodies: {} (torso: {}), mass {:.4g} kg\n", m.nbody - 1, mj_id2name(&m, mjOBJ_BODY, robot.torso()),
+             robot.mass());
+  fmt::print("  actuators (MOVE): {}\n", robot.actuators().size());
+  for (std::size_t i = 0; i < robot.actuators().size(); ++i) {
+    const sim::ActuatorInfo& a = robot.actuators()[i];
+    const char* joint = a.joint >= 0 ? mj_id2name(&m, mjOBJ_JOINT, a.joint) : nullptr;
+    fmt::print("    {:3}  {}{}\n", i, a.name, joint != nullptr ? fmt::format(" (joint {})", joint) : "");
+  }
+  fmt::print("  sensor channels (SENSE): {}\n", robot.channels().size());
+  for (std::size_t i = 0; i < robot.channels().size(); ++i) fmt::print("    {:3}  {}\n", i, robot.channels()[i].name);
+  PrintStart(robot);
+}
+
+struct ConvertOptions {
+  std::string rrb;
+  std::string out;
+};
+
+void Convert(const ConvertOptions& o) {
+  if (std::filesystem::path(o.rrb).extension() != ".rrb") {
+    throw InputError(fmt::format("{}: sigel convert reads SIGEL 1.3 robots (.rrb)", o.rrb));
+  }
+  CheckInputFile(o.rrb, "SIGEL robot");
+  const sim::RrbMjcf converted = sim::ReadRrbAsMjcf(o.rrb);
+  // what MuJoCo makes of it, before anything is written
+  sim::RobotDef def;
+  def.model = o.rrb;
+  def.settle_time = 0.0;
+  const sim::Robot robot = sim::Robot::Load(def, 0.002);
+  WriteTextFile(o.out, converted.xml);
+  fmt::print("{}: {} bodies, {} actuators, {} sensor channels, mass {:.4g} kg -> {}\n", o.rrb, robot.model().nbody - 1,
+             robot.actuators().size(), robot.channels().size(), robot.mass(), o.out);
+  for (const std::string& n : converted.not_reproduced) fmt::print("  not reproduced: {}\n", n);
+}
+
 void ListRobots() {
   for (const std::string& name : sim::BuiltinRobotNames()) {
     sim::RobotDef def;
@@ -125,6 +171,7 @@ void CheckExperiment(const std::string& path) {
 }  // namespace
 
 void PrintStart(const sim::Robot& robot) {
+  for (const std::string& n : robot.not_reproduced()) fmt::print("  not reproduced: {}\n", n);
   const std::string start = sim::DescribeSettle(robot.settle());
   fmt::print("  start: {}\n", start);
   std::fflush(stdout);
@@ -132,12 +179,29 @@ void PrintStart(const sim::Robot& robot) {
 }
 
 void AddSimCommands(CLI::App& app) {
-  CLI::App* robots_cmd = app.add_subcommand("robots", "list the built-in robots");
-  robots_cmd->callback([] { ListRobots(); });
+  auto robots = std::make_shared<std::pair<std::string, double>>("", 0.002);
+  CLI::App* robots_cmd =
+      app.add_subcommand("robots", "list the built-in robots, or describe one model (--model) with its numbering");
+  robots_cmd->add_option("--model", robots->first, "a built-in name or an MJCF, URDF or SIGEL .rrb file");
+  robots_cmd->add_option("--timestep", robots->second, "physics step for the settle, s")->capture_default_str();
+  robots_cmd->callback([robots] {
+    if (robots->first.empty()) {
+      ListRobots();
+    } else {
+      DescribeRobot(robots->first, robots->second);
+    }
+  });
+
+  auto convert = std::make_shared<ConvertOptions>();
+  CLI::App* convert_cmd =
+      app.add_subcommand("convert", "write a SIGEL 1.3 robot (.rrb with its .wrl meshes) as MJCF; docs/sigel13.md");
+  convert_cmd->add_option("rrb", convert->rrb, "the .rrb file")->required();
+  convert_cmd->add_option("--out", convert->out, "the MJCF file to write")->required();
+  convert_cmd->callback([convert] { Convert(*convert); });
 
   auto eval = std::make_shared<EvalOptions>();
   CLI::App* eval_cmd = app.add_subcommand("eval", "evaluate one program on a robot");
-  eval_cmd->add_option("robot", eval->robot, "built-in robot name or MJCF/URDF path")->required();
+  eval_cmd->add_option("robot", eval->robot, "built-in robot name or MJCF, URDF or SIGEL .rrb path")->required();
   eval_cmd->add_option("program", eval->program, "program text file")->required();
   eval_cmd->add_option("--experiment", eval->experiment, "experiment file for every other parameter");
   eval_cmd->add_option("--duration", eval->duration, "simulated seconds (default: the experiment's)");

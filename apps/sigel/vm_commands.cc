@@ -37,6 +37,12 @@ void AddControllerOptions(CLI::App& cmd, vm::ControllerDef& def) {
   cmd.add_option("--max-delay-ms", def.max_delay_ms, "cap of DELAY's wait in ms")->capture_default_str();
   cmd.add_option("--instruction-time", def.instruction_time, "duration of an instruction, s")->capture_default_str();
   cmd.add_option("--move-time", def.move_time, "duration of MOVE, s")->capture_default_str();
+  cmd.add_option_function<std::string>(
+         "--compat",
+         [&def](const std::string& name) { def.compat = vm::ParseCompat(name).value_or(vm::Compat::kNone); },
+         "semantics: none (sigel's) or sigel-1.3 (SIGEL 1.3's where they differ; docs/vm.md)")
+      ->check(CLI::IsMember({"none", "sigel-1.3"}))
+      ->default_str("none");
 }
 
 struct RunOptions {
@@ -69,7 +75,7 @@ void RunProgram(const RunOptions& o) {
   if (o.sensors < 0 || o.actuators < 0 || o.sensors > kMaxChannels || o.actuators > kMaxChannels) {
     throw InputError(fmt::format("--sensors and --actuators must be in 0..{}", kMaxChannels));
   }
-  const vm::Program program = vm::LoadProgramFile(o.program);
+  const vm::Program program = vm::LoadProgramFile(o.program, o.def);
   const vm::DecodedProgram decoded = o.strip ? vm::DecodeEffective(program, o.def) : vm::Decode(program, o.def);
   const vm::Ticks step = vm::SecondsToTicks(o.timestep);
   const vm::Ticks end = vm::SecondsToTicks(o.duration);

@@ -141,6 +141,23 @@ void ReadController(Table t, vm::ControllerDef& c) {
   t.Read("max_delay_ms", c.max_delay_ms, 0, 3'600'000);
   t.Read("instruction_time", c.instruction_time);
   t.Read("move_time", c.move_time);
+  std::string compat{vm::CompatName(c.compat)};
+  t.Read("compat", compat);
+  const auto parsed = vm::ParseCompat(compat);
+  if (!parsed) t.Fail("compat", fmt::format("\"{}\" is unknown; one of none, sigel-1.3", compat));
+  c.compat = *parsed;
+  if (t.Has("durations")) {
+    Table durations = t.Sub("durations");
+    for (const std::string& key : durations.Keys()) {
+      const auto op = vm::ParseMnemonic(key);
+      if (!op) {
+        durations.Fail(key, "unknown instruction (ADD SUB MUL DIV MOD COPY LOAD CMP JMP DELAY NOP SENSE MOVE MAX MIN)");
+      }
+      double& d = c.durations[static_cast<std::size_t>(vm::Index(*op))];
+      durations.Read(key, d);
+      if (!(d > 0.0)) durations.Fail(key, fmt::format("= {}: must be a duration in seconds above 0", d));
+    }
+  }
   if (t.Has("instructions")) {
     Table weights = t.Sub("instructions");
     c.language = vm::Language::Empty();
@@ -382,8 +399,14 @@ std::string FormatExperiment(const Experiment& e) {
   const vm::ControllerDef& c = e.controller;
   out += fmt::format(
       "\n[controller]\nregisters = {}\nregister_bits = {}\nmax_delay_ms = {}\ninstruction_time = {}\n"
-      "move_time = {}\n\n[controller.instructions]\n",
-      c.registers, c.register_bits, c.max_delay_ms, c.instruction_time, c.move_time);
+      "move_time = {}\ncompat = {}\n\n[controller.durations]\n",
+      c.registers, c.register_bits, c.max_delay_ms, c.instruction_time, c.move_time,
+      str(std::string(vm::CompatName(c.compat))));
+  for (vm::Opcode op : vm::kAllOpcodes) {
+    const double d = c.durations[static_cast<std::size_t>(vm::Index(op))];
+    if (d != 0.0) out += fmt::format("{} = {}\n", vm::Mnemonic(op), d);
+  }
+  out += "\n[controller.instructions]\n";
   for (vm::Opcode op : vm::kAllOpcodes) {
     if (c.language.Allows(op)) out += fmt::format("{} = {}\n", vm::Mnemonic(op), c.language.Weight(op));
   }

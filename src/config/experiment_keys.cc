@@ -40,6 +40,12 @@ constexpr std::array kKeys = {
     KeyDoc{"controller", "max_delay_ms", kInteger, "ms", "longest wait of one DELAY", ""},
     KeyDoc{"controller", "instruction_time", kNumber, "s", "duration of one instruction", ""},
     KeyDoc{"controller", "move_time", kNumber, "s", "duration of MOVE; a force command lasts this long", ""},
+    KeyDoc{"controller", "compat", kString, "", "semantics: sigel's own, or SIGEL 1.3's where they differ (docs/vm.md)",
+           "none sigel-1.3"},
+    KeyDoc{"controller", "durations", kDurations, "s",
+           "an instruction's own duration, as SIGEL gives each command its own; absent = instruction_time (move_time "
+           "for MOVE)",
+           "ADD SUB MUL DIV MOD COPY LOAD CMP JMP DELAY NOP SENSE MOVE MAX MIN"},
     KeyDoc{"controller", "instructions", kWeights, "",
            "relative weight of each instruction in random programs; absent = not allowed",
            "ADD SUB MUL DIV MOD COPY LOAD CMP JMP DELAY NOP SENSE MOVE MAX MIN"},
@@ -78,6 +84,8 @@ std::string_view KeyTypeName(KeyType t) {
       return "string_list";
     case kWeights:
       return "weights";
+    case kDurations:
+      return "durations";
   }
   return "string";
 }

@@ -248,7 +248,7 @@ std::optional<Found> OutputFolder::Best(std::optional<int> run, std::optional<in
 
 std::vector<vm::Program> CheckedImports(const config::Experiment& e) {
   if (e.init.import_fraction <= 0.0) return {};
-  std::vector<vm::Program> programs = ImportPrograms(e.init.import);
+  std::vector<vm::Program> programs = ImportPrograms(e.init.import, e.controller);
   for (std::size_t i = 0; i < programs.size(); ++i) {
     try {
       vm::Decode(programs[i], e.controller);
@@ -259,12 +259,11 @@ std::vector<vm::Program> CheckedImports(const config::Experiment& e) {
   return programs;
 }
 
-std::vector<vm::Program> ImportPrograms(const std::string& path) {
+std::vector<vm::Program> ImportPrograms(const std::string& path, const vm::ControllerDef& controller) {
   std::vector<vm::Program> programs;
   if (!fs::exists(path)) throw InputError(fmt::format("init.import: {}: no such file or folder", path));
   if (!fs::is_directory(path)) {
-    programs.push_back(vm::LoadProgramFile(path));
-    return programs;
+    return vm::LoadProgramsFile(path, controller);
   }
   if (fs::exists(fs::path(path) / "sigel.db")) {
     const store::Store source = store::Store::Open(path, false);
@@ -283,7 +282,9 @@ std::vector<vm::Program> ImportPrograms(const std::string& path) {
     if (entry.is_regular_file()) files.push_back(entry.path().string());
   }
   std::sort(files.begin(), files.end());
-  for (const std::string& f : files) programs.push_back(vm::LoadProgramFile(f));
+  for (const std::string& f : files) {
+    for (vm::Program& p : vm::LoadProgramsFile(f, controller)) programs.push_back(std::move(p));
+  }
   if (programs.empty()) throw InputError(fmt::format("init.import: {}: the folder holds no program files", path));
   return programs;
 }

@@ -92,6 +92,12 @@ void CheckCName(const std::string& name) {
 CController ExportC(const vm::Program& program, const CExportDef& def) {
   CheckCName(def.name);
   const vm::ControllerDef& c = def.controller;
+  if (c.compat != vm::Compat::kNone) {
+    throw InputError(fmt::format(
+        "controller.compat = \"{}\": the C export writes sigel's own semantics only; export the program from an "
+        "experiment with compat = \"none\" (docs/vm.md lists where the two differ)",
+        vm::CompatName(c.compat)));
+  }
   const vm::DecodedProgram decoded = vm::DecodeEffective(program, c);
   const vm::Ticks step = vm::SecondsToTicks(def.timestep);
   if (step <= 0) throw InputError(fmt::format("timestep {} s: the control period must be positive", def.timestep));

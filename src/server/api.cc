@@ -251,11 +251,22 @@ int InstructionLine(const std::string& text, std::size_t index) {
 vm::Program CheckedProgram(const std::string& text, const vm::ControllerDef* controller, const std::string& field) {
   vm::Program program;
   try {
-    program = vm::ParseProgram(text, "program");
+    // SIGEL's PROGRAM BEGIN blocks too, read by the controller's profile
+    std::vector<vm::Program> programs =
+        vm::ParsePrograms(text, "program", controller ? *controller : vm::ControllerDef{});
+    if (programs.size() != 1) {
+      throw ApiError(
+          400,
+          fmt::format("the text holds {} programs (PROGRAM BEGIN blocks); one is checked at a time", programs.size()),
+          field);
+    }
+    program = std::move(programs.front());
   } catch (const ParseError& e) {
+    if (e.column() == 1 && std::string(e.what()).find("holds no instruction") != std::string::npos) {
+      throw ApiError(400, "the program has no instructions", field);
+    }
     throw ApiError(400, e.what(), field, e.line());
   }
-  if (program.empty()) throw ApiError(400, "the program has no instructions", field);
   if (controller != nullptr) {
     try {
       vm::Decode(program, *controller);
@@ -427,9 +438,9 @@ json Population(const ServedExperiment& x, int run, const ApiRequest& r) {
 
   std::vector<int> stored;
   evo::Population population;
-  int registers = 0;
+  vm::ControllerDef controller;
   x.Read([&](const experiment::OutputFolder& f) {
-    registers = f.experiment().controller.registers;
+    controller = f.experiment().controller;
     for (const evo::GenerationStats& s : f.Stats(run)) stored.push_back(s.generation);
     if (stored.empty()) throw ApiError(404, fmt::format("run {} of {} has no stored generation yet", run, x.id()));
     if (!generation) generation = stored.back();
@@ -448,7 +459,7 @@ json Population(const ServedExperiment& x, int run, const ApiRequest& r) {
   std::vector<Row> rows;
   for (std::size_t i = 0; i < population.size(); ++i) {
     const evo::Individual& ind = population[i];
-    rows.push_back({i, &ind, vm::AnalyseEffectiveCode(ind.program, registers).count, *generation - ind.generation});
+    rows.push_back({i, &ind, vm::AnalyseEffectiveCode(ind.program, controller).count, *generation - ind.generation});
   }
   auto key = [&sort](const Row& row) -> double {
     if (sort == "fitness") return row.ind->fitness;
@@ -493,9 +504,9 @@ json Individual(const ServedExperiment& x, int run, std::uint64_t id) {
   evo::Individual ind;
   json lineage = json::array();
   json history = json::array();
-  int registers = 0;
+  vm::ControllerDef controller;
   x.Read([&](const experiment::OutputFolder& f) {
-    registers = f.experiment().controller.registers;
+    controller = f.experiment().controller;
     std::optional<evo::Individual> found = f.store().FindIndividual(run, id);
     if (!found) throw ApiError(404, fmt::format("run {} of {} has no individual {}", run, x.id(), id));
     ind = std::move(*found);
@@ -520,7 +531,7 @@ json Individual(const ServedExperiment& x, int run, std::uint64_t id) {
       history.push_back({{"generation", s.generation}, {"fitness", s.best}});
     return 0;
   });
-  const vm::EffectiveCode effective = vm::AnalyseEffectiveCode(ind.program, registers);
+  const vm::EffectiveCode effective = vm::AnalyseEffectiveCode(ind.program, controller);
   json program = json::array();
   for (std::size_t i = 0; i < ind.program.size(); ++i) {
     program.push_back({{"index", i},
@@ -649,10 +660,12 @@ json Schema() {
     }
     const std::string full = k.section.empty() ? std::string(k.key) : fmt::format("{}.{}", k.section, k.key);
     json value;
-    if (k.type == config::KeyType::kWeights) {
+    if (k.type == config::KeyType::kWeights || k.type == config::KeyType::kDurations) {
       value = json::object();
-      for (const auto& [name, weight] : defaults) {
-        if (name.rfind(full + ".", 0) == 0) value[name.substr(full.size() + 1)] = std::stoi(weight);
+      for (const auto& [name, number] : defaults) {
+        if (name.rfind(full + ".", 0) != 0) continue;
+        value[name.substr(full.size() + 1)] =
+            k.type == config::KeyType::kWeights ? json(std::stoi(number)) : json(std::stod(number));
       }
     } else {
       const std::string text = defaults.count(full) != 0 ? defaults.at(full) : "";
@@ -751,7 +764,7 @@ json CheckProgram(const Catalog& catalog, const ApiRequest& r) {
   const vm::Program program = CheckedProgram(text, id.empty() ? nullptr : &controller, "text");
   return {{"ok", true},
           {"length", program.size()},
-          {"effective_length", vm::AnalyseEffectiveCode(program, controller.registers).count}};
+          {"effective_length", vm::AnalyseEffectiveCode(program, controller).count}};
 }
 
 ApiResponse CreateExperiment(Catalog& catalog, const ApiRequest& r) {

@@ -28,6 +28,7 @@
 
 #include "sigel/common/error.h"
 #include "sigel/sim/mujoco_errors.h"
+#include "sigel/sim/rrb_mjcf.h"
 
 namespace sigel::sim {
 
@@ -425,8 +426,16 @@ PreparedModel PrepareModel(const std::string& path, const RobotDef& def, double 
   PreparedModel out;
   VirtualFiles files;
   ModelPtr m0;
-  std::optional<UrdfEdit> urdf = IsUrdf(path) ? EditUrdf(path) : std::nullopt;
-  if (urdf) {
+  const bool rrb = std::filesystem::path(path).extension() == ".rrb";
+  std::optional<UrdfEdit> urdf = !rrb && IsUrdf(path) ? EditUrdf(path) : std::nullopt;
+  if (rrb) {
+    // SIGEL 1.3's robot, assembled as MJCF with its meshes inline
+    RrbMjcf converted = ReadRrbAsMjcf(path);
+    out.not_reproduced = std::move(converted.not_reproduced);
+    const std::string staged = StagedName(path, ".sigel.xml");
+    files.Add(staged, converted.xml, path);
+    m0 = LoadXml(staged, path, files.vfs());
+  } else if (urdf) {
     for (const auto& [name, file] : urdf->meshes) {
       const std::optional<std::string> bytes = ReadBytes(file);
       if (!bytes) throw InputError(fmt::format("{}: cannot read mesh file {}", path, file.string()));

@@ -2,12 +2,13 @@
 // actuators gets a torque motor or a position servo on every hinge and slide joint of the robot,
 // a robot whose root body has no degrees of freedom gets a free joint (lifted to stand on the
 // floor), a model without a plane gets a floor, and a URDF's meshes are found wherever its paths
-// point.
+// point. A SIGEL 1.3 robot (.rrb) is assembled as MJCF first (rrb_mjcf.h).
 #pragma once
 
 #include <mujoco/mujoco.h>
 
 #include <string>
+#include <vector>
 
 #include "sigel/sim/robot.h"
 
@@ -19,6 +20,7 @@ struct PreparedModel {
   bool added_actuators = false;
   bool added_free_base = false;
   bool added_floor = false;
+  std::vector<std::string> not_reproduced;  // a SIGEL .rrb robot's statements without equivalent
 };
 
 // uses def.torso, def.add_actuators and def.motor_torque; `timestep` bounds the added servos'

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <memory>
 #include <numbers>
+#include <sstream>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -21,6 +22,7 @@
 #include "sigel/common/hash.h"
 #include "sigel/common/text_file.h"
 #include "sigel/sim/mujoco_errors.h"
+#include "sigel/sim/rrb_mjcf.h"
 #include "src/sim/model_preparation.h"
 
 namespace sigel::sim {
@@ -103,6 +105,44 @@ std::string ResolveRobotPath(const std::string& model) {
   return model;
 }
 
+namespace {
+
+// the channels a model lists as "kind:name" words (rrb_mjcf.h); "none" lists none
+template <typename JointChannel>
+std::vector<SensorChannel> ListedChannels(const mjModel& m, const std::string& list, const std::string& path,
+                                          JointChannel joint_channel) {
+  std::vector<SensorChannel> out;
+  std::istringstream words(list);
+  for (std::string word; words >> word;) {
+    if (word == "none") continue;
+    const std::size_t colon = word.find(':');
+    const std::string kind = word.substr(0, colon);
+    const std::string name = colon == std::string::npos ? "" : word.substr(colon + 1);
+    const auto fail = [&](const std::string& why) {
+      throw InputError(fmt::format("{}: custom text {}: \"{}\": {}", path, kChannelsText, word, why));
+    };
+    if (kind == "joint") {
+      const int j = mj_name2id(&m, mjOBJ_JOINT, name.c_str());
+      if (j < 0 || !IsHingeOrSlide(m, j)) fail("no hinge or slide joint of that name");
+      out.push_back(joint_channel(j));
+    } else if (kind == "pitch" || kind == "roll" || kind == "contact") {
+      const int b = mj_name2id(&m, mjOBJ_BODY, name.c_str());
+      if (b <= 0) fail("no body of that name");
+      if (kind == "contact") {
+        out.push_back({name + "_contact", ChannelKind::kContact, b, 0.0, 1.0});
+      } else {
+        out.push_back(
+            {name + "_" + kind, kind == "pitch" ? ChannelKind::kTorsoPitch : ChannelKind::kTorsoRoll, b, -90.0, 90.0});
+      }
+    } else {
+      fail("expected joint:NAME, pitch:BODY, roll:BODY or contact:BODY");
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 Robot Robot::Load(const RobotDef& def, double timestep) {
   InstallMujocoHandlers();
   Robot robot;
@@ -150,16 +190,24 @@ Robot Robot::Load(const RobotDef& def, double timestep) {
     throw InputError(fmt::format("{}: the model has no actuators for MOVE to drive", robot.path_));
   }
 
-  // sensor channels: the angles of the actuated joints, then the optional extras
-  for (const ActuatorInfo& a : robot.actuators_) {
-    if (a.joint < 0 || !IsHingeOrSlide(m, a.joint)) continue;
+  // sensor channels: those the model lists (custom text sigel.channels), else the angles of the
+  // actuated joints; then the optional extras
+  robot.not_reproduced_ = prepared.not_reproduced;
+  const auto joint_channel = [&m](int joint) {
     SensorChannel c;
-    c.name = NameOf(m, mjOBJ_JOINT, a.joint, "joint");
-    c.id = a.joint;
-    const bool limited = m.jnt_limited[a.joint] && m.jnt_range[2 * a.joint] < m.jnt_range[2 * a.joint + 1];
-    c.lo = limited ? m.jnt_range[2 * a.joint] : -std::numbers::pi;
-    c.hi = limited ? m.jnt_range[2 * a.joint + 1] : std::numbers::pi;
-    robot.channels_.push_back(c);
+    c.name = NameOf(m, mjOBJ_JOINT, joint, "joint");
+    c.id = joint;
+    const bool limited = m.jnt_limited[joint] && m.jnt_range[2 * joint] < m.jnt_range[2 * joint + 1];
+    c.lo = limited ? m.jnt_range[2 * joint] : -std::numbers::pi;
+    c.hi = limited ? m.jnt_range[2 * joint + 1] : std::numbers::pi;
+    return c;
+  };
+  if (const int text = mj_name2id(&m, mjOBJ_TEXT, kChannelsText); text >= 0) {
+    robot.channels_ = ListedChannels(m, std::string(m.text_data + m.text_adr[text]), robot.path_, joint_channel);
+  } else {
+    for (const ActuatorInfo& a : robot.actuators_) {
+      if (a.joint >= 0 && IsHingeOrSlide(m, a.joint)) robot.channels_.push_back(joint_channel(a.joint));
+    }
   }
   if (def.sense_orientation) {
     robot.channels_.push_back({"torso_pitch", ChannelKind::kTorsoPitch, robot.torso_, -90.0, 90.0});

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <string>
+#include <string_view>
 
 #include <fmt/format.h>
 
@@ -14,7 +15,7 @@ namespace {
 // one simulated hour per instruction is far beyond any sensible setting, and keeps sums in range
 constexpr double kMaxDurationSeconds = 3600.0;
 
-void RequireDuration(const char* key, double seconds) {
+void RequireDuration(std::string_view key, double seconds) {
   if (!std::isfinite(seconds) || seconds <= 0.0 || seconds > kMaxDurationSeconds) {
     throw InputError(
         fmt::format("controller.{} = {}: must be a duration in seconds in (0, {}]", key, seconds, kMaxDurationSeconds));
@@ -26,6 +27,14 @@ void RequireDuration(const char* key, double seconds) {
 }
 
 }  // namespace
+
+std::string_view CompatName(Compat c) { return c == Compat::kSigel13 ? "sigel-1.3" : "none"; }
+
+std::optional<Compat> ParseCompat(std::string_view name) {
+  if (name == "none") return Compat::kNone;
+  if (name == "sigel-1.3") return Compat::kSigel13;
+  return std::nullopt;
+}
 
 Ticks SecondsToTicks(double seconds) {
   return static_cast<Ticks>(std::llround(seconds * static_cast<double>(kTicksPerSecond)));
@@ -46,13 +55,23 @@ void Validate(const ControllerDef& def) {
   }
   RequireDuration("instruction_time", def.instruction_time);
   RequireDuration("move_time", def.move_time);
+  for (Opcode op : kAllOpcodes) {
+    const double d = def.durations[static_cast<std::size_t>(Index(op))];
+    if (d != 0.0) RequireDuration(fmt::format("durations.{}", Mnemonic(op)), d);
+  }
   if (def.language.TotalWeight() == 0) {
     throw InputError("controller.instructions: no instruction has a weight above 0, so no program can be built");
   }
 }
 
-Ticks InstructionTicks(const ControllerDef& def, Opcode op) {
-  return SecondsToTicks(Info(op).timing == Timing::kMove ? def.move_time : def.instruction_time);
+double InstructionSeconds(const ControllerDef& def, Opcode op) {
+  const double own = def.durations[static_cast<std::size_t>(Index(op))];
+  if (own != 0.0) return own;
+  return Info(op).timing == Timing::kMove ? def.move_time : def.instruction_time;
 }
+
+Ticks InstructionTicks(const ControllerDef& def, Opcode op) { return SecondsToTicks(InstructionSeconds(def, op)); }
+
+bool Skipped(const ControllerDef& def, Opcode op) { return def.compat == Compat::kSigel13 && !def.language.Allows(op); }
 
 }  // namespace sigel::vm

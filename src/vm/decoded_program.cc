@@ -18,11 +18,20 @@ int RegisterIndex(int operand, int registers) {
   return r < 0 ? r + registers : r;
 }
 
-std::size_t JumpTarget(std::size_t pc, int k, std::size_t length) {
+int RegisterIndex(int operand, int registers, Compat compat) {
+  if (compat == Compat::kNone) return RegisterIndex(operand, registers);
+  assert(registers > 0);
+  return static_cast<int>(static_cast<std::uint32_t>(operand) % static_cast<std::uint32_t>(registers));
+}
+
+std::size_t JumpTarget(std::size_t pc, int k, std::size_t length) { return JumpTarget(pc, k, length, Compat::kNone); }
+
+std::size_t JumpTarget(std::size_t pc, int k, std::size_t length, Compat compat) {
   assert(length > 0);
   const auto n = static_cast<std::int64_t>(length);
   std::int64_t t = (static_cast<std::int64_t>(pc) + 1 + k) % n;
-  if (t < 0) t += n;
+  // SIGEL reflects a negative target (SIGEL-FACTS §1.4); sigel wraps it around
+  if (t < 0) t = compat == Compat::kSigel13 ? -t : t + n;
   return static_cast<std::size_t>(t);
 }
 
@@ -66,38 +75,45 @@ DecodedProgram DecodeImpl(const Program& program, const ControllerDef& def, cons
   out.register_bits = def.register_bits;
   out.max_delay = static_cast<Ticks>(def.max_delay_ms) * kTicksPerMillisecond;
   out.move_duration = InstructionTicks(def, Opcode::kMove);
+  out.compat = def.compat;
 
   const std::size_t n = program.size();
   std::vector<Ticks> ticks(n);
   std::vector<std::uint32_t> decoded_index(n, 0);
+  std::vector<bool> kept_line(keep);
   std::uint32_t kept = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const Instruction& ins = program.code[i];
+    if (Skipped(def, ins.op)) {
+      // no time and no effect: dropped like an intron, with nothing to fold
+      kept_line[i] = false;
+      continue;
+    }
     if (!def.language.Allows(ins.op)) {
       throw InputError(
           fmt::format("program line {}: {} is not allowed by the experiment's instructions", i + 1, Mnemonic(ins.op)));
     }
     ticks[i] = InstructionTicks(def, ins.op);
-    if (keep[i]) decoded_index[i] = kept++;
+    if (kept_line[i]) decoded_index[i] = kept++;
   }
   if (kept == 0) return out;
 
-  const std::vector<KeptFollower> follower = KeptFollowers(keep, ticks);
+  const std::vector<KeptFollower> follower = KeptFollowers(kept_line, ticks);
   out.entry = decoded_index[follower[0].line];
   out.entry_delay = follower[0].ticks;
   out.code.reserve(kept);
   out.source_line.reserve(kept);
   for (std::size_t i = 0; i < n; ++i) {
-    if (!keep[i]) continue;
+    if (!kept_line[i]) continue;
     const Instruction& ins = program.code[i];
     DecodedInstruction d;
     d.op = ins.op;
-    d.a = static_cast<std::uint8_t>(RegisterIndex(ins.a, def.registers));
-    d.b = static_cast<std::uint8_t>(RegisterIndex(ins.b, def.registers));
+    d.a = static_cast<std::uint8_t>(RegisterIndex(ins.a, def.registers, def.compat));
+    d.b = static_cast<std::uint8_t>(RegisterIndex(ins.b, def.registers, def.compat));
     d.duration = ticks[i] + follower[(i + 1) % n].ticks;
     if (Info(ins.op).operands == Operands::kRegisterImmediate) d.value = Wrap(ins.b, def.register_bits);
     if (Info(ins.op).operands == Operands::kOffset) {
-      const KeptFollower& landing = follower[JumpTarget(i, ins.a, n)];
+      const KeptFollower& landing = follower[JumpTarget(i, ins.a, n, def.compat)];
       d.target = decoded_index[landing.line];
       d.taken_duration = ticks[i] + landing.ticks;
     }

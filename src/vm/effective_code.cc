@@ -13,7 +13,9 @@ using LiveSet = std::uint64_t;
 constexpr LiveSet kFlag = LiveSet{1} << 32;
 static_assert(kMaxRegisters <= 32);
 
-LiveSet Reg(int operand, int registers) { return LiveSet{1} << RegisterIndex(operand, registers); }
+LiveSet Reg(int operand, const ControllerDef& def) {
+  return LiveSet{1} << RegisterIndex(operand, def.registers, def.compat);
+}
 
 // what one line reads, definitely writes and may write
 struct Effects {
@@ -24,13 +26,15 @@ struct Effects {
 };
 
 // what an instruction reads and writes, from the opcode table
-Effects EffectsOf(const Instruction& ins, std::size_t line, std::size_t length, int registers) {
+Effects EffectsOf(const Instruction& ins, std::size_t line, std::size_t length, const ControllerDef& def) {
+  // a line the profile skips does nothing
+  if (Skipped(def, ins.op)) return Effects{};
   const OpcodeInfo& info = Info(ins.op);
   auto set = [&](std::uint8_t access) {
     LiveSet out = 0;
-    if ((access & kRegA) != 0) out |= Reg(ins.a, registers);
-    if ((access & kRegB) != 0) out |= Reg(ins.b, registers);
-    if ((access & kRegR0) != 0) out |= Reg(0, registers);
+    if ((access & kRegA) != 0) out |= Reg(ins.a, def);
+    if ((access & kRegB) != 0) out |= Reg(ins.b, def);
+    if ((access & kRegR0) != 0) out |= Reg(0, def);
     if ((access & kCompareFlag) != 0) out |= kFlag;
     return out;
   };
@@ -40,13 +44,21 @@ Effects EffectsOf(const Instruction& ins, std::size_t line, std::size_t length, 
   e.may_def = set(info.may_write);
   e.always = info.effect;
   // a jump to the next line changes nothing, taken or not
-  if (info.operands == Operands::kOffset && JumpTarget(line, ins.a, length) == (line + 1) % length) e = Effects{};
+  if (info.operands == Operands::kOffset && JumpTarget(line, ins.a, length, def.compat) == (line + 1) % length) {
+    e = Effects{};
+  }
   return e;
 }
 
 }  // namespace
 
 EffectiveCode AnalyseEffectiveCode(const Program& program, int registers) {
+  ControllerDef def;
+  def.registers = registers;
+  return AnalyseEffectiveCode(program, def);
+}
+
+EffectiveCode AnalyseEffectiveCode(const Program& program, const ControllerDef& def) {
   const std::size_t n = program.size();
   EffectiveCode result;
   result.effective.assign(n, false);
@@ -55,8 +67,10 @@ EffectiveCode AnalyseEffectiveCode(const Program& program, int registers) {
   std::vector<Effects> effects(n);
   std::vector<std::size_t> jump_to(n);
   for (std::size_t i = 0; i < n; ++i) {
-    effects[i] = EffectsOf(program.code[i], i, n, registers);
-    jump_to[i] = program.code[i].op == Opcode::kJmp ? JumpTarget(i, program.code[i].a, n) : (i + 1) % n;
+    const Instruction& ins = program.code[i];
+    effects[i] = EffectsOf(ins, i, n, def);
+    const bool jumps = ins.op == Opcode::kJmp && !Skipped(def, ins.op);
+    jump_to[i] = jumps ? JumpTarget(i, ins.a, n, def.compat) : (i + 1) % n;
   }
 
   // live_in grows monotonically from empty, so the backward sweeps reach the least fixed point
@@ -88,7 +102,10 @@ EffectiveCode AnalyseEffectiveCode(const Program& program, int registers) {
 }
 
 DecodedProgram DecodeEffective(const Program& program, const ControllerDef& def) {
-  return DecodeKept(program, def, AnalyseEffectiveCode(program, def.registers).effective);
+  // SIGEL's remainder rule looks at where each instruction ends: folding an intron's time into
+  // its predecessor would move those ends, so under the profile nothing is stripped
+  if (def.compat == Compat::kSigel13) return Decode(program, def);
+  return DecodeKept(program, def, AnalyseEffectiveCode(program, def).effective);
 }
 
 Hash128 BehaviourKey(const Program& program, const ControllerDef& def) {
@@ -101,6 +118,7 @@ Hash128 BehaviourKey(const Program& program, const ControllerDef& def) {
   // the settings first, so that keys of different controllers never meet
   put(static_cast<std::uint64_t>(d.registers), 1);
   put(static_cast<std::uint64_t>(d.register_bits), 1);
+  put(static_cast<std::uint64_t>(d.compat), 1);
   put(static_cast<std::uint64_t>(d.max_delay), 8);
   put(static_cast<std::uint64_t>(d.move_duration), 8);
   put(d.entry, 4);

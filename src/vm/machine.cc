@@ -23,6 +23,13 @@ std::uint32_t ModIndex(std::int32_t value, std::size_t size) {
 
 }  // namespace
 
+std::int32_t SensorToRegisterSigel13(double s, int register_bits) {
+  s = s > 0.0 ? (s < 1.0 ? s : 1.0) : 0.0;
+  const double span = static_cast<double>(std::int32_t{1} << register_bits);
+  // C's conversion truncates toward 0; s = 1 gives 2^(w-1), which wraps to the minimum
+  return Wrap(static_cast<std::int32_t>(s * span + static_cast<double>(RegisterMin(register_bits))), register_bits);
+}
+
 std::int32_t SensorToRegister(double s, int register_bits) {
   // written so that NaN fails both tests and reads as 0
   s = s > 0.0 ? (s < 1.0 ? s : 1.0) : 0.0;
@@ -46,7 +53,16 @@ void Machine::Reset(const DecodedProgram& program) {
 
 std::size_t Machine::Run(const DecodedProgram& program, Ticks budget, std::span<const double> sensors, int actuators,
                          std::span<ActuatorCommand> commands) {
+  return program.compat == Compat::kSigel13 ? RunAs<Compat::kSigel13>(program, budget, sensors, actuators, commands)
+                                            : RunAs<Compat::kNone>(program, budget, sensors, actuators, commands);
+}
+
+template <Compat kCompat>
+std::size_t Machine::RunAs(const DecodedProgram& program, Ticks budget, std::span<const double> sensors, int actuators,
+                           std::span<ActuatorCommand> commands) {
+  constexpr bool kSigel = kCompat == Compat::kSigel13;
   assert(budget >= 0);
+  const Ticks start = now_;
   const Ticks end = now_ + budget;
   now_ = end;
   const auto n = static_cast<std::uint32_t>(program.code.size());
@@ -54,11 +70,14 @@ std::size_t Machine::Run(const DecodedProgram& program, Ticks budget, std::span<
   assert(pc_ < n);
 
   const int bits = program.register_bits;
+  // SIGEL selects drive and sensor (R + 2^(w-1)) mod n, so that the register's minimum is number 0
+  const std::int32_t channel_offset = kSigel ? -RegisterMin(bits) : 0;
   const DecodedInstruction* code = program.code.data();
   std::int32_t* r = registers_.data();
   std::size_t written = 0;
   std::uint32_t pc = pc_;
   Ticks t = next_start_;
+  const Ticks carried = t - start;  // time the last instruction still had to run at the start
   std::uint64_t executed = 0;
 
   while (t < end) {
@@ -86,7 +105,9 @@ std::size_t Machine::Run(const DecodedProgram& program, Ticks budget, std::span<
         } else {
           const std::int32_t m = std::abs(rb);
           const std::int32_t residue = ra % m;
-          ra = Wrap(residue < 0 ? residue + m : residue, bits);
+          // SIGEL adds m to every negative dividend's remainder, so a negative exact multiple gives m
+          const bool shift = kSigel ? ra < 0 : residue < 0;
+          ra = Wrap(shift ? residue + m : residue, bits);
         }
         break;
       case Opcode::kMax:
@@ -116,13 +137,17 @@ std::size_t Machine::Run(const DecodedProgram& program, Ticks budget, std::span<
       case Opcode::kNop:
         break;
       case Opcode::kSense:
-        if (!sensors.empty()) r[0] = SensorToRegister(sensors[ModIndex(ra, sensors.size())], bits);
+        if (!sensors.empty()) {
+          const double s = sensors[ModIndex(ra + channel_offset, sensors.size())];
+          r[0] = kSigel ? SensorToRegisterSigel13(s, bits) : SensorToRegister(s, bits);
+        }
         break;
       case Opcode::kMove:
         if (actuators > 0) {
           assert(written < commands.size() && "commands must hold MaxCommandsPerRun(budget)");
-          commands[written++] = {static_cast<std::int32_t>(ModIndex(ra, static_cast<std::size_t>(actuators))),
-                                 RegisterToCommand(r[0], bits), t};
+          commands[written++] = {
+              static_cast<std::int32_t>(ModIndex(ra + channel_offset, static_cast<std::size_t>(actuators))),
+              RegisterToCommand(r[0], bits), t};
         }
         break;
     }
@@ -130,10 +155,18 @@ std::size_t Machine::Run(const DecodedProgram& program, Ticks budget, std::span<
     pc = next;
     ++executed;
   }
+  // SIGEL keeps the last command's remainder only when the budget ends overdrawn; a budget used up
+  // exactly leaves the old remainder in place, to be waited out once more (SIGEL-FACTS §1.5)
+  if (kSigel && t == end && executed > 0) t = end + carried;
   pc_ = pc;
   next_start_ = t;
   executed_ += executed;
   return written;
 }
+
+template std::size_t Machine::RunAs<Compat::kNone>(const DecodedProgram&, Ticks, std::span<const double>, int,
+                                                   std::span<ActuatorCommand>);
+template std::size_t Machine::RunAs<Compat::kSigel13>(const DecodedProgram&, Ticks, std::span<const double>, int,
+                                                      std::span<ActuatorCommand>);
 
 }  // namespace sigel::vm

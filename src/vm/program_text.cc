@@ -1,10 +1,12 @@
 #include "sigel/vm/program_text.h"
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cstdint>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -13,6 +15,7 @@
 
 #include "sigel/common/error.h"
 #include "sigel/common/text_file.h"
+#include "sigel/vm/decoded_program.h"
 
 namespace sigel::vm {
 
@@ -49,6 +52,11 @@ class LineReader {
     return line_.substr(start, pos_ - start);
   }
   std::int16_t Operand(std::string_view what) {
+    return static_cast<std::int16_t>(
+        Integer(what, std::numeric_limits<std::int16_t>::min(), std::numeric_limits<std::int16_t>::max()));
+  }
+  // an integer in lo..hi, or an error naming the range
+  std::int64_t Integer(std::string_view what, std::int64_t lo, std::int64_t hi) {
     SkipSpace();
     const std::size_t start = pos_;
     std::size_t digits_from = pos_;
@@ -60,13 +68,13 @@ class LineReader {
     const std::size_t parse_from = line_[start] == '+' ? start + 1 : start;
     long long value = 0;
     const auto result = std::from_chars(line_.data() + parse_from, line_.data() + end, value);
-    if (result.ec != std::errc{} || value < std::numeric_limits<std::int16_t>::min() ||
-        value > std::numeric_limits<std::int16_t>::max()) {
-      Fail(start, fmt::format("{} {} is out of range -32768..32767", what, line_.substr(start, end - start)));
+    if (result.ec != std::errc{} || value < lo || value > hi) {
+      Fail(start, fmt::format("{} {} is out of range {}..{}", what, line_.substr(start, end - start), lo, hi));
     }
     pos_ = end;
-    return static_cast<std::int16_t>(value);
+    return value;
   }
+  void Seek(std::size_t pos) { pos_ = pos; }
   std::size_t position() const { return pos_; }
   [[noreturn]] void Fail(std::size_t pos, const std::string& message) const {
     throw ParseError(source_, line_number_, static_cast<int>(pos) + 1, message);
@@ -100,30 +108,191 @@ Instruction ParseLine(LineReader& in) {
   return ins;
 }
 
-}  // namespace
-
-Program ParseProgram(std::string_view text, const std::string& source) {
-  Program program;
+// calls line(text, number) for each line of `text`, its comment cut off
+template <typename F>
+void ForEachLine(std::string_view text, F line) {
   int line_number = 0;
   std::size_t begin = 0;
   while (begin <= text.size()) {
     std::size_t end = text.find('\n', begin);
     if (end == std::string_view::npos) end = text.size();
     ++line_number;
-    std::string_view line = text.substr(begin, end - begin);
-    if (const std::size_t hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
+    std::string_view content = text.substr(begin, end - begin);
+    if (const std::size_t hash = content.find('#'); hash != std::string_view::npos) content = content.substr(0, hash);
+    line(content, line_number);
+    if (end == text.size()) break;
+    begin = end + 1;
+  }
+}
+
+std::string Upper(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return out;
+}
+
+// SIGEL's line reader: the mnemonic may stand anywhere in the line (the first one found counts);
+// a line without one is no instruction
+struct SigelLine {
+  Instruction ins;
+  std::int64_t a = 0, b = 0;  // the operands as written, 32-bit
+};
+
+std::optional<SigelLine> ParseSigelLine(std::string_view line, const std::string& source, int line_number) {
+  const std::string upper = Upper(line);
+  std::size_t at = std::string::npos;
+  Opcode op = Opcode::kNop;
+  for (Opcode candidate : kAllOpcodes) {
+    const std::size_t found = upper.find(Mnemonic(candidate));
+    if (found < at) {
+      at = found;
+      op = candidate;
+    }
+  }
+  if (at == std::string::npos) return std::nullopt;
+  LineReader in(line, source, line_number);
+  in.Seek(at + Mnemonic(op).size());
+  SigelLine out;
+  out.ins.op = op;
+  constexpr std::int64_t kLo = std::numeric_limits<std::int32_t>::min();
+  constexpr std::int64_t kHi = std::numeric_limits<std::int32_t>::max();
+  const int arity = Arity(op);
+  if (arity >= 1) out.a = in.Integer(arity == 2 ? "first operand" : "operand", kLo, kHi);
+  if (arity == 2) {
+    if (!in.Consume(',')) in.Fail(in.position(), fmt::format("expected ',' and a second operand for {}", Mnemonic(op)));
+    out.b = in.Integer("second operand", kLo, kHi);
+  }
+  return out;
+}
+
+bool FitsInt16(std::int64_t v) {
+  return v >= std::numeric_limits<std::int16_t>::min() && v <= std::numeric_limits<std::int16_t>::max();
+}
+
+// operands beyond int16 become values with the same meaning to SIGEL under `def`: a register
+// designator its register, a LOAD immediate its low 16 bits (the width is at most 16), a JMP
+// offset one that lands where SIGEL's lands from every line of this program
+Program ReduceSigelLines(const std::vector<SigelLine>& lines, const ControllerDef& def, const std::string& source,
+                         const std::vector<int>& line_numbers) {
+  Program program;
+  const auto n = static_cast<std::int64_t>(lines.size());
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const SigelLine& l = lines[i];
+    Instruction ins = l.ins;
+    auto reduce = [&](std::int64_t v, bool second) -> std::int16_t {
+      if (FitsInt16(v)) return static_cast<std::int16_t>(v);
+      const Operands kind = Info(ins.op).operands;
+      if (kind == Operands::kRegisterImmediate && second) {
+        return static_cast<std::int16_t>(static_cast<std::uint16_t>(static_cast<std::uint32_t>(v) & 0xFFFFU));
+      }
+      if (kind == Operands::kOffset) {
+        // (pc + 1 + k) rem n, negated when negative: k and k rem n agree while pc + 1 + k keeps its
+        // sign for every pc, i.e. k >= 0, or k <= -n (then -n - ((-k) mod n) does too)
+        const std::int64_t r = v >= 0 ? v % n : -n - ((-v) % n);
+        if (FitsInt16(r)) return static_cast<std::int16_t>(r);
+        throw ParseError(source, line_numbers[i], 1,
+                         fmt::format("JMP offset {} in a program of {} lines has no equivalent within ±32767", v, n));
+      }
+      return static_cast<std::int16_t>(RegisterIndex(static_cast<int>(v), def.registers, Compat::kSigel13));
+    };
+    const int arity = Arity(ins.op);
+    if (arity >= 1) ins.a = reduce(l.a, false);
+    if (arity == 2) ins.b = reduce(l.b, true);
+    program.code.push_back(ins);
+  }
+  return program;
+}
+
+bool IsBlockBegin(std::string_view line) { return Upper(line).find("PROGRAM BEGIN") != std::string::npos; }
+bool IsBlockEnd(std::string_view line) { return Upper(line).find("PROGRAM END") != std::string::npos; }
+
+}  // namespace
+
+Program ParseProgram(std::string_view text, const std::string& source) {
+  Program program;
+  ForEachLine(text, [&](std::string_view line, int line_number) {
     LineReader reader(line, source, line_number);
     if (!reader.AtEnd()) {
       LineReader parser(line, source, line_number);
       program.code.push_back(ParseLine(parser));
     }
-    if (end == text.size()) break;
-    begin = end + 1;
-  }
+  });
   return program;
 }
 
 Program LoadProgramFile(const std::string& path) { return ParseProgram(ReadTextFile(path, "program"), path); }
+
+std::vector<Program> ParsePrograms(std::string_view text, const std::string& source, const ControllerDef& def) {
+  const bool sigel = def.compat == Compat::kSigel13;
+  bool has_blocks = false;
+  ForEachLine(text, [&](std::string_view line, int) { has_blocks = has_blocks || IsBlockBegin(line); });
+
+  std::vector<Program> programs;
+  bool inside = !has_blocks;
+  int block_line = 0;
+  Program strict;
+  std::vector<SigelLine> lenient;
+  std::vector<int> lenient_lines;
+  auto finish = [&](int line_number) {
+    Program p = sigel ? ReduceSigelLines(lenient, def, source, lenient_lines) : std::move(strict);
+    if (p.empty()) {
+      throw ParseError(source, line_number, 1,
+                       has_blocks ? "the program block holds no instruction" : "the file holds no instruction");
+    }
+    programs.push_back(std::move(p));
+    strict = Program{};
+    lenient.clear();
+    lenient_lines.clear();
+  };
+  int last_line = 0;
+  ForEachLine(text, [&](std::string_view line, int line_number) {
+    last_line = line_number;
+    if (has_blocks && IsBlockBegin(line)) {
+      if (inside)
+        throw ParseError(source, line_number, 1, fmt::format("PROGRAM BEGIN inside the block of line {}", block_line));
+      inside = true;
+      block_line = line_number;
+      return;
+    }
+    if (has_blocks && IsBlockEnd(line)) {
+      if (!inside) throw ParseError(source, line_number, 1, "PROGRAM END without a PROGRAM BEGIN");
+      finish(block_line);
+      inside = false;
+      return;
+    }
+    if (!inside) return;  // the rest of an .exp, .ind or pool file: names, fitness, history
+    if (sigel) {
+      if (auto l = ParseSigelLine(line, source, line_number)) {
+        lenient.push_back(*l);
+        lenient_lines.push_back(line_number);
+      }
+      return;
+    }
+    LineReader reader(line, source, line_number);
+    if (!reader.AtEnd()) {
+      LineReader parser(line, source, line_number);
+      strict.code.push_back(ParseLine(parser));
+    }
+  });
+  if (has_blocks && inside) {
+    throw ParseError(source, block_line, 1, "PROGRAM BEGIN without a PROGRAM END before the end of the file");
+  }
+  if (!has_blocks) finish(std::max(last_line, 1));
+  return programs;
+}
+
+std::vector<Program> LoadProgramsFile(const std::string& path, const ControllerDef& def) {
+  return ParsePrograms(ReadTextFile(path, "program"), path, def);
+}
+
+Program LoadProgramFile(const std::string& path, const ControllerDef& def) {
+  std::vector<Program> programs = LoadProgramsFile(path, def);
+  if (programs.size() != 1) {
+    throw InputError(
+        fmt::format("{}: holds {} programs (PROGRAM BEGIN blocks); this command takes one", path, programs.size()));
+  }
+  return std::move(programs.front());
+}
 
 std::string FormatInstruction(const Instruction& ins) {
   switch (Arity(ins.op)) {

@@ -21,9 +21,18 @@ std::string Full(const KeyDoc& k) {
 TEST(ExperimentKeys, AreExactlyTheKeysTheParserReadsAndWrites) {
   std::set<std::string> table;
   for (const KeyDoc& k : ExperimentKeys()) EXPECT_TRUE(table.insert(Full(k)).second) << Full(k);
+  // durations are written only where set
+  Experiment e;
+  e.controller.durations[static_cast<std::size_t>(vm::Index(vm::Opcode::kMove))] = 1.0;
   std::set<std::string> written;
-  for (const auto& [key, value] : ExperimentDefaults()) {
-    written.insert(key.rfind("controller.instructions.", 0) == 0 ? "controller.instructions" : key);
+  for (const auto& [key, value] : ExperimentParameters(e)) {
+    if (key.rfind("controller.instructions.", 0) == 0) {
+      written.insert("controller.instructions");
+    } else if (key.rfind("controller.durations.", 0) == 0) {
+      written.insert("controller.durations");
+    } else {
+      written.insert(key);
+    }
   }
   EXPECT_EQ(table, written);
 }
@@ -50,7 +59,7 @@ TEST(ExperimentKeys, EveryListedKeyIsAccepted) {
 
 TEST(ExperimentKeys, ChoicesAreTheParsersNames) {
   for (const KeyDoc& k : ExperimentKeys()) {
-    if (k.choices.empty() || k.type == KeyType::kWeights) continue;
+    if (k.choices.empty() || k.type == KeyType::kWeights || k.type == KeyType::kDurations) continue;
     std::string words(k.choices);
     std::size_t start = 0;
     while (start < words.size()) {

@@ -11,6 +11,7 @@ const isInt = (t) => /^(int|integer)$/i.test(t || '');
 const isBool = (t) => /^(bool|boolean)$/i.test(t || '');
 const isArray = (t) => /^(array|list|strings|string_list|string_array|array<string>)$/i.test(t || '') || /\[\]$/.test(t || '');
 const isWeights = (t) => /^weights$/i.test(t || '');
+const isDurations = (t) => /^durations$/i.test(t || '');
 
 function tomlString(s) { return JSON.stringify(String(s)); }
 function tomlValue(type, raw) {
@@ -69,9 +70,26 @@ export async function steerView(root) {
       weightGrid, weightError);
   }
 
+  // per-instruction durations: blank = the instruction_time / move_time default
+  const durations = new Map();
+  const durationError = h('div', { class: 'field-error', 'data-field': 'controller.durations' });
+  function durationsBlock(k) {
+    const set = (k && k.default && typeof k.default === 'object') ? k.default : {};
+    const grid = h('div', { class: 'weights' }, instructions.map((op) => {
+      const inp = h('input', { type: 'text', value: set[op] !== undefined ? String(set[op]) : '', placeholder: 'default', class: 'numeric', name: `controller.durations.${op}`, oninput: () => changed() });
+      durations.set(op, inp);
+      return h('label', { class: 'weight' }, h('span', { class: 'mono' }, op), inp);
+    }));
+    return h('div', { class: 'field', 'data-field': 'controller.durations' },
+      h('label', { class: 'small' }, h('span', { class: 'key mono' }, 'durations'), ' s, each instruction\'s own (blank: instruction_time, or move_time for MOVE)'),
+      k && k.doc ? h('div', { class: 'field-help' }, k.doc) : null,
+      grid, durationError);
+  }
+
   function fieldRow(section, k) {
     const name = isTop(section) ? k.key : `${section}.${k.key}`;
     if (isWeights(k.type)) { weightsShown = true; return weightsBlock(k); }
+    if (isDurations(k.type)) return durationsBlock(k);
     const type = k.type || 'string';
     const dtext = defaultText(type, k.default);
     let input;
@@ -165,6 +183,9 @@ export async function steerView(root) {
       if (!out.has(sec)) out.set(sec, []);
       out.get(sec).push(`${f.key} = ${tomlValue(f.type, v)}`);
     }
+    const durationLines = [];
+    for (const [op, inp] of durations) if (inp.value.trim() !== '') durationLines.push(`${op} = ${tomlValue('number', inp.value)}`);
+    if (durationLines.length) out.set('controller.durations', durationLines);
     if (restrict.checked) {
       const lines = [];
       for (const [op, inp] of weights) if (inp.value.trim() !== '' && inp.value.trim() !== '0') lines.push(`${op} = ${inp.value.trim()}`);
@@ -174,6 +195,7 @@ export async function steerView(root) {
     const lines = [...(out.get('') || [])];
     const order = [...(schema.sections || []).map((s) => s.name).filter((n) => !isTop(n))];
     if (!order.includes('controller.instructions')) order.splice(order.indexOf('controller') + 1, 0, 'controller.instructions');
+    if (!order.includes('controller.durations')) order.splice(order.indexOf('controller') + 1, 0, 'controller.durations');
     for (const sec of order) {
       if (!out.has(sec) || !out.get(sec).length) continue;
       lines.push('', `[${sec}]`, ...out.get(sec));
@@ -191,7 +213,7 @@ export async function steerView(root) {
   }
   function showError(err) {
     for (const f of fields.values()) { clear(f.error); f.row.classList.remove('invalid'); }
-    clear(weightError); clear(formError);
+    clear(weightError); clear(durationError); clear(formError);
     if (!err) return;
     const field = err.field || '';
     const f = fields.get(field) || fields.get(field.replace(/^experiment\./, ''));
@@ -200,6 +222,7 @@ export async function steerView(root) {
     const near = err.message.replace(/^[^\s:]+:\d+(:\d+)?:\s*/, '').replace(new RegExp(`^${field.replace(/\./g, '\\.')}:\\s*`), '').replace(/^\s*=\s*/, '') || err.message;
     if (f) { f.error.textContent = near; f.row.classList.add('invalid'); }
     else if (field.startsWith('controller.instructions')) weightError.textContent = text;
+    else if (field.startsWith('controller.durations')) durationError.textContent = text;
     else if (field === 'seed' || field.startsWith('seed')) seedError.textContent = text;
     else formError.textContent = text;
   }

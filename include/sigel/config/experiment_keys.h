@@ -12,8 +12,9 @@
 
 namespace sigel::config {
 
-enum class KeyType { kString, kInteger, kNumber, kBoolean, kStringList, kWeights };
-std::string_view KeyTypeName(KeyType t);  // "string", "integer", "number", "boolean", "string_list", "weights"
+enum class KeyType { kString, kInteger, kNumber, kBoolean, kStringList, kWeights, kDurations };
+// "string", "integer", "number", "boolean", "string_list", "weights", "durations"
+std::string_view KeyTypeName(KeyType t);
 
 struct KeyDoc {
   std::string_view section;  // "" for top-level keys, else "robot", "controller", ...
@@ -28,7 +29,8 @@ struct KeyDoc {
 std::span<const KeyDoc> ExperimentKeys();
 
 // ("section.key", default value as ExperimentParameters writes it) of a default Experiment; the
-// [controller.instructions] weights appear as "controller.instructions.OP"
+// [controller.instructions] weights appear as "controller.instructions.OP" (durations likewise,
+// where set)
 std::vector<std::pair<std::string, std::string>> ExperimentDefaults();
 
 }  // namespace sigel::config

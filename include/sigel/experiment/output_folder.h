@@ -82,7 +82,7 @@ class OutputFolder {
 
 // programs to seed a population with: a program file, a folder of program files (by file name),
 // or an output folder of sigel run (every run's latest population, best first)
-std::vector<vm::Program> ImportPrograms(const std::string& path);
+std::vector<vm::Program> ImportPrograms(const std::string& path, const vm::ControllerDef& controller);
 
 // the programs `[init] import` names, each checked against the experiment's language (empty
 // when nothing is imported); throws InputError naming the program and line

@@ -22,7 +22,7 @@ std::string_view AddedActuatorsName(AddedActuators a);
 AddedActuators ParseAddedActuators(std::string_view name);
 
 struct RobotDef {
-  std::string model = "quadruped";       // a built-in name, or a path to an MJCF file
+  std::string model = "quadruped";       // a built-in name, or a path to an MJCF, URDF or SIGEL .rrb file
   std::vector<std::string> lock_joints;  // joints frozen at their start angle (the stiff leg)
   std::string torso;                     // measured body; empty = the robot's root body
   std::string keyframe;                  // start pose; empty = the keyframe "home" if any, else qpos0
@@ -102,6 +102,8 @@ class Robot {
   std::span<const ActuatorInfo> actuators() const { return actuators_; }
   std::span<const SensorChannel> channels() const { return channels_; }
   std::span<const int> locked_joints() const { return locked_joints_; }
+  // what a SIGEL .rrb robot states that sigel does not reproduce ("FILE:LINE: what"); else empty
+  const std::vector<std::string>& not_reproduced() const { return not_reproduced_; }
 
   const SettleReport& settle() const { return settle_; }
   // FNV-1a 64 of the compiled model (MuJoCo's binary form) and the start state: what is
@@ -133,6 +135,7 @@ class Robot {
   std::vector<ActuatorInfo> actuators_;
   std::vector<SensorChannel> channels_;
   std::vector<int> locked_joints_;
+  std::vector<std::string> not_reproduced_;
   SettleReport settle_;
   // the start state of every episode
   std::vector<double> start_qpos_, start_qvel_, start_act_, start_mocap_pos_, start_mocap_quat_;

@@ -2,7 +2,10 @@
 // once at load. Simulated time is counted in integer ticks so that timing is exact.
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <optional>
+#include <string_view>
 
 #include "sigel/vm/language.h"
 #include "sigel/vm/opcode.h"
@@ -25,19 +28,33 @@ double TicksToSeconds(Ticks ticks);
 inline constexpr int kMaxRegisters = 32;
 inline constexpr int kMaxRegisterBits = 16;
 
+// whose semantics the machine follows where SIGEL 1.3 differs from sigel's own (docs/vm.md)
+enum class Compat : std::uint8_t { kNone, kSigel13 };
+std::string_view CompatName(Compat c);                     // "none", "sigel-1.3"
+std::optional<Compat> ParseCompat(std::string_view name);  // nullopt if unknown
+
 struct ControllerDef {
   int registers = 8;                // 1..32
   int register_bits = 8;            // 1..16, two's complement
   int max_delay_ms = 5000;          // cap of DELAY's wait, 0..3'600'000
   double instruction_time = 0.001;  // s, duration of every instruction but MOVE
   double move_time = 0.1;           // s, duration of MOVE (and how long a torque command lasts)
+  // s, one instruction's own duration ([controller.durations], as SIGEL gives each command its
+  // own); 0 = instruction_time, or move_time for MOVE
+  std::array<double, kOpcodeCount> durations{};
   Language language = Language::AllInstructions();
+  Compat compat = Compat::kNone;
 };
 
 // throws InputError naming the offending key ("controller.register_bits = 17: ...")
 void Validate(const ControllerDef& def);
 
 // duration of one execution of `op`, DELAY's wait not included
+double InstructionSeconds(const ControllerDef& def, Opcode op);
 Ticks InstructionTicks(const ControllerDef& def, Opcode op);
+
+// under the sigel-1.3 profile an instruction the language does not allow is skipped at no time,
+// as SIGEL skips it; otherwise a program holding one is refused
+bool Skipped(const ControllerDef& def, Opcode op);
 
 }  // namespace sigel::vm

@@ -13,11 +13,15 @@ namespace sigel::vm {
 
 // --- operand decoding -------------------------------------------------------
 
-// register designator -> register index: the mathematical modulo, so -11782 mod 8 = 2
+// register designator -> register index: the mathematical modulo, so -11782 mod 8 = 2; under
+// the sigel-1.3 profile SIGEL's: the operand taken as a 32-bit unsigned number, mod registers
 int RegisterIndex(int operand, int registers);
+int RegisterIndex(int operand, int registers, Compat compat);
 
-// where a taken `JMP k` at `pc` lands in a program of `length` lines: (pc + 1 + k) mod length
+// where a taken `JMP k` at `pc` lands in a program of `length` lines: (pc + 1 + k) mod length;
+// under the sigel-1.3 profile SIGEL's: the signed remainder, negated when negative
 std::size_t JumpTarget(std::size_t pc, int k, std::size_t length);
+std::size_t JumpTarget(std::size_t pc, int k, std::size_t length, Compat compat);
 
 // --- decoded form -----------------------------------------------------------
 
@@ -43,13 +47,15 @@ struct DecodedProgram {
   int register_bits = 8;
   Ticks max_delay = 0;  // DELAY's cap
   Ticks move_duration = 0;
+  Compat compat = Compat::kNone;
 
   // upper bound of the MOVE commands one call of Machine::Run with this budget can issue
   std::size_t MaxCommandsPerRun(Ticks budget) const;
 };
 
 // decodes every line; throws InputError naming the first line whose instruction the
-// definition's language does not allow. `def` must be valid (Validate).
+// definition's language does not allow (under the sigel-1.3 profile such lines are skipped at no
+// time: Skipped). `def` must be valid (Validate).
 DecodedProgram Decode(const Program& program, const ControllerDef& def);
 
 // decodes only the lines with keep[i] set, folding the others' time into their predecessors.

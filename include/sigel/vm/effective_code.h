@@ -23,9 +23,13 @@ struct EffectiveCode {
   std::size_t count = 0;        // number of effective lines
 };
 
+// under `def`'s profile (a line the sigel-1.3 profile skips is never effective); the first form
+// with sigel's own semantics
 EffectiveCode AnalyseEffectiveCode(const Program& program, int registers);
+EffectiveCode AnalyseEffectiveCode(const Program& program, const ControllerDef& def);
 
-// the program decoded with its introns stripped; behaves exactly like Decode(program, def)
+// the program decoded with its introns stripped (under the sigel-1.3 profile: not stripped, see
+// docs/vm.md); behaves exactly like Decode(program, def)
 DecodedProgram DecodeEffective(const Program& program, const ControllerDef& def);
 
 // what a program does under `def`, as a key: a 128-bit hash of its decoded effective code (every

@@ -28,6 +28,9 @@ struct ActuatorCommand {
 // reading s in [0, 1] (clamped; NaN reads 0) -> floor(s * (2^w - 1)) - 2^(w-1)
 std::int32_t SensorToRegister(double s, int register_bits);
 
+// SIGEL 1.3's scaling: trunc(s * 2^w - 2^(w-1)) wrapped to w bits, so s = 1 reads as the minimum
+std::int32_t SensorToRegisterSigel13(double s, int register_bits);
+
 // register value -> command in [-1, 1]; at width 1 the divisor is 1
 double RegisterToCommand(std::int32_t r0, int register_bits);
 
@@ -42,7 +45,8 @@ class Machine {
   // an instruction that ends later delays the next ones (carried-over time). SENSE reads
   // sensors[R[a] mod size] (no sensors: R0 unchanged); MOVE writes a command to `commands`
   // (no actuators: nothing). Returns the number of commands written; `commands` must hold
-  // program.MaxCommandsPerRun(budget).
+  // program.MaxCommandsPerRun(budget). A program decoded under the sigel-1.3 profile runs by
+  // SIGEL's rules instead (docs/vm.md).
   std::size_t Run(const DecodedProgram& program, Ticks budget, std::span<const double> sensors, int actuators,
                   std::span<ActuatorCommand> commands);
 
@@ -55,6 +59,10 @@ class Machine {
   std::uint64_t executed() const { return executed_; }
 
  private:
+  template <Compat kCompat>
+  std::size_t RunAs(const DecodedProgram& program, Ticks budget, std::span<const double> sensors, int actuators,
+                    std::span<ActuatorCommand> commands);
+
   std::array<std::int32_t, kMaxRegisters> registers_{};
   bool flag_ = false;
   std::uint32_t pc_ = 0;

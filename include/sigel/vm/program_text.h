@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "sigel/vm/controller_def.h"
 #include "sigel/vm/program.h"
 
 namespace sigel::vm {
@@ -17,6 +18,19 @@ Program ParseProgram(std::string_view text, const std::string& source = "<progra
 
 // reads and parses a file; throws InputError if it cannot be read
 Program LoadProgramFile(const std::string& path);
+
+// Program text as SIGEL 1.3 writes it too (pasted from an .exp, .ind or pool file): each
+// `PROGRAM BEGIN{ ... }PROGRAM END;` block is one program and the text around them is skipped; a
+// text without blocks is one program. Under `none` every line of a program is read as
+// ParseProgram reads it. Under the sigel-1.3 profile a line is read as SIGEL reads it: the first
+// mnemonic anywhere in it, case-insensitive, then its operands as 32-bit integers; a line with no
+// mnemonic is skipped; an operand beyond ±32767 becomes one with the same meaning under `def`.
+// Throws ParseError naming the line.
+std::vector<Program> ParsePrograms(std::string_view text, const std::string& source, const ControllerDef& def);
+std::vector<Program> LoadProgramsFile(const std::string& path, const ControllerDef& def);
+
+// as LoadProgramsFile, for commands that take one program: a file of several is an error
+Program LoadProgramFile(const std::string& path, const ControllerDef& def);
 
 // --- print ------------------------------------------------------------------
 

@@ -20,6 +20,7 @@ add_executable(sigel_tests
   sim/physics_stress_test.cc
   sim/vrml_mesh_test.cc
   sim/rrb_robot_test.cc
+  sim/rrb_mjcf_test.cc
   config/experiment_test.cc
   config/experiment_keys_test.cc
   eval/thread_evaluator_test.cc
@@ -81,6 +82,10 @@ add_test(NAME sigel_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/sigel_cli_
 add_test(NAME sigel_shared_models COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/shared_models_test.sh
                                          $<TARGET_FILE:sigel> ${PROJECT_SOURCE_DIR})
 set_tests_properties(sigel_shared_models PROPERTIES SKIP_RETURN_CODE 77)
+
+add_test(NAME sigel_sigel13 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/sigel13_test.sh $<TARGET_FILE:sigel>
+                                    ${PROJECT_SOURCE_DIR})
+set_tests_properties(sigel_sigel13 PROPERTIES SKIP_RETURN_CODE 77)
 
 add_test(NAME sigel_bad_inputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/bad_input_test.sh $<TARGET_FILE:sigel>
                                          ${PROJECT_SOURCE_DIR})

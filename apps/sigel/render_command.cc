@@ -122,7 +122,8 @@ void AddRenderCommand(CLI::App& app) {
   auto o = std::make_shared<RenderOptions>();
   CLI::App* cmd = app.add_subcommand(
       "render", "draw a program walking a robot (MuJoCo's renderer) into an MP4, GIF or PNG; docs/render.md");
-  cmd->add_option("target", o->target, "built-in robot name or MJCF/URDF path; with --best an output folder")
+  cmd->add_option("target", o->target,
+                  "built-in robot name or MJCF, URDF or SIGEL .rrb path; with --best an output folder")
       ->required();
   cmd->add_option("program", o->program, "program text file (not with --best)");
   cmd->add_flag("--best", o->best, "render the best individual of the output folder TARGET, with its experiment");

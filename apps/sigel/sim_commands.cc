@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -21,6 +22,7 @@
 #include "sigel/common/json_text.h"
 #include "sigel/common/text_file.h"
 #include "sigel/config/experiment.h"
+#include "sigel/experiment/output_folder.h"
 #include "sigel/sim/episode.h"
 #include "sigel/sim/fitness.h"
 #include "sigel/sim/robot.h"
@@ -162,10 +164,16 @@ void ListRobots() {
 void CheckExperiment(const std::string& path) {
   const config::Experiment e = config::LoadExperiment(path);
   const sim::Robot robot = sim::Robot::Load(e.robot, e.simulation.timestep);
+  // the programs a run would seed its population with, read and decoded as the run reads them
+  const std::vector<vm::Program> imports = experiment::CheckedImports(e);
   fmt::print("{}: ok: experiment \"{}\", {} run(s), robot {} ({} actuators, {} sensor channels), fitness {}\n", path,
              e.name, e.runs, robot.name(), robot.actuators().size(), robot.channels().size(),
              sim::FitnessName(e.fitness.function));
   PrintStart(robot);
+  if (!imports.empty()) {
+    fmt::print("  init.import: {} program(s) from {}, {} of the population\n", imports.size(), e.init.import,
+               std::lround(e.init.import_fraction * e.evolution.population));
+  }
 }
 
 }  // namespace

@@ -243,7 +243,7 @@ class Assembler {
     // in the parent's coordinates: the child's axis frame onto the parent's, turned by the angle
     const Mat turn = slide ? kIdentity : Rotation(p.axis, -sign * j.init * std::numbers::pi / 180.0);
     const Mat relative = Mul(Mul(turn, p.Columns()), Transpose(c.Columns()));
-    const Vec along = slide ? Scale(p.axis, sign * j.init) : Vec{};
+    const Vec along = slide ? Scale(p.axis, -sign * j.init) : Vec{};  // a slide as the turn
     Pose& cp = poses_[static_cast<std::size_t>(child)];
     cp.r = Mul(pp.r, relative);
     const Vec anchor = Add(Apply(pp.r, Add(p.base, along)), pp.t);  // world position of the child's base

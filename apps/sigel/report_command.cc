@@ -310,8 +310,7 @@ void Report(const ReportOptions& o) {
     }
 
     // the best program, introns greyed
-    const vm::EffectiveCode code =
-        vm::AnalyseEffectiveCode(l.best_individual.program, l.experiment.controller);
+    const vm::EffectiveCode code = vm::AnalyseEffectiveCode(l.best_individual.program, l.experiment.controller);
     html += fmt::format(
         "<h3>Best program</h3><p>run {}, individual {}, fitness {:.6f}, {} lines of which {} effective "
         "(introns in grey)</p>\n<pre>",

@@ -125,11 +125,18 @@ struct ConvertOptions {
 };
 
 void Convert(const ConvertOptions& o) {
-  if (std::filesystem::path(o.rrb).extension() != ".rrb") {
-    throw InputError(fmt::format("{}: sigel convert reads SIGEL 1.3 robots (.rrb)", o.rrb));
-  }
+  if (!sim::IsRrbPath(o.rrb)) throw InputError(fmt::format("{}: sigel convert reads SIGEL 1.3 robots (.rrb)", o.rrb));
   CheckInputFile(o.rrb, "SIGEL robot");
   const sim::RrbMjcf converted = sim::ReadRrbAsMjcf(o.rrb);
+  // never over the robot itself or one of its meshes
+  std::error_code ec;
+  const std::filesystem::path out = std::filesystem::weakly_canonical(o.out, ec);
+  for (const std::string& source : converted.sources) {
+    if (!ec && std::filesystem::weakly_canonical(source, ec) == out) {
+      throw InputError(fmt::format("--out {}: is {} being converted; choose another file", o.out,
+                                   source == converted.sources.front() ? "the robot" : "a mesh of the robot"));
+    }
+  }
   // what MuJoCo makes of it, before anything is written
   sim::RobotDef def;
   def.model = o.rrb;

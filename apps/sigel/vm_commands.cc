@@ -31,18 +31,22 @@ constexpr double kMaxVmSteps = 5e7;
 constexpr int kMaxChannels = 10'000;
 constexpr std::size_t kMaxGeneratedLines = 100'000;
 
-void AddControllerOptions(CLI::App& cmd, vm::ControllerDef& def) {
-  cmd.add_option("--registers", def.registers, "number of registers (1..32)")->capture_default_str();
-  cmd.add_option("--register-bits", def.register_bits, "register width in bits (1..16)")->capture_default_str();
-  cmd.add_option("--max-delay-ms", def.max_delay_ms, "cap of DELAY's wait in ms")->capture_default_str();
-  cmd.add_option("--instruction-time", def.instruction_time, "duration of an instruction, s")->capture_default_str();
-  cmd.add_option("--move-time", def.move_time, "duration of MOVE, s")->capture_default_str();
+void AddCompatOption(CLI::App& cmd, vm::ControllerDef& def) {
   cmd.add_option_function<std::string>(
          "--compat",
          [&def](const std::string& name) { def.compat = vm::ParseCompat(name).value_or(vm::Compat::kNone); },
          "semantics: none (sigel's) or sigel-1.3 (SIGEL 1.3's where they differ; docs/vm.md)")
       ->check(CLI::IsMember({"none", "sigel-1.3"}))
       ->default_str("none");
+}
+
+void AddControllerOptions(CLI::App& cmd, vm::ControllerDef& def) {
+  cmd.add_option("--registers", def.registers, "number of registers (1..32)")->capture_default_str();
+  cmd.add_option("--register-bits", def.register_bits, "register width in bits (1..16)")->capture_default_str();
+  cmd.add_option("--max-delay-ms", def.max_delay_ms, "cap of DELAY's wait in ms")->capture_default_str();
+  cmd.add_option("--instruction-time", def.instruction_time, "duration of an instruction, s")->capture_default_str();
+  cmd.add_option("--move-time", def.move_time, "duration of MOVE, s")->capture_default_str();
+  AddCompatOption(cmd, def);
 }
 
 struct RunOptions {
@@ -102,13 +106,13 @@ void RunProgram(const RunOptions& o) {
 
 struct AnalyseOptions {
   std::string program;
-  int registers = 8;
+  vm::ControllerDef def;
 };
 
 void AnalyseProgram(const AnalyseOptions& o) {
-  const vm::Program program = vm::LoadProgramFile(o.program);
-  if (o.registers < 1 || o.registers > vm::kMaxRegisters) throw InputError("--registers must be in 1..32");
-  const vm::EffectiveCode analysis = vm::AnalyseEffectiveCode(program, o.registers);
+  if (o.def.registers < 1 || o.def.registers > vm::kMaxRegisters) throw InputError("--registers must be in 1..32");
+  const vm::Program program = vm::LoadProgramFile(o.program, o.def);
+  const vm::EffectiveCode analysis = vm::AnalyseEffectiveCode(program, o.def);
   fmt::print("{}", vm::FormatProgramMarked(program, analysis.effective));
   fmt::print("# effective: {} of {} lines\n", analysis.count, program.size());
 }
@@ -158,7 +162,8 @@ void AddVmCommands(CLI::App& app) {
   auto analyse = std::make_shared<AnalyseOptions>();
   CLI::App* analyse_cmd = vm_cmd->add_subcommand("analyse", "print a program with its introns marked");
   analyse_cmd->add_option("program", analyse->program, "program text file")->required();
-  analyse_cmd->add_option("--registers", analyse->registers, "number of registers")->capture_default_str();
+  analyse_cmd->add_option("--registers", analyse->def.registers, "number of registers")->capture_default_str();
+  AddCompatOption(*analyse_cmd, analyse->def);
   analyse_cmd->callback([analyse] { AnalyseProgram(*analyse); });
 
   auto generate = std::make_shared<GenerateOptions>();

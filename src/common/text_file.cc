@@ -46,6 +46,12 @@ std::string ReadTextFile(const std::string& path, std::string_view what) {
 void WriteTextFile(const std::string& path, const std::string& text) {
   namespace fs = std::filesystem;
   const fs::path target(path);
+  if (path.empty()) throw InputError("an output file name is empty");
+  std::error_code kind_error;
+  if (fs::is_directory(target, kind_error) || target.filename().empty() || target.filename() == "." ||
+      target.filename() == "..") {
+    throw InputError(fmt::format("{}: is a directory; give a file name", path));
+  }
   {
     const std::string name = target.filename().string();
     char magic[16] = {};

@@ -148,11 +148,13 @@ void ReadController(Table t, vm::ControllerDef& c) {
   c.compat = *parsed;
   if (t.Has("durations")) {
     Table durations = t.Sub("durations");
+    std::set<vm::Opcode> seen;
     for (const std::string& key : durations.Keys()) {
       const auto op = vm::ParseMnemonic(key);
       if (!op) {
         durations.Fail(key, "unknown instruction (ADD SUB MUL DIV MOD COPY LOAD CMP JMP DELAY NOP SENSE MOVE MAX MIN)");
       }
+      if (!seen.insert(*op).second) durations.Fail(key, fmt::format("{} is given twice", vm::Mnemonic(*op)));
       double& d = c.durations[static_cast<std::size_t>(vm::Index(*op))];
       durations.Read(key, d);
       if (!(d > 0.0)) durations.Fail(key, fmt::format("= {}: must be a duration in seconds above 0", d));
@@ -161,10 +163,12 @@ void ReadController(Table t, vm::ControllerDef& c) {
   if (t.Has("instructions")) {
     Table weights = t.Sub("instructions");
     c.language = vm::Language::Empty();
+    std::set<vm::Opcode> seen;
     for (const std::string& key : weights.Keys()) {
       const auto op = vm::ParseMnemonic(key);
       if (!op)
         weights.Fail(key, "unknown instruction (ADD SUB MUL DIV MOD COPY LOAD CMP JMP DELAY NOP SENSE MOVE MAX MIN)");
+      if (!seen.insert(*op).second) weights.Fail(key, fmt::format("{} is given twice", vm::Mnemonic(*op)));
       int w = 0;
       weights.Read(key, w, 0, 1'000'000);
       c.language.SetWeight(*op, static_cast<std::uint32_t>(w));

@@ -426,13 +426,13 @@ PreparedModel PrepareModel(const std::string& path, const RobotDef& def, double 
   PreparedModel out;
   VirtualFiles files;
   ModelPtr m0;
-  const bool rrb = std::filesystem::path(path).extension() == ".rrb";
+  const bool rrb = IsRrbPath(path);
   std::optional<UrdfEdit> urdf = !rrb && IsUrdf(path) ? EditUrdf(path) : std::nullopt;
   if (rrb) {
     // SIGEL 1.3's robot, assembled as MJCF with its meshes inline
     RrbMjcf converted = ReadRrbAsMjcf(path);
     out.not_reproduced = std::move(converted.not_reproduced);
-    const std::string staged = StagedName(path, ".sigel.xml");
+    const std::string staged = StagedName(path, ".sigel.rrb.xml");  // not the name of the later stage
     files.Add(staged, converted.xml, path);
     m0 = LoadXml(staged, path, files.vfs());
   } else if (urdf) {

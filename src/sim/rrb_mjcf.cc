@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -48,6 +49,9 @@ Mat Mul(const Mat& a, const Mat& b) {
   return out;
 }
 constexpr Mat kIdentity = {{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
+
+// a coordinate bound far beyond any robot, so that sums and products stay exact enough
+constexpr double kMaxCoordinate = 1e6;
 
 // rotation by `angle` about the unit vector `u` (Rodrigues)
 Mat Rotation(const Vec& u, double angle) {
@@ -138,6 +142,8 @@ class Assembler {
     out.xml = fmt::format("<!-- converted by sigel from {} (a SIGEL 1.3 robot; docs/sigel13.md) -->\n{}",
                           std::filesystem::path(path_).filename().string(), printer.CStr());
     out.not_reproduced.insert(out.not_reproduced.end(), notes_.begin(), notes_.end());
+    out.sources.push_back(path_);
+    for (const auto& [file, mesh] : meshes_) out.sources.push_back(file);
     return out;
   }
 
@@ -259,10 +265,41 @@ class Assembler {
     auto it = meshes_.find(file);
     if (it != meshes_.end()) return it->second;
     if (!std::filesystem::exists(file)) Fail(link.line, fmt::format("link {}: no mesh file {}", link.name, file));
-    TriangleMesh m = ReadVrmlMesh(file);
+    TriangleMesh m;
+    try {
+      m = ReadVrmlMesh(file);
+    } catch (const InputError& e) {
+      Fail(link.line, fmt::format("link {}: {}", link.name, e.what()));
+    }
     if (m.triangles.size() < 4) {
       Fail(link.line, fmt::format("link {}: {} has {} triangles; a body needs a closed mesh", link.name, file,
                                   m.triangles.size()));
+    }
+    // sizes SIGEL's robots never approach, and a volume to give the body its mass
+    for (const auto& v : m.vertices) {
+      for (double c : v) {
+        if (!(std::abs(c) <= kMaxCoordinate)) {
+          Fail(link.line,
+               fmt::format("link {}: {} has a coordinate {} beyond ±{}", link.name, file, c, kMaxCoordinate));
+        }
+      }
+    }
+    double volume = 0.0;  // signed, by the divergence theorem: positive for outward faces
+    for (const auto& t : m.triangles) {
+      const Vec& a = m.vertices[static_cast<std::size_t>(t[0])];
+      const Vec& b = m.vertices[static_cast<std::size_t>(t[1])];
+      const Vec& c = m.vertices[static_cast<std::size_t>(t[2])];
+      volume += Dot(a, Cross(b, c)) / 6.0;
+    }
+    double extent = 0.0;
+    for (const auto& v : m.vertices) extent = std::max(extent, Norm(Sub(v, m.vertices.front())));
+    if (!(std::abs(volume) > 1e-9 * extent * extent * extent) || extent == 0.0) {
+      Fail(link.line, fmt::format("link {}: {} encloses no volume (flat, or its faces do not close), so it has no mass",
+                                  link.name, file));
+    }
+    // faces wound inward throughout: the same solid, turned outward for MuJoCo
+    if (volume < 0.0) {
+      for (auto& t : m.triangles) std::swap(t[1], t[2]);
     }
     mesh_names_[file] = fmt::format("mesh{}_{}", meshes_.size(), std::filesystem::path(file).stem().string());
     return meshes_.emplace(file, std::move(m)).first->second;
@@ -296,7 +333,7 @@ class Assembler {
     const Pose& pose = poses_[static_cast<std::size_t>(link)];
     if (parent < 0) {
       body->SetAttribute("pos", Vec3({pose.t[0], pose.t[1], pose.t[2] + lift_}).c_str());
-      body->InsertNewChildElement("freejoint")->SetAttribute("name", "root");
+      body->InsertNewChildElement("freejoint")->SetAttribute("name", "sigel_base");
     } else {
       const Pose& pp = poses_[static_cast<std::size_t>(parent)];
       const Mat rt = Transpose(pp.r);
@@ -394,6 +431,13 @@ class Assembler {
 };
 
 }  // namespace
+
+bool IsRrbPath(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext == ".rrb";
+}
 
 RrbMjcf ConvertRrb(const RrbRobot& robot, const std::string& rrb_path) { return Assembler(robot, rrb_path).Run(); }
 

@@ -64,7 +64,10 @@ std::vector<Token> Tokenize(std::string_view text, const std::string& source) {
       out.push_back({Token::kWord, std::string(text.substr(i, j - i)), line});
       i = j;
     } else {
-      throw InputError(fmt::format("{}:{}: unexpected character '{}'", source, line, c));
+      const bool printable = static_cast<unsigned char>(c) >= 32 && static_cast<unsigned char>(c) < 127;
+      throw InputError(
+          fmt::format("{}:{}: unexpected character {}", source, line,
+                      printable ? fmt::format("'{}'", c) : fmt::format("\\x{:02x}", static_cast<unsigned char>(c))));
     }
   }
   out.push_back({Token::kEnd, "", line});
@@ -161,6 +164,7 @@ class Parser {
 
   void Material() {
     RrbMaterial m;
+    m.line = Peek().line;
     m.name = Name("the material's name");
     Expect("{");
     while (!Accept("}")) {
@@ -175,7 +179,10 @@ class Parser {
           const std::string channel = Name("red, green or blue");
           const auto at = std::string_view("red green blue").find(channel);
           if (channel != "red" && channel != "green" && channel != "blue") Fail(line, "colour: red, green, blue");
-          m.colour[at == 0 ? 0 : at == 4 ? 1 : 2] = Number();
+          const double v = Number();
+          if (!(v >= 0.0 && v <= 1.0))
+            Fail(line, fmt::format("material {}: colour {} {} is outside [0, 1]", m.name, channel, v));
+          m.colour[at == 0 ? 0 : at == 4 ? 1 : 2] = v;
         }
         Expect(";");
       } else if (key == "friction" || key == "elasticity") {
@@ -213,6 +220,9 @@ class Parser {
           p[static_cast<std::size_t>(i)] = Number();
         }
         Expect(")");
+        for (const auto& [known, unused] : l.points) {
+          if (known == name) Fail(at, fmt::format("link {}: point {} is defined twice", l.name, name));
+        }
         l.points.emplace_back(name, p);
       } else if (key == "no_collision") {
         SkipStatement(
@@ -317,6 +327,8 @@ class Parser {
       if (key != "joint" && key != "pitch" && key != "roll" && key != "contact") {
         Fail(at, fmt::format("sensor {}: unknown kind \"{}\"", s.name, key));
       }
+      if (!s.kind.empty())
+        Fail(at, fmt::format("sensor {}: senses {} already; one sensor senses one thing", s.name, s.kind));
       s.kind = key;
       s.target = Name(key == "joint" ? "a joint's name" : "a link's name");
       Expect(";");
@@ -325,8 +337,26 @@ class Parser {
     robot_.sensors.push_back(s);
   }
 
-  // every name refers to something declared
+  // every name refers to something declared, and names one thing of its kind
   void Check() const {
+    auto unique = [this](const auto& items, const char* kind) {
+      for (std::size_t i = 0; i < items.size(); ++i) {
+        for (std::size_t k = 0; k < i; ++k) {
+          if (items[k].name == items[i].name) {
+            Fail(items[i].line,
+                 fmt::format("a second {} named {} (the first: line {})", kind, items[i].name, items[k].line));
+          }
+        }
+      }
+    };
+    unique(robot_.materials, "material");
+    unique(robot_.links, "link");
+    unique(robot_.joints, "joint");
+    unique(robot_.drives, "drive");
+    unique(robot_.sensors, "sensor");
+    for (const RrbJoint& j : robot_.joints) {
+      if (j.name == "sigel_base") Fail(j.line, "joint sigel_base: the name of sigel's free joint of the torso");
+    }
     auto has = [](const auto& items, const std::string& name) {
       return std::any_of(items.begin(), items.end(), [&](const auto& x) { return x.name == name; });
     };

@@ -179,6 +179,8 @@ class Parser {
 
   void Node(const Affine& xf, int depth) {
     if (depth > kMaxVrmlNesting) Fail(Peek(), fmt::format("nodes nested deeper than {} levels", kMaxVrmlNesting));
+    // USE repeats a node: a few lines can expand to an exponential number of them
+    if (++nodes_ > kMaxVrmlNodes) Fail(Peek(), fmt::format("expands to more than {} nodes (USE)", kMaxVrmlNodes));
     const Token& first = Peek();
     if (first.kind != Kind::kWord) Fail(first, fmt::format("expected a node, found \"{}\"", first.text));
     if (first.text == "USE") {
@@ -324,6 +326,9 @@ class Parser {
       }
     }
     Take();
+    if (mesh_.vertices.size() + points.size() > kMaxVrmlVertices) {
+      throw InputError(fmt::format("{}:{}: the mesh expands to more than {} points", source_, line, kMaxVrmlVertices));
+    }
     const auto base = static_cast<int>(mesh_.vertices.size());
     mesh_.vertices.insert(mesh_.vertices.end(), points.begin(), points.end());
     std::vector<int> polygon;
@@ -348,6 +353,7 @@ class Parser {
   std::string source_;
   std::size_t pos_ = 0;
   std::map<std::string, std::size_t> defs_;  // name -> the token where its node begins
+  std::size_t nodes_ = 0;                    // nodes read, repeats by USE included
   TriangleMesh mesh_;
 };
 

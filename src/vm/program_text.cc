@@ -225,7 +225,8 @@ Program LoadProgramFile(const std::string& path) { return ParseProgram(ReadTextF
 std::vector<Program> ParsePrograms(std::string_view text, const std::string& source, const ControllerDef& def) {
   const bool sigel = def.compat == Compat::kSigel13;
   bool has_blocks = false;
-  ForEachLine(text, [&](std::string_view line, int) { has_blocks = has_blocks || IsBlockBegin(line); });
+  ForEachLine(text,
+              [&](std::string_view line, int) { has_blocks = has_blocks || IsBlockBegin(line) || IsBlockEnd(line); });
 
   std::vector<Program> programs;
   bool inside = !has_blocks;
@@ -247,9 +248,21 @@ std::vector<Program> ParsePrograms(std::string_view text, const std::string& sou
   int last_line = 0;
   ForEachLine(text, [&](std::string_view line, int line_number) {
     last_line = line_number;
+    if (has_blocks && IsBlockBegin(line) && IsBlockEnd(line)) {
+      throw ParseError(source, line_number, 1, "PROGRAM BEGIN and PROGRAM END on one line: give each its own line");
+    }
     if (has_blocks && IsBlockBegin(line)) {
-      if (inside)
+      if (inside) {
         throw ParseError(source, line_number, 1, fmt::format("PROGRAM BEGIN inside the block of line {}", block_line));
+      }
+      // SIGEL writes the block's lines below its head: an instruction beside it would be lost
+      const std::string upper = Upper(line);
+      const std::size_t brace = upper.find('{', upper.find("PROGRAM BEGIN"));
+      if (brace != std::string::npos &&
+          line.substr(brace + 1).find_first_not_of(" \t\r\v\f") != std::string_view::npos) {
+        throw ParseError(source, line_number, static_cast<int>(brace) + 2,
+                         "text after PROGRAM BEGIN{: each instruction goes on a line of its own");
+      }
       inside = true;
       block_line = line_number;
       return;

@@ -441,7 +441,7 @@ TEST_F(RrbMjcfTest, ActuatorsFollowTheDrivesAndChannelsTheSensorsInDeclarationOr
   EXPECT_EQ(c[4].id, mj_name2id(&m, mjOBJ_JOINT, "hip"));
 }
 
-// the torso, declared second, is the free root body ("root"), and the robot stands on z = 0: its
+// the torso, declared second, is the free root body ("sigel_base"), and the robot stands on z = 0: its
 // lowest vertex at qpos0 touches the floor
 TEST_F(RrbMjcfTest, TheTorsoIsFreeAndTheRobotIsLiftedOntoTheFloor) {
   const Robot robot = Load(Write("four.rrb", kFourLinks));
@@ -451,7 +451,7 @@ TEST_F(RrbMjcfTest, TheTorsoIsFreeAndTheRobotIsLiftedOntoTheFloor) {
   ASSERT_GT(base, 0);
   EXPECT_EQ(robot.torso(), base);
   EXPECT_EQ(m.body_parentid[base], 0);
-  const int root = mj_name2id(&m, mjOBJ_JOINT, "root");
+  const int root = mj_name2id(&m, mjOBJ_JOINT, "sigel_base");
   ASSERT_GE(root, 0);
   EXPECT_EQ(m.jnt_type[root], mjJNT_FREE);
   EXPECT_EQ(m.jnt_bodyid[root], base);
@@ -508,7 +508,7 @@ drive d { force l; minimalforce 0; maximalforce 1; }
         << d->contact[k].geom1 << " with " << d->contact[k].geom2;
   }
   // sunk 0.1 m into the floor, the links touch it
-  d->qpos[m.jnt_qposadr[mj_name2id(&m, mjOBJ_JOINT, "root")] + 2] -= 0.1;
+  d->qpos[m.jnt_qposadr[mj_name2id(&m, mjOBJ_JOINT, "sigel_base")] + 2] -= 0.1;
   mj_forward(&m, d.get());
   EXPECT_GT(d->ncon, 0);
   for (int k = 0; k < d->ncon; ++k) {

@@ -101,6 +101,18 @@ TEST(RrbRobot, BadRobotsNameTheLineAndTheName) {
   std::string bad_drive = kTwoLinks;
   bad_drive.replace(bad_drive.find("force hinge"), 11, "force knee");
   EXPECT_NE(Error(bad_drive).find("drive hingeDrive: no joint \"knee\""), std::string::npos);
+  // names are unique per kind, points per link, and a sensor senses one thing
+  std::string two_arms = kTwoLinks;
+  two_arms.replace(two_arms.find("joint rotational"), 0, "link arm { geometry \"arm.wrl\"; material metal; }\n");
+  EXPECT_NE(Error(two_arms).find("x.rrb:20: a second link named arm (the first: line 15)"), std::string::npos)
+      << Error(two_arms);
+  std::string twice = kTwoLinks;
+  twice.replace(twice.find("point d=(0,1,0);"), 0, "point b=(1,1,1); ");
+  EXPECT_NE(Error(twice).find("link arm: point b is defined twice"), std::string::npos) << Error(twice);
+  EXPECT_NE(Error("sensor s { joint j; pitch body; }").find("sensor s: senses joint already"), std::string::npos);
+  EXPECT_NE(Error("material m { colour red 2 green 0 blue 0; }").find("colour red 2 is outside [0, 1]"),
+            std::string::npos);
+  EXPECT_NE(Error("link a {\x01}").find("x.rrb:1: unexpected character \\x01"), std::string::npos);
 }
 
 // SIGEL 1.3's own robots (../shared/sigel13; skipped where absent): the counts of SIGEL-FACTS §5

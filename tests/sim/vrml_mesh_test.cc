@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <string>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "sigel/common/error.h"
@@ -85,6 +86,13 @@ TEST(VrmlMesh, BadFilesNameTheFileAndLine) {
   EXPECT_NE(Error("#VRML V2.0 utf8\nTransform { children [ USE nothing ] }").find("USE nothing: no node of that name"),
             std::string::npos);
   EXPECT_NE(Error("#VRML V2.0 utf8\nShape { }").find("holds no IndexedFaceSet"), std::string::npos);
+  // USE doubling a group 30 times would be 2^30 shapes: refused while reading, not after
+  std::string bomb =
+      "#VRML V2.0 utf8\nDEF a0 Shape { geometry IndexedFaceSet { coord Coordinate { point [ 0 0 0, 1 0 0, 0 1 0 ] }"
+      " coordIndex [ 0 1 2 ] } }\n";
+  for (int i = 1; i <= 30; ++i)
+    bomb += fmt::format("DEF a{} Group {{ children [ USE a{} USE a{} ] }}\n", i, i - 1, i - 1);
+  EXPECT_NE(Error(bomb).find("expands to more than 20000 nodes (USE)"), std::string::npos) << Error(bomb);
   std::string deep = "#VRML V2.0 utf8\n";
   for (int i = 0; i < 100; ++i) deep += "Transform { children [ ";
   deep +=

@@ -252,6 +252,28 @@ TEST(Sigel13Profile, LinesWithoutAMnemonicAreSkippedOnlyUnderTheProfile) {
   }
 }
 
+TEST(Sigel13Profile, BrokenBlocksNameTheirLine) {
+  // each marker on a line of its own, every block closed, none inside another
+  const auto line_of = [](const std::string& text, Compat compat) {
+    ControllerDef def;
+    def.compat = compat;
+    try {
+      ParsePrograms(text, "blocks", def);
+    } catch (const ParseError& e) {
+      return e.line();
+    }
+    return 0;
+  };
+  for (const Compat compat : {Compat::kNone, Compat::kSigel13}) {
+    EXPECT_EQ(line_of("ADD 1,2\n}PROGRAM END;\n", compat), 2);                              // END without BEGIN
+    EXPECT_EQ(line_of("PROGRAM BEGIN{ ADD 1,2\nMOVE 1\n}PROGRAM END;\n", compat), 1);       // text beside BEGIN{
+    EXPECT_EQ(line_of("PROGRAM BEGIN{\nNOP\n}PROGRAM END; PROGRAM BEGIN{\n", compat), 3);   // both on one line
+    EXPECT_EQ(line_of("PROGRAM BEGIN{\nNOP\nPROGRAM BEGIN{\n}PROGRAM END;\n", compat), 3);  // nested
+    EXPECT_EQ(line_of("x\nPROGRAM BEGIN{\nNOP\n", compat), 2);                              // never closed
+    EXPECT_EQ(line_of("PROGRAM BEGIN{\n}PROGRAM END;\n", compat), 1);                       // empty
+  }
+}
+
 TEST(Sigel13Profile, OperandsBeyondInt16KeepTheirMeaning) {
   // SIGEL reads operands as 32-bit integers: a register designator selects (unsigned) operand mod
   // registers, a LOAD immediate is wrapped to the width, a JMP offset lands where SIGEL's does

@@ -15,7 +15,11 @@ namespace sigel::sim {
 struct RrbMjcf {
   std::string xml;
   std::vector<std::string> not_reproduced;  // the reader's list and the assembly's: "FILE:LINE: what"
+  std::vector<std::string> sources;         // the files it was made of: the .rrb, then its meshes
 };
+
+// whether a model path names a SIGEL robot: it ends in .rrb, in any case
+bool IsRrbPath(const std::string& path);
 
 // the SENSE channels of a model, in order, as a custom text element: "joint:NAME", "pitch:BODY",
 // "roll:BODY" or "contact:BODY", separated by spaces (read by Robot::Load for any MJCF)

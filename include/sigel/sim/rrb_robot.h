@@ -16,6 +16,7 @@ struct RrbMaterial {
   std::string name;
   double density = 1.0;
   std::array<double, 3> colour = {0.7, 0.7, 0.7};
+  int line = 0;
 };
 
 struct RrbLink {

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -17,10 +18,13 @@ struct TriangleMesh {
 };
 
 // throws InputError naming the file and line: syntax errors, an index outside the points,
-// nesting deeper than kMaxVrmlNesting
+// nesting deeper than kMaxVrmlNesting, more nodes or points than the bounds below (USE repeats
+// a node, so a small file can describe an exponential mesh)
 TriangleMesh ParseVrmlMesh(std::string_view text, const std::string& source);
 TriangleMesh ReadVrmlMesh(const std::string& path);
 
 inline constexpr int kMaxVrmlNesting = 64;
+inline constexpr std::size_t kMaxVrmlNodes = 20'000;
+inline constexpr std::size_t kMaxVrmlVertices = 200'000;
 
 }  // namespace sigel::sim

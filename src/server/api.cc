@@ -247,39 +247,34 @@ int InstructionLine(const std::string& text, std::size_t index) {
   return 0;
 }
 
-// a program text checked against a controller (its instructions allowed); 400 with the line
-vm::Program CheckedProgram(const std::string& text, const vm::ControllerDef* controller, const std::string& field) {
-  vm::Program program;
+// a program text (one program, or SIGEL's PROGRAM BEGIN blocks, read by the controller's profile)
+// checked against a controller (its instructions allowed); 400 with the line
+std::vector<vm::Program> CheckedPrograms(const std::string& text, const vm::ControllerDef& controller, bool decode,
+                                         const std::string& field) {
+  std::vector<vm::Program> programs;
   try {
-    // SIGEL's PROGRAM BEGIN blocks too, read by the controller's profile
-    std::vector<vm::Program> programs =
-        vm::ParsePrograms(text, "program", controller ? *controller : vm::ControllerDef{});
-    if (programs.size() != 1) {
-      throw ApiError(
-          400,
-          fmt::format("the text holds {} programs (PROGRAM BEGIN blocks); one is checked at a time", programs.size()),
-          field);
-    }
-    program = std::move(programs.front());
+    programs = vm::ParsePrograms(text, "program", controller);
   } catch (const ParseError& e) {
     if (e.column() == 1 && std::string(e.what()).find("holds no instruction") != std::string::npos) {
       throw ApiError(400, "the program has no instructions", field);
     }
     throw ApiError(400, e.what(), field, e.line());
   }
-  if (controller != nullptr) {
+  for (std::size_t i = 0; i < programs.size() && decode; ++i) {
     try {
-      vm::Decode(program, *controller);
+      vm::Decode(programs[i], controller);
     } catch (const InputError& e) {
       std::smatch m;
-      const std::string message = e.what();
+      const std::string message = programs.size() > 1 ? fmt::format("program {}: {}", i + 1, e.what()) : e.what();
       static const std::regex kLine(R"(program line (\d+))");
       int line = 0;
-      if (std::regex_search(message, m, kLine)) line = InstructionLine(text, std::stoul(m[1]) - 1);
+      if (programs.size() == 1 && std::regex_search(message, m, kLine)) {
+        line = InstructionLine(text, std::stoul(m[1]) - 1);
+      }
       throw ApiError(400, message, field, line);
     }
   }
-  return program;
+  return programs;
 }
 
 // --- experiments ------------------------------------------------------------------
@@ -760,11 +755,19 @@ json CheckProgram(const Catalog& catalog, const ApiRequest& r) {
     const auto x = catalog.Find(id);
     if (!x) throw ApiError(404, fmt::format("no experiment \"{}\"", id), "experiment");
     controller = x->Read([](const experiment::OutputFolder& f) { return f.experiment().controller; });
+  } else if (const std::string compat = StringField(body, "compat", false); !compat.empty()) {
+    // the profile of the experiment being written, which reads SIGEL's text leniently
+    const auto parsed = vm::ParseCompat(compat);
+    if (!parsed) throw ApiError(400, fmt::format("compat \"{}\": none or sigel-1.3", compat), "compat");
+    controller.compat = *parsed;
   }
-  const vm::Program program = CheckedProgram(text, id.empty() ? nullptr : &controller, "text");
-  return {{"ok", true},
-          {"length", program.size()},
-          {"effective_length", vm::AnalyseEffectiveCode(program, controller).count}};
+  const std::vector<vm::Program> programs = CheckedPrograms(text, controller, !id.empty(), "text");
+  std::size_t length = 0, effective = 0;
+  for (const vm::Program& p : programs) {
+    length += p.size();
+    effective += vm::AnalyseEffectiveCode(p, controller).count;
+  }
+  return {{"ok", true}, {"programs", programs.size()}, {"length", length}, {"effective_length", effective}};
 }
 
 ApiResponse CreateExperiment(Catalog& catalog, const ApiRequest& r) {
@@ -780,7 +783,9 @@ ApiResponse CreateExperiment(Catalog& catalog, const ApiRequest& r) {
       const std::string field = fmt::format("seed[{}]", i++);
       if (!s.is_object()) throw ApiError(400, fmt::format("{}: expected an object", field), field);
       if (s.contains("text")) {
-        seeds.push_back(CheckedProgram(StringField(s, "text", true), &e.controller, field));
+        for (vm::Program& p : CheckedPrograms(StringField(s, "text", true), e.controller, true, field)) {
+          seeds.push_back(std::move(p));
+        }
         continue;
       }
       const std::string from = StringField(s, "experiment", true);

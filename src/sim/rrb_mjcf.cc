@@ -407,8 +407,15 @@ class Assembler {
 
   void WriteChannels(tinyxml2::XMLElement* root) {
     std::string channels;
-    for (const RrbSensor& s : robot_.sensors)
+    for (const RrbSensor& s : robot_.sensors) {
       channels += fmt::format("{}{}:{}", channels.empty() ? "" : " ", s.kind, s.target);
+      if (s.kind == "pitch" || s.kind == "roll") {
+        notes_.push_back(
+            fmt::format("{}:{}: sensor {}: {} by sigel's formula (SIGEL reads acos or asin of one "
+                        "entry of the orientation matrix, its pitch only in the upper half)",
+                        path_, s.line, s.name, s.kind));
+      }
+    }
     if (channels.empty()) channels = "none";
     tinyxml2::XMLElement* text = root->InsertNewChildElement("custom")->InsertNewChildElement("text");
     text->SetAttribute("name", kChannelsText);

@@ -226,7 +226,8 @@ class Parser {
         l.points.emplace_back(name, p);
       } else if (key == "no_collision") {
         SkipStatement(
-            at, fmt::format("link {}: no_collision not reproduced (MuJoCo excludes parent-child contacts)", l.name));
+            at, fmt::format("link {}: no_collision not needed (links never touch each other, in SIGEL as in sigel)",
+                            l.name));
         continue;
       } else {
         Fail(at, fmt::format("link {}: unknown property \"{}\"", l.name, key));
@@ -356,6 +357,9 @@ class Parser {
     unique(robot_.sensors, "sensor");
     for (const RrbJoint& j : robot_.joints) {
       if (j.name == "sigel_base") Fail(j.line, "joint sigel_base: the name of sigel's free joint of the torso");
+    }
+    for (const RrbLink& l : robot_.links) {
+      if (l.name == "world") Fail(l.line, "link world: the name of MuJoCo's world body");
     }
     auto has = [](const auto& items, const std::string& name) {
       return std::any_of(items.begin(), items.end(), [&](const auto& x) { return x.name == name; });

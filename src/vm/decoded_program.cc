@@ -37,7 +37,9 @@ std::size_t JumpTarget(std::size_t pc, int k, std::size_t length, Compat compat)
 
 std::size_t DecodedProgram::MaxCommandsPerRun(Ticks budget) const {
   if (budget <= 0) return 0;
-  return static_cast<std::size_t>((budget - 1) / move_duration) + 1;
+  // SIGEL's sums in seconds may round a budget up by a little: room for one MOVE more
+  const std::size_t slack = compat == Compat::kSigel13 ? 1 : 0;
+  return static_cast<std::size_t>((budget - 1) / move_duration) + 1 + slack;
 }
 
 namespace {
@@ -74,6 +76,7 @@ DecodedProgram DecodeImpl(const Program& program, const ControllerDef& def, cons
   out.registers = def.registers;
   out.register_bits = def.register_bits;
   out.max_delay = static_cast<Ticks>(def.max_delay_ms) * kTicksPerMillisecond;
+  out.max_delay_ms = def.max_delay_ms;
   out.move_duration = InstructionTicks(def, Opcode::kMove);
   out.compat = def.compat;
 
@@ -111,6 +114,7 @@ DecodedProgram DecodeImpl(const Program& program, const ControllerDef& def, cons
     d.a = static_cast<std::uint8_t>(RegisterIndex(ins.a, def.registers, def.compat));
     d.b = static_cast<std::uint8_t>(RegisterIndex(ins.b, def.registers, def.compat));
     d.duration = ticks[i] + follower[(i + 1) % n].ticks;
+    d.seconds = InstructionSeconds(def, ins.op);
     if (Info(ins.op).operands == Operands::kRegisterImmediate) d.value = Wrap(ins.b, def.register_bits);
     if (Info(ins.op).operands == Operands::kOffset) {
       const KeptFollower& landing = follower[JumpTarget(i, ins.a, n, def.compat)];

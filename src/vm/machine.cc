@@ -48,6 +48,7 @@ void Machine::Reset(const DecodedProgram& program) {
   pc_ = program.entry;
   now_ = 0;
   next_start_ = program.entry_delay;
+  remainder_ = 0.0;
   executed_ = 0;
 }
 
@@ -77,11 +78,25 @@ std::size_t Machine::RunAs(const DecodedProgram& program, Ticks budget, std::spa
   std::size_t written = 0;
   std::uint32_t pc = pc_;
   Ticks t = next_start_;
-  const Ticks carried = t - start;  // time the last instruction still had to run at the start
   std::uint64_t executed = 0;
 
-  while (t < end) {
+  // SIGEL's time account, in seconds as SIGEL sums them (SIGEL-FACTS §1.5): a budget within the
+  // last command's remainder runs nothing; else the remainder is paid, instructions run while
+  // budget is left, and only an overdrawn budget sets the next remainder
+  double left = kSigel ? TicksToSeconds(budget) : 0.0;
+  const double full = left;
+  if constexpr (kSigel) {
+    if (left <= remainder_) {
+      remainder_ -= left;
+      next_start_ = end + SecondsToTicks(remainder_);
+      return 0;
+    }
+    left -= remainder_;
+  }
+
+  while (kSigel ? left > 0.0 : t < end) {
     const DecodedInstruction& ins = code[pc];
+    if constexpr (kSigel) t = start + SecondsToTicks(full - left);  // when it starts, for its command
     std::uint32_t next = pc + 1 == n ? 0 : pc + 1;
     Ticks duration = ins.duration;
     std::int32_t& ra = r[ins.a];
@@ -132,7 +147,11 @@ std::size_t Machine::RunAs(const DecodedProgram& program, Ticks budget, std::spa
         }
         break;
       case Opcode::kDelay:
-        duration += std::min(static_cast<Ticks>(std::abs(ra)) * kTicksPerMillisecond, program.max_delay);
+        if constexpr (kSigel) {
+          left -= std::min(static_cast<double>(std::abs(ra)), program.max_delay_ms) * 0.001;
+        } else {
+          duration += std::min(static_cast<Ticks>(std::abs(ra)) * kTicksPerMillisecond, program.max_delay);
+        }
         break;
       case Opcode::kNop:
         break;
@@ -151,13 +170,18 @@ std::size_t Machine::RunAs(const DecodedProgram& program, Ticks budget, std::spa
         }
         break;
     }
-    t += duration;
+    if constexpr (kSigel) {
+      left -= ins.seconds;
+    } else {
+      t += duration;
+    }
     pc = next;
     ++executed;
   }
-  // SIGEL keeps the last command's remainder only when the budget ends overdrawn; a budget used up
-  // exactly leaves the old remainder in place, to be waited out once more (SIGEL-FACTS §1.5)
-  if (kSigel && t == end && executed > 0) t = end + carried;
+  if constexpr (kSigel) {
+    if (left < 0.0) remainder_ = -left;  // a budget used up exactly keeps the old remainder
+    t = end + SecondsToTicks(remainder_);
+  }
   pc_ = pc;
   next_start_ = t;
   executed_ += executed;

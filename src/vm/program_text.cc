@@ -1,6 +1,7 @@
 #include "sigel/vm/program_text.h"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <charconv>
 #include <cstdint>
@@ -131,36 +132,69 @@ std::string Upper(std::string_view s) {
   return out;
 }
 
-// SIGEL's line reader: the mnemonic may stand anywhere in the line (the first one found counts);
-// a line without one is no instruction
+// SIGEL's line reader (SIG_ProgramLine's readFromFile, SIGEL-FACTS §1.3): the line with its
+// white space collapsed; each mnemonic is looked for anywhere in it, in SIGEL's order, and the
+// last one found counts; the operands are the text after the line's first space, split at the
+// comma. A line without a mnemonic is no instruction.
 struct SigelLine {
   Instruction ins;
   std::int64_t a = 0, b = 0;  // the operands as written, 32-bit
 };
 
-std::optional<SigelLine> ParseSigelLine(std::string_view line, const std::string& source, int line_number) {
-  const std::string upper = Upper(line);
-  std::size_t at = std::string::npos;
-  Opcode op = Opcode::kNop;
-  for (Opcode candidate : kAllOpcodes) {
-    const std::size_t found = upper.find(Mnemonic(candidate));
-    if (found < at) {
-      at = found;
-      op = candidate;
+constexpr std::array kSigelSearchOrder = {Opcode::kCopy,  Opcode::kLoad,  Opcode::kAdd, Opcode::kSub, Opcode::kMul,
+                                          Opcode::kDiv,   Opcode::kMin,   Opcode::kMax, Opcode::kCmp, Opcode::kMove,
+                                          Opcode::kSense, Opcode::kDelay, Opcode::kJmp, Opcode::kMod, Opcode::kNop};
+static_assert(kSigelSearchOrder.size() == kAllOpcodes.size());
+
+std::string Simplified(std::string_view line) {
+  std::string out;
+  for (char c : line) {
+    if (IsSpace(c)) {
+      if (!out.empty() && out.back() != ' ') out += ' ';
+    } else {
+      out += c;
     }
   }
-  if (at == std::string::npos) return std::nullopt;
-  LineReader in(line, source, line_number);
-  in.Seek(at + Mnemonic(op).size());
+  if (!out.empty() && out.back() == ' ') out.pop_back();
+  return out;
+}
+
+std::optional<SigelLine> ParseSigelLine(std::string_view line, const std::string& source, int line_number) {
+  const std::string simple = Simplified(line);
+  const std::string upper = Upper(simple);
+  std::optional<Opcode> op;
+  for (Opcode candidate : kSigelSearchOrder) {
+    if (upper.find(Mnemonic(candidate)) != std::string::npos) op = candidate;
+  }
+  if (!op) return std::nullopt;
   SigelLine out;
-  out.ins.op = op;
-  constexpr std::int64_t kLo = std::numeric_limits<std::int32_t>::min();
-  constexpr std::int64_t kHi = std::numeric_limits<std::int32_t>::max();
-  const int arity = Arity(op);
-  if (arity >= 1) out.a = in.Integer(arity == 2 ? "first operand" : "operand", kLo, kHi);
-  if (arity == 2) {
-    if (!in.Consume(',')) in.Fail(in.position(), fmt::format("expected ',' and a second operand for {}", Mnemonic(op)));
-    out.b = in.Integer("second operand", kLo, kHi);
+  out.ins.op = *op;
+  const int arity = Arity(*op);
+  if (arity == 0) return out;
+  const std::size_t space = simple.find(' ');
+  const std::string rest = space == std::string::npos ? "" : simple.substr(space + 1);
+  const std::size_t comma = rest.find(',');
+  auto number = [&](std::string text, const char* what) -> std::int64_t {
+    text = Simplified(text);
+    std::int64_t v = 0;
+    const char* first = text.data() + (!text.empty() && text[0] == '+' ? 1 : 0);
+    const auto [end, ec] = std::from_chars(first, text.data() + text.size(), v);
+    if (text.empty() || ec != std::errc{} || end != text.data() + text.size() ||
+        v < std::numeric_limits<std::int32_t>::min() || v > std::numeric_limits<std::int32_t>::max()) {
+      throw ParseError(source, line_number, 1,
+                       fmt::format("{} {}: \"{}\" (after the line's first space) is not a 32-bit integer",
+                                   Mnemonic(*op), what, text));
+    }
+    return v;
+  };
+  if (arity == 1) {
+    out.a = number(rest.substr(0, comma), "operand");
+  } else {
+    if (comma == std::string::npos) {
+      throw ParseError(source, line_number, 1, fmt::format("{}: expected two operands split by ','", Mnemonic(*op)));
+    }
+    out.a = number(rest.substr(0, comma), "first operand");
+    out.b = number(rest.substr(comma + 1), "second operand");
   }
   return out;
 }

@@ -330,6 +330,21 @@ TEST_F(ApiTest, ProgramCheckNamesTheLine) {
   EXPECT_EQ(Post("/api/programs/check", json{{"text", "ADD 1,2\n"}, {"experiment", "nope"}}.dump()).status, 404);
 }
 
+TEST_F(ApiTest, ProgramCheckReadsSigelsBlocksByTheProfile) {
+  Open();
+  // a pool file's two blocks; the second has a line without a mnemonic, which SIGEL skips
+  const std::string pool =
+      "NAME=1\nPROGRAM BEGIN{\n       ADD 1,2\n       MOVE 3\n}PROGRAM END;\nNAME=2\nPROGRAM BEGIN{\n"
+      "       ---\n       SUB 28805,-11782\n}PROGRAM END;\n";
+  const json sigel = Body(Post("/api/programs/check", json{{"text", pool}, {"compat", "sigel-1.3"}}.dump()));
+  EXPECT_EQ(sigel["programs"], 2);
+  EXPECT_EQ(sigel["length"], 3);
+  const ApiResponse strict = Post("/api/programs/check", json{{"text", pool}}.dump());
+  EXPECT_EQ(strict.status, 400);
+  EXPECT_EQ(Body(strict)["line"], 8);
+  EXPECT_EQ(Post("/api/programs/check", json{{"text", pool}, {"compat", "sigel-9"}}.dump()).status, 400);
+}
+
 TEST_F(ApiTest, CreatesOnlyInsideTheExperimentsFolder) {
   Open();
   const json body = {{"name", "mine"}, {"toml", kTinyExperiment}};

@@ -238,17 +238,28 @@ TEST(Sigel13Profile, ProgramBlocksReadOneProgramEach) {
   }
 }
 
-TEST(Sigel13Profile, LinesWithoutAMnemonicAreSkippedOnlyUnderTheProfile) {
-  // §1.3: SIGEL finds the mnemonic anywhere in the line, case-insensitive; other lines are skipped
-  const std::string text = "PROGRAM BEGIN{\n  line 1: move 3 (first)\n  ---\n       SUB 28805,-11782\n}PROGRAM END;\n";
+TEST(Sigel13Profile, LinesAreReadAsSigelReadsThem) {
+  // §1.3: SIGEL finds a mnemonic anywhere in the line, case-insensitive, in its own order with the
+  // last found counting (MODADD reads as MOD), takes the operands after the line's first space,
+  // and skips a line without a mnemonic
+  const std::string text = "PROGRAM BEGIN{\n  move    3\n  ---\n       SUB 28805,  -11782\nMODADD 1,2\n}PROGRAM END;\n";
   const std::vector<Program> p = ParsePrograms(text, "x.ind", Sigel13());
   ASSERT_EQ(p.size(), 1u);
-  EXPECT_EQ(p[0], ParseProgram("MOVE 3\nSUB 28805,-11782\n"));
+  EXPECT_EQ(p[0], ParseProgram("MOVE 3\nSUB 28805,-11782\nMOD 1,2\n"));
+  // the operands are positional: text between the first space and the mnemonic is no number
+  try {
+    ParsePrograms("line 1: move 3\n", "x.ind", Sigel13());
+    FAIL() << "SIGEL would read \"1: move 3\" as the operand";
+  } catch (const ParseError& e) {
+    EXPECT_EQ(e.line(), 1);
+    EXPECT_NE(std::string(e.what()).find("not a 32-bit integer"), std::string::npos) << e.what();
+  }
+  // the default profile stays strict: the skipped line is an error there
   try {
     ParsePrograms(text, "x.ind", ControllerDef{});
     FAIL() << "the default profile must stay strict";
   } catch (const ParseError& e) {
-    EXPECT_EQ(e.line(), 2);
+    EXPECT_EQ(e.line(), 3);
   }
 }
 

@@ -147,8 +147,10 @@ export async function steerView(root) {
     for (const file of fileInput.files) {
       const text = await file.text();
       try {
-        const r = await api.post('/api/programs/check', { text });
-        seeds.push({ kind: 'file', name: file.name, text, info: `${r.length} lines, ${r.effective_length} effective` });
+        // read as the experiment being written reads it (SIGEL's text under compat = "sigel-1.3")
+        const r = await api.post('/api/programs/check', { text, compat: String(value('controller.compat') || 'none') });
+        const count = r.programs > 1 ? `${r.programs} programs, ` : '';
+        seeds.push({ kind: 'file', name: file.name, text, info: `${count}${r.length} lines, ${r.effective_length} effective` });
       } catch (err) {
         const message = err.message.replace(/^[^\s:]+:\d+(:\d+)?:\s*/, '');
         seedError.append(h('div', {}, `${file.name}${err.line ? `, line ${err.line}` : ''}: ${message}`));

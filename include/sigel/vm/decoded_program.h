@@ -36,6 +36,7 @@ struct DecodedInstruction {
   std::uint32_t target = 0;  // JMP: decoded index when taken
   Ticks duration = 0;        // DELAY's wait comes on top
   Ticks taken_duration = 0;  // JMP: duration when taken
+  double seconds = 0.0;      // sigel-1.3 profile: its own duration in seconds, as SIGEL counts it
 };
 
 struct DecodedProgram {
@@ -46,6 +47,7 @@ struct DecodedProgram {
   int registers = 8;
   int register_bits = 8;
   Ticks max_delay = 0;  // DELAY's cap
+  double max_delay_ms = 0.0;
   Ticks move_duration = 0;
   Compat compat = Compat::kNone;
 

@@ -46,7 +46,7 @@ class Machine {
   // sensors[R[a] mod size] (no sensors: R0 unchanged); MOVE writes a command to `commands`
   // (no actuators: nothing). Returns the number of commands written; `commands` must hold
   // program.MaxCommandsPerRun(budget). A program decoded under the sigel-1.3 profile runs by
-  // SIGEL's rules instead (docs/vm.md).
+  // SIGEL's rules instead (docs/vm.md), its time account kept in seconds as SIGEL keeps it.
   std::size_t Run(const DecodedProgram& program, Ticks budget, std::span<const double> sensors, int actuators,
                   std::span<ActuatorCommand> commands);
 
@@ -66,8 +66,9 @@ class Machine {
   std::array<std::int32_t, kMaxRegisters> registers_{};
   bool flag_ = false;
   std::uint32_t pc_ = 0;
-  Ticks now_ = 0;         // start of the current budget
-  Ticks next_start_ = 0;  // when the instruction at pc_ starts
+  Ticks now_ = 0;           // start of the current budget
+  Ticks next_start_ = 0;    // when the instruction at pc_ starts
+  double remainder_ = 0.0;  // sigel-1.3 profile: SIGEL's remainder of the last command, s
   std::uint64_t executed_ = 0;
 };
 

@@ -144,7 +144,7 @@ void ReadController(Table t, vm::ControllerDef& c) {
   std::string compat{vm::CompatName(c.compat)};
   t.Read("compat", compat);
   const auto parsed = vm::ParseCompat(compat);
-  if (!parsed) t.Fail("compat", fmt::format("\"{}\" is unknown; one of none, sigel-1.3", compat));
+  if (!parsed) t.Fail("compat", fmt::format("\"{}\" is unknown; one of {}", compat, vm::CompatNames(", ")));
   c.compat = *parsed;
   if (t.Has("durations")) {
     Table durations = t.Sub("durations");
@@ -152,7 +152,7 @@ void ReadController(Table t, vm::ControllerDef& c) {
     for (const std::string& key : durations.Keys()) {
       const auto op = vm::ParseMnemonic(key);
       if (!op) {
-        durations.Fail(key, "unknown instruction (ADD SUB MUL DIV MOD COPY LOAD CMP JMP DELAY NOP SENSE MOVE MAX MIN)");
+        durations.Fail(key, fmt::format("unknown instruction ({})", vm::MnemonicList()));
       }
       if (!seen.insert(*op).second) durations.Fail(key, fmt::format("{} is given twice", vm::Mnemonic(*op)));
       double& d = c.durations[static_cast<std::size_t>(vm::Index(*op))];
@@ -166,8 +166,7 @@ void ReadController(Table t, vm::ControllerDef& c) {
     std::set<vm::Opcode> seen;
     for (const std::string& key : weights.Keys()) {
       const auto op = vm::ParseMnemonic(key);
-      if (!op)
-        weights.Fail(key, "unknown instruction (ADD SUB MUL DIV MOD COPY LOAD CMP JMP DELAY NOP SENSE MOVE MAX MIN)");
+      if (!op) weights.Fail(key, fmt::format("unknown instruction ({})", vm::MnemonicList()));
       if (!seen.insert(*op).second) weights.Fail(key, fmt::format("{} is given twice", vm::Mnemonic(*op)));
       int w = 0;
       weights.Read(key, w, 0, 1'000'000);

@@ -254,10 +254,9 @@ std::vector<vm::Program> CheckedPrograms(const std::string& text, const vm::Cont
   std::vector<vm::Program> programs;
   try {
     programs = vm::ParsePrograms(text, "program", controller);
+  } catch (const vm::EmptyProgramError&) {
+    throw ApiError(400, "the program has no instructions", field);
   } catch (const ParseError& e) {
-    if (e.column() == 1 && std::string(e.what()).find("holds no instruction") != std::string::npos) {
-      throw ApiError(400, "the program has no instructions", field);
-    }
     throw ApiError(400, e.what(), field, e.line());
   }
   for (std::size_t i = 0; i < programs.size() && decode; ++i) {

@@ -31,9 +31,16 @@ void RequireDuration(std::string_view key, double seconds) {
 std::string_view CompatName(Compat c) { return c == Compat::kSigel13 ? "sigel-1.3" : "none"; }
 
 std::optional<Compat> ParseCompat(std::string_view name) {
-  if (name == "none") return Compat::kNone;
-  if (name == "sigel-1.3") return Compat::kSigel13;
+  for (Compat c : kAllCompats) {
+    if (CompatName(c) == name) return c;
+  }
   return std::nullopt;
+}
+
+std::string CompatNames(std::string_view separator) {
+  std::string out;
+  for (Compat c : kAllCompats) out += (out.empty() ? "" : std::string(separator)) + std::string(CompatName(c));
+  return out;
 }
 
 Ticks SecondsToTicks(double seconds) {

@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <optional>
+#include <string>
 #include <string_view>
 
 namespace sigel::vm {
@@ -17,6 +18,15 @@ bool EqualsIgnoreCase(std::string_view a, std::string_view b) {
 }
 
 }  // namespace
+
+std::string MnemonicList() {
+  std::string out;
+  for (Opcode op : kAllOpcodes) {
+    if (!out.empty()) out += ' ';
+    out += Mnemonic(op);
+  }
+  return out;
+}
 
 std::optional<Opcode> ParseMnemonic(std::string_view text) {
   for (Opcode op : kAllOpcodes) {

@@ -271,8 +271,8 @@ std::vector<Program> ParsePrograms(std::string_view text, const std::string& sou
   auto finish = [&](int line_number) {
     Program p = sigel ? ReduceSigelLines(lenient, def, source, lenient_lines) : std::move(strict);
     if (p.empty()) {
-      throw ParseError(source, line_number, 1,
-                       has_blocks ? "the program block holds no instruction" : "the file holds no instruction");
+      throw EmptyProgramError(source, line_number, 1,
+                              has_blocks ? "the program block holds no instruction" : "the file holds no instruction");
     }
     programs.push_back(std::move(p));
     strict = Program{};

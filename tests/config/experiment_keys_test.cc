@@ -10,6 +10,8 @@
 
 #include "sigel/common/error.h"
 #include "sigel/config/experiment.h"
+#include "sigel/vm/controller_def.h"
+#include "sigel/vm/opcode.h"
 
 namespace sigel::config {
 namespace {
@@ -55,6 +57,18 @@ TEST(ExperimentKeys, EveryListedKeyIsAccepted) {
   }
   EXPECT_NO_THROW(ParseExperiment(text, "every-key")) << text;
   EXPECT_THROW(ParseExperiment("[robot]\nlegs = 4\n", "unknown"), InputError);
+}
+
+TEST(ExperimentKeys, InstructionAndCompatChoicesAreTheTablesNames) {
+  // written out in the key table (constexpr text), so held equal to the opcode and profile tables
+  for (const KeyDoc& k : ExperimentKeys()) {
+    if (k.type == KeyType::kWeights || k.type == KeyType::kDurations) {
+      EXPECT_EQ(k.choices, vm::MnemonicList()) << Full(k);
+    }
+    if (Full(k) == "controller.compat") {
+      EXPECT_EQ(k.choices, vm::CompatNames(" "));
+    }
+  }
 }
 
 TEST(ExperimentKeys, ChoicesAreTheParsersNames) {

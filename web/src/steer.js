@@ -81,7 +81,7 @@ export async function steerView(root) {
       return h('label', { class: 'weight' }, h('span', { class: 'mono' }, op), inp);
     }));
     return h('div', { class: 'field', 'data-field': 'controller.durations' },
-      h('label', { class: 'small' }, h('span', { class: 'key mono' }, 'durations'), ' s, each instruction\'s own (blank: instruction_time, or move_time for MOVE)'),
+      h('label', { class: 'small' }, h('span', { class: 'key mono' }, 'durations'), ' (s; blank = the default)'),
       k && k.doc ? h('div', { class: 'field-help' }, k.doc) : null,
       grid, durationError);
   }

@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <string_view>
 
 #include "sigel/vm/language.h"
@@ -30,8 +31,10 @@ inline constexpr int kMaxRegisterBits = 16;
 
 // whose semantics the machine follows where SIGEL 1.3 differs from sigel's own (docs/vm.md)
 enum class Compat : std::uint8_t { kNone, kSigel13 };
+inline constexpr std::array kAllCompats = {Compat::kNone, Compat::kSigel13};
 std::string_view CompatName(Compat c);                     // "none", "sigel-1.3"
 std::optional<Compat> ParseCompat(std::string_view name);  // nullopt if unknown
+std::string CompatNames(std::string_view separator);       // every name, e.g. "none, sigel-1.3"
 
 struct ControllerDef {
   int registers = 8;                // 1..32

@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <string_view>
 
 namespace sigel::vm {
@@ -103,6 +104,9 @@ constexpr std::string_view Mnemonic(Opcode op) { return Info(op).mnemonic; }
 
 // case-insensitive lookup of a mnemonic; nullopt if it names no instruction
 std::optional<Opcode> ParseMnemonic(std::string_view text);
+
+// every mnemonic in table order, separated by spaces: "ADD SUB ... MIN"
+std::string MnemonicList();
 
 // number of operands in the text form: 2 (register ops and LOAD), 1 (JMP DELAY SENSE MOVE), 0 (NOP)
 constexpr int Arity(Opcode op) {

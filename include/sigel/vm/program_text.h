@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "sigel/common/error.h"
 #include "sigel/vm/controller_def.h"
 #include "sigel/vm/program.h"
 
@@ -25,7 +26,11 @@ Program LoadProgramFile(const std::string& path);
 // ParseProgram reads it. Under the sigel-1.3 profile a line is read as SIGEL reads it: the first
 // mnemonic anywhere in it, case-insensitive, then its operands as 32-bit integers; a line with no
 // mnemonic is skipped; an operand beyond ±32767 becomes one with the same meaning under `def`.
-// Throws ParseError naming the line.
+// Throws ParseError naming the line; EmptyProgramError for a block or text without an instruction.
+class EmptyProgramError : public ParseError {
+ public:
+  using ParseError::ParseError;
+};
 std::vector<Program> ParsePrograms(std::string_view text, const std::string& source, const ControllerDef& def);
 std::vector<Program> LoadProgramsFile(const std::string& path, const ControllerDef& def);
 

@@ -423,22 +423,24 @@ TEST_F(RrbMjcfTest, ActuatorsFollowTheDrivesAndChannelsTheSensorsInDeclarationOr
     EXPECT_EQ(m.actuator_ctrlrange[2 * a + 1], 1.0);
   }
   ASSERT_EQ(robot.channels().size(), 5u);
-  const auto c = robot.channels();
-  EXPECT_EQ(c[0].name, "knee");
-  EXPECT_EQ(c[0].kind, ChannelKind::kJointAngle);
-  EXPECT_EQ(c[0].id, mj_name2id(&m, mjOBJ_JOINT, "knee"));
-  EXPECT_EQ(c[1].name, "base_pitch");
-  EXPECT_EQ(c[1].kind, ChannelKind::kTorsoPitch);
-  EXPECT_EQ(c[1].id, mj_name2id(&m, mjOBJ_BODY, "base"));
-  EXPECT_EQ(c[2].name, "leg_contact");
-  EXPECT_EQ(c[2].kind, ChannelKind::kContact);
-  EXPECT_EQ(c[2].id, mj_name2id(&m, mjOBJ_BODY, "leg"));
-  EXPECT_EQ(c[3].name, "arm_roll");
-  EXPECT_EQ(c[3].kind, ChannelKind::kTorsoRoll);
-  EXPECT_EQ(c[3].id, mj_name2id(&m, mjOBJ_BODY, "arm"));
-  EXPECT_EQ(c[4].name, "hip");
-  EXPECT_EQ(c[4].kind, ChannelKind::kJointAngle);
-  EXPECT_EQ(c[4].id, mj_name2id(&m, mjOBJ_JOINT, "hip"));
+  struct Expected {
+    const char* name;
+    ChannelKind kind;
+    int id;
+  };
+  const Expected expected[] = {
+      {"knee", ChannelKind::kJointAngle, mj_name2id(&m, mjOBJ_JOINT, "knee")},
+      {"base_pitch", ChannelKind::kTorsoPitch, mj_name2id(&m, mjOBJ_BODY, "base")},
+      {"leg_contact", ChannelKind::kContact, mj_name2id(&m, mjOBJ_BODY, "leg")},
+      {"arm_roll", ChannelKind::kTorsoRoll, mj_name2id(&m, mjOBJ_BODY, "arm")},
+      {"hip", ChannelKind::kJointAngle, mj_name2id(&m, mjOBJ_JOINT, "hip")},
+  };
+  for (std::size_t i = 0; i < 5; ++i) {
+    const SensorChannel& c = robot.channels()[i];
+    EXPECT_EQ(c.name, expected[i].name) << i;
+    EXPECT_EQ(c.kind, expected[i].kind) << i;
+    EXPECT_EQ(c.id, expected[i].id) << i;
+  }
 }
 
 // the torso, declared second, is the free root body ("sigel_base"), and the robot stands on z = 0: its

@@ -117,10 +117,12 @@ export async function startServer({ dirs = [], experiments, host = '127.0.0.1', 
   const server = { child, port, host, base, get output() { return output; }, token: null };
   await waitFor(`sigel serve on ${base} (output: ${output.slice(-400)})`, async () => {
     if (exited !== null) throw new Error(`sigel serve exited with ${exited}: ${output.slice(-2000)}`);
-    const m = output.match(/token[=:\s]+([A-Za-z0-9_-]{8,})/i);
+    // a whole line only: the pipe may deliver the token in pieces
+    const m = output.match(/token[=:\s]+([A-Za-z0-9_-]{8,})\r?\n/i);
     if (m) server.token = m[1];
     const res = await fetch(`${base}/api/experiments`, { headers: server.token ? { Authorization: `Bearer ${server.token}` } : {} });
-    return res.status === 200 || res.status === 401;
+    // a server that wants a token answers 401 until its token line has come through the pipe
+    return res.status === 200;
   }, { timeout: 30000 });
   server.api = async (path, init = {}) => {
     const headers = Object.assign({}, init.headers || {});

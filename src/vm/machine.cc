@@ -96,7 +96,6 @@ std::size_t Machine::RunAs(const DecodedProgram& program, Ticks budget, std::spa
 
   while (kSigel ? left > 0.0 : t < end) {
     const DecodedInstruction& ins = code[pc];
-    if constexpr (kSigel) t = start + SecondsToTicks(full - left);  // when it starts, for its command
     std::uint32_t next = pc + 1 == n ? 0 : pc + 1;
     Ticks duration = ins.duration;
     std::int32_t& ra = r[ins.a];
@@ -164,6 +163,7 @@ std::size_t Machine::RunAs(const DecodedProgram& program, Ticks budget, std::spa
       case Opcode::kMove:
         if (actuators > 0) {
           assert(written < commands.size() && "commands must hold MaxCommandsPerRun(budget)");
+          if constexpr (kSigel) t = start + SecondsToTicks(full - left);  // when it started, in ticks
           commands[written++] = {
               static_cast<std::int32_t>(ModIndex(ra + channel_offset, static_cast<std::size_t>(actuators))),
               RegisterToCommand(r[0], bits), t};

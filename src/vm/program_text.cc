@@ -53,11 +53,6 @@ class LineReader {
     return line_.substr(start, pos_ - start);
   }
   std::int16_t Operand(std::string_view what) {
-    return static_cast<std::int16_t>(
-        Integer(what, std::numeric_limits<std::int16_t>::min(), std::numeric_limits<std::int16_t>::max()));
-  }
-  // an integer in lo..hi, or an error naming the range
-  std::int64_t Integer(std::string_view what, std::int64_t lo, std::int64_t hi) {
     SkipSpace();
     const std::size_t start = pos_;
     std::size_t digits_from = pos_;
@@ -69,13 +64,13 @@ class LineReader {
     const std::size_t parse_from = line_[start] == '+' ? start + 1 : start;
     long long value = 0;
     const auto result = std::from_chars(line_.data() + parse_from, line_.data() + end, value);
-    if (result.ec != std::errc{} || value < lo || value > hi) {
-      Fail(start, fmt::format("{} {} is out of range {}..{}", what, line_.substr(start, end - start), lo, hi));
+    if (result.ec != std::errc{} || value < std::numeric_limits<std::int16_t>::min() ||
+        value > std::numeric_limits<std::int16_t>::max()) {
+      Fail(start, fmt::format("{} {} is out of range -32768..32767", what, line_.substr(start, end - start)));
     }
     pos_ = end;
-    return value;
+    return static_cast<std::int16_t>(value);
   }
-  void Seek(std::size_t pos) { pos_ = pos; }
   std::size_t position() const { return pos_; }
   [[noreturn]] void Fail(std::size_t pos, const std::string& message) const {
     throw ParseError(source_, line_number_, static_cast<int>(pos) + 1, message);
@@ -107,6 +102,15 @@ Instruction ParseLine(LineReader& in) {
                                        arity == 1 ? "" : "s"));
   }
   return ins;
+}
+
+// a line of sigel's strict text: an instruction, or blank
+void AddLine(std::string_view line, const std::string& source, int line_number, Program& program) {
+  LineReader reader(line, source, line_number);
+  if (!reader.AtEnd()) {
+    LineReader parser(line, source, line_number);
+    program.code.push_back(ParseLine(parser));
+  }
 }
 
 // calls line(text, number) for each line of `text`, its comment cut off
@@ -244,13 +248,7 @@ bool IsBlockEnd(std::string_view line) { return Upper(line).find("PROGRAM END") 
 
 Program ParseProgram(std::string_view text, const std::string& source) {
   Program program;
-  ForEachLine(text, [&](std::string_view line, int line_number) {
-    LineReader reader(line, source, line_number);
-    if (!reader.AtEnd()) {
-      LineReader parser(line, source, line_number);
-      program.code.push_back(ParseLine(parser));
-    }
-  });
+  ForEachLine(text, [&](std::string_view line, int line_number) { AddLine(line, source, line_number, program); });
   return program;
 }
 
@@ -315,11 +313,7 @@ std::vector<Program> ParsePrograms(std::string_view text, const std::string& sou
       }
       return;
     }
-    LineReader reader(line, source, line_number);
-    if (!reader.AtEnd()) {
-      LineReader parser(line, source, line_number);
-      strict.code.push_back(ParseLine(parser));
-    }
+    AddLine(line, source, line_number, strict);
   });
   if (has_blocks && inside) {
     throw ParseError(source, block_line, 1, "PROGRAM BEGIN without a PROGRAM END before the end of the file");

@@ -73,6 +73,7 @@ add_library(sigel_sim
   src/sim/fitness.cc
   src/sim/episode.cc
   src/sim/trajectory.cc
+  src/sim/gait.cc
   src/sim/vrml_mesh.cc
   src/sim/rrb_robot.cc
   src/sim/rrb_mjcf.cc)
@@ -174,6 +175,7 @@ add_executable(sigel
   apps/sigel/report_command.cc
   apps/sigel/bench_commands.cc
   apps/sigel/render_command.cc
+  apps/sigel/subject.cc
   apps/sigel/serve_command.cc)
 target_include_directories(sigel PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(sigel PRIVATE sigel_vm sigel_sim sigel_eval sigel_evo sigel_store sigel_config sigel_experiment sigel_export sigel_stats sigel_render nlohmann_json::nlohmann_json sigel_bench_workload sigel_options fmt::fmt CLI11::CLI11

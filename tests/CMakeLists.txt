@@ -21,6 +21,7 @@ add_executable(sigel_tests
   sim/vrml_mesh_test.cc
   sim/rrb_robot_test.cc
   sim/rrb_mjcf_test.cc
+  sim/gait_test.cc
   config/experiment_test.cc
   config/experiment_keys_test.cc
   eval/thread_evaluator_test.cc

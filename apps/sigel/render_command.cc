@@ -12,14 +12,13 @@
 #include <CLI/CLI.hpp>
 
 #include "apps/sigel/commands.h"
+#include "apps/sigel/subject.h"
 #include "sigel/common/error.h"
 #include "sigel/config/experiment.h"
-#include "sigel/experiment/output_folder.h"
 #include "sigel/render/video_renderer.h"
 #include "sigel/sim/episode.h"
 #include "sigel/sim/robot.h"
 #include "sigel/vm/decoded_program.h"
-#include "sigel/vm/program_text.h"
 
 namespace sigel::app {
 
@@ -28,11 +27,7 @@ namespace fs = std::filesystem;
 namespace {
 
 struct RenderOptions {
-  std::string target;  // a robot, or with --best an output folder
-  std::string program;
-  bool best = false;
-  std::optional<int> run;
-  std::string experiment;
+  SubjectOptions subject;
   double duration = 0.0;
   std::string out;
   int width = 640;
@@ -49,34 +44,19 @@ std::string Size(std::uintmax_t bytes) {
 }
 
 void Render(const RenderOptions& o) {
-  config::Experiment e;
-  vm::Program program;
-  std::string what;
+  Subject subject = LoadSubject(o.subject, "render");
+  config::Experiment& e = subject.experiment;
   std::string out = o.out;
-  std::optional<double> stored_fitness;
-  if (o.best) {
-    if (!o.program.empty()) throw InputError(fmt::format("--best renders the best of {}; give no PROGRAM", o.target));
-    if (!o.experiment.empty()) throw InputError("--experiment: --best uses the output folder's own experiment");
-    const experiment::OutputFolder folder = experiment::OutputFolder::Open(o.target, false);
-    const std::optional<experiment::Found> found = folder.Best(o.run);
-    if (!found) throw InputError(fmt::format("{}: no stored population yet", o.target));
-    e = folder.experiment();
-    program = found->individual.program;
-    what = fmt::format("best of {}: run {}, generation {}, individual {}", o.target, found->run, found->generation,
-                       found->individual.id);
-    if (o.duration <= 0.0) stored_fitness = found->individual.fitness;
-    if (out.empty()) out = (fs::path(o.target) / "best.mp4").string();
-  } else {
-    if (o.program.empty()) throw InputError("sigel render ROBOT PROGRAM, or sigel render DIR --best: no PROGRAM given");
-    if (o.run) throw InputError("--run: only with --best");
-    if (out.empty()) throw InputError("--out FILE.mp4|.gif|.png is required");
-    if (!o.experiment.empty()) e = config::LoadExperiment(o.experiment);
-    e.robot.model = o.target;
-    program = vm::LoadProgramFile(o.program, e.controller);
-    what = fmt::format("program {} ({} lines)", o.program, program.size());
+  if (out.empty()) {
+    if (!o.subject.best) throw InputError("--out FILE.mp4|.gif|.png is required");
+    out = (fs::path(o.subject.target) / "best.mp4").string();
   }
-  if (o.duration > 0.0) e.simulation.duration = o.duration;
-  config::Validate(e, o.experiment.empty() ? "command line" : o.experiment);
+  // the stored fitness is comparable only over the episode it was measured on
+  if (o.duration > 0.0) {
+    e.simulation.duration = o.duration;
+    subject.stored_fitness.reset();
+  }
+  config::Validate(e, subject.source);
 
   render::VideoOptions options;
   options.width = o.width;
@@ -94,12 +74,12 @@ void Render(const RenderOptions& o) {
   }
 
   const sim::Robot robot = sim::Robot::Load(e.robot, e.simulation.timestep);
-  const vm::DecodedProgram decoded = vm::Decode(program, e.controller);
-  fmt::print("robot {}: {}, {} s simulated\n", robot.name(), what, e.simulation.duration);
+  const vm::DecodedProgram decoded = vm::Decode(subject.program, e.controller);
+  fmt::print("robot {}: {}, {} s simulated\n", robot.name(), subject.what, e.simulation.duration);
   PrintStart(robot);
   const render::VideoReport r = render::RenderVideo(robot, decoded, e.simulation, e.fitness, options, out);
   fmt::print("fitness ({}): {:.6f}{}\n", sim::FitnessName(e.fitness.function), r.episode.fitness,
-             stored_fitness ? fmt::format(" (stored: {:.6f})", *stored_fitness) : "");
+             subject.stored_fitness ? fmt::format(" (stored: {:.6f})", *subject.stored_fitness) : "");
   fmt::print("distance: {:.4f} m\n", r.episode.distance);
   fmt::print("ended: {} after {} steps ({:.3f} s simulated)\n", sim::EndReasonName(r.episode.end_reason),
              r.episode.steps, r.episode.simulated_seconds);
@@ -122,13 +102,14 @@ void AddRenderCommand(CLI::App& app) {
   auto o = std::make_shared<RenderOptions>();
   CLI::App* cmd = app.add_subcommand(
       "render", "draw a program walking a robot (MuJoCo's renderer) into an MP4, GIF or PNG; docs/render.md");
-  cmd->add_option("target", o->target,
+  cmd->add_option("target", o->subject.target,
                   "built-in robot name or MJCF, URDF or SIGEL .rrb path; with --best an output folder")
       ->required();
-  cmd->add_option("program", o->program, "program text file (not with --best)");
-  cmd->add_flag("--best", o->best, "render the best individual of the output folder TARGET, with its experiment");
-  cmd->add_option("--run", o->run, "with --best: the best of this run only");
-  cmd->add_option("--experiment", o->experiment, "experiment file for every other parameter");
+  cmd->add_option("program", o->subject.program, "program text file (not with --best)");
+  cmd->add_flag("--best", o->subject.best,
+                "render the best individual of the output folder TARGET, with its experiment");
+  cmd->add_option("--run", o->subject.run, "with --best: the best of this run only");
+  cmd->add_option("--experiment", o->subject.experiment, "experiment file for every other parameter");
   cmd->add_option("--duration", o->duration, "simulated seconds (default: the experiment's)");
   cmd->add_option("--out", o->out, "FILE.mp4, FILE.gif or FILE.png (with --best default DIR/best.mp4)");
   cmd->add_option("--width", o->width, "pixels")->capture_default_str();

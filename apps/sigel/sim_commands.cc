@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/sigel/commands.h"
+#include "apps/sigel/subject.h"
 #include "sigel/common/error.h"
 #include "sigel/common/json_text.h"
 #include "sigel/common/text_file.h"
@@ -25,6 +26,7 @@
 #include "sigel/experiment/output_folder.h"
 #include "sigel/sim/episode.h"
 #include "sigel/sim/fitness.h"
+#include "sigel/sim/gait.h"
 #include "sigel/sim/robot.h"
 #include "sigel/sim/rrb_mjcf.h"
 #include "sigel/sim/trajectory.h"
@@ -36,32 +38,60 @@ namespace sigel::app {
 namespace {
 
 struct EvalOptions {
-  std::string robot;
-  std::string program;
-  std::string experiment;
+  SubjectOptions subject;
   std::optional<double> duration;
   std::string fitness;
   bool json = false;
   std::string trajectory;
   double frame_rate = 30.0;
   bool trace = false;
+  bool gait = false;
 };
+
+nlohmann::json GaitJson(const sim::Gait& g) {
+  nlohmann::json limbs = nlohmann::json::array();
+  for (const sim::LimbGait& l : g.limbs) {
+    nlohmann::json joints = nlohmann::json::array();
+    for (const sim::JointSwing& s : l.joints) {
+      joints.push_back({{"name", s.name},
+                        {s.angular ? "range_deg" : "range_m", s.range},
+                        {"locked", s.locked},
+                        {"command_span", s.command_span}});
+    }
+    limbs.push_back({{"name", l.name},
+                     {"moves", l.moves},
+                     {"driven", l.driven},
+                     {"period", l.period},
+                     {"ground_share", l.ground_share},
+                     {"touchdowns", l.touchdowns},
+                     {"joints", joints}});
+  }
+  return {{"seconds", g.seconds},       {"frames", g.frames},
+          {"forward", g.forward},       {"sideways", g.sideways},
+          {"height_min", g.height_min}, {"height_mean", g.height_mean},
+          {"height_max", g.height_max}, {"pitch_range", g.pitch_range},
+          {"roll_range", g.roll_range}, {"limbs", limbs}};
+}
 
 void Eval(const EvalOptions& o) {
   // without an experiment: every instruction allowed, the experiment defaults otherwise
-  config::Experiment e;
-  if (!o.experiment.empty()) e = config::LoadExperiment(o.experiment);
-  e.robot.model = o.robot;
-  if (o.duration) e.simulation.duration = *o.duration;  // Validate refuses 0 and below
-  if (!o.fitness.empty()) e.fitness.function = sim::ParseFitnessName(o.fitness);
-  config::Validate(e, o.experiment.empty() ? "command line" : o.experiment);
+  Subject subject = LoadSubject(o.subject, "eval");
+  config::Experiment& e = subject.experiment;
+  if (o.duration) {
+    e.simulation.duration = *o.duration;  // Validate refuses 0 and below
+    subject.stored_fitness.reset();
+  }
+  if (!o.fitness.empty()) {
+    e.fitness.function = sim::ParseFitnessName(o.fitness);
+    subject.stored_fitness.reset();
+  }
+  config::Validate(e, subject.source);
 
   const sim::Robot robot = sim::Robot::Load(e.robot, e.simulation.timestep);
-  const vm::Program program = vm::LoadProgramFile(o.program, e.controller);
-  const vm::DecodedProgram decoded = vm::Decode(program, e.controller);
+  const vm::DecodedProgram decoded = vm::Decode(subject.program, e.controller);
   sim::Episode episode(robot);
   std::unique_ptr<sim::Trajectory> trajectory;
-  if (!o.trajectory.empty()) {
+  if (!o.trajectory.empty() || o.gait) {
     // frames are recorded at most once per step; a bound on the file and the memory it takes
     constexpr double kMaxFrames = 1e6;
     const double frames = std::min(o.frame_rate, 1.0 / e.simulation.timestep) * e.simulation.duration;
@@ -74,29 +104,35 @@ void Eval(const EvalOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   const sim::EpisodeResult r = episode.Run(robot, decoded, e.simulation, e.fitness, trajectory.get());
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (trajectory) trajectory->WriteJson(o.trajectory);
+  if (!o.trajectory.empty()) trajectory->WriteJson(o.trajectory);
+  std::optional<sim::Gait> gait;
+  if (o.gait) gait = sim::DescribeGait(robot, *trajectory);
   if (o.json) {
-    const nlohmann::json j = {{"robot", robot.name()},
-                              {"program", o.program},
-                              {"fitness_function", sim::FitnessName(e.fitness.function)},
-                              {"fitness", r.fitness},
-                              {"distance", r.distance},
-                              {"end_reason", sim::EndReasonName(r.end_reason)},
-                              {"steps", r.steps},
-                              {"simulated_seconds", r.simulated_seconds},
-                              {"wall_seconds", wall}};
+    nlohmann::json j = {{"robot", robot.name()},
+                        {"program", o.subject.best ? subject.what : o.subject.program},
+                        {"fitness_function", sim::FitnessName(e.fitness.function)},
+                        {"fitness", r.fitness},
+                        {"distance", r.distance},
+                        {"end_reason", sim::EndReasonName(r.end_reason)},
+                        {"steps", r.steps},
+                        {"simulated_seconds", r.simulated_seconds},
+                        {"wall_seconds", wall}};
+    if (subject.stored_fitness) j["stored_fitness"] = *subject.stored_fitness;
+    if (gait) j["gait"] = GaitJson(*gait);
     fmt::print("{}\n", JsonText(j));
     return;
   }
-  fmt::print("robot {}: program {} ({} lines), {} s simulated in steps of {} s\n", robot.name(), o.program,
-             program.size(), e.simulation.duration, e.simulation.timestep);
+  fmt::print("robot {}: {}, {} s simulated in steps of {} s\n", robot.name(), subject.what, e.simulation.duration,
+             e.simulation.timestep);
   PrintStart(robot);
-  fmt::print("fitness ({}): {:.6f}\n", sim::FitnessName(e.fitness.function), r.fitness);
+  fmt::print("fitness ({}): {:.6f}{}\n", sim::FitnessName(e.fitness.function), r.fitness,
+             subject.stored_fitness ? fmt::format(" (stored: {:.6f})", *subject.stored_fitness) : "");
   fmt::print("distance: {:.4f} m\n", r.distance);
   fmt::print("ended: {} after {} steps ({:.3f} s simulated)\n", sim::EndReasonName(r.end_reason), r.steps,
              r.simulated_seconds);
   fmt::print("wall: {:.3f} s ({:.0f} steps/s)\n", wall, static_cast<double>(r.steps) / wall);
-  if (trajectory) fmt::print("trajectory: {} ({} frames)\n", o.trajectory, trajectory->frames());
+  if (!o.trajectory.empty()) fmt::print("trajectory: {} ({} frames)\n", o.trajectory, trajectory->frames());
+  if (gait) fmt::print("{}", sim::FormatGait(*gait));
 }
 
 // one robot in full: its drives and sensor channels in the numbering MOVE and SENSE select by
@@ -216,9 +252,15 @@ void AddSimCommands(CLI::App& app) {
 
   auto eval = std::make_shared<EvalOptions>();
   CLI::App* eval_cmd = app.add_subcommand("eval", "evaluate one program on a robot");
-  eval_cmd->add_option("robot", eval->robot, "built-in robot name or MJCF, URDF or SIGEL .rrb path")->required();
-  eval_cmd->add_option("program", eval->program, "program text file")->required();
-  eval_cmd->add_option("--experiment", eval->experiment, "experiment file for every other parameter");
+  eval_cmd
+      ->add_option("target", eval->subject.target,
+                   "built-in robot name or MJCF, URDF or SIGEL .rrb path; with --best an output folder")
+      ->required();
+  eval_cmd->add_option("program", eval->subject.program, "program text file (not with --best)");
+  eval_cmd->add_flag("--best", eval->subject.best,
+                     "evaluate the best individual of the output folder TARGET, with its experiment");
+  eval_cmd->add_option("--run", eval->subject.run, "with --best: the best of this run only");
+  eval_cmd->add_option("--experiment", eval->subject.experiment, "experiment file for every other parameter");
   eval_cmd->add_option("--duration", eval->duration, "simulated seconds (default: the experiment's)");
   eval_cmd->add_option("--fitness", eval->fitness, "nice_walking, distance, real_speed, force or adaptive");
   eval_cmd->add_flag("--json", eval->json, "print one JSON object");
@@ -227,6 +269,8 @@ void AddSimCommands(CLI::App& app) {
       ->check(CLI::Range(1e-3, 1000.0))
       ->capture_default_str();
   eval_cmd->add_flag("--trace", eval->trace, "also write every step's sensor readings and controls");
+  eval_cmd->add_flag("--gait", eval->gait,
+                     "describe the gait: per limb, how far its joints swing, how often, and its share on the ground");
   eval_cmd->callback([eval] { Eval(*eval); });
 
   auto check_path = std::make_shared<std::string>();

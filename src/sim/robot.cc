@@ -50,20 +50,19 @@ std::vector<std::string> KeyframeNames(const mjModel& m) {
 
 double Clamp01(double s) { return s > 0.0 ? (s < 1.0 ? s : 1.0) : 0.0; }
 
-// torso pitch and roll in degrees from its orientation quaternion (z up)
-std::array<double, 2> PitchRoll(const mjtNum* q) {
-  const double w = q[0], x = q[1], y = q[2], z = q[3];
-  const double roll = std::atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y));
-  const double pitch = std::asin(std::clamp(2.0 * (w * y - z * x), -1.0, 1.0));
-  return {pitch * 180.0 / std::numbers::pi, roll * 180.0 / std::numbers::pi};
-}
-
 constexpr std::array<std::string_view, 2> kAddedActuatorNames = {"torque", "position"};
 
 }  // namespace
 
 // robot.h keeps the start state in doubles without seeing MuJoCo
 static_assert(std::is_same_v<mjtNum, double>);
+
+std::array<double, 2> PitchRoll(const double* q) {
+  const double w = q[0], x = q[1], y = q[2], z = q[3];
+  const double roll = std::atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y));
+  const double pitch = std::asin(std::clamp(2.0 * (w * y - z * x), -1.0, 1.0));
+  return {pitch * 180.0 / std::numbers::pi, roll * 180.0 / std::numbers::pi};
+}
 
 void Robot::ModelDeleter::operator()(mjModel* m) const { mj_deleteModel(m); }
 

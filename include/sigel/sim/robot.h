@@ -2,6 +2,7 @@
 // controller sees of it (sensor channels) and drives (actuators), in a fixed numbering.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -86,6 +87,9 @@ struct SettleReport {
 
 // one line: `keyframe "home", settled in 0.62 s at torso height 0.310 m`, or what went wrong
 std::string DescribeSettle(const SettleReport& r);
+
+// pitch and roll in degrees of a body's orientation quaternion w x y z (z up)
+std::array<double, 2> PitchRoll(const double* quat);
 
 // --- the robot --------------------------------------------------------------
 

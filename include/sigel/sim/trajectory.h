@@ -1,8 +1,10 @@
 // What an episode can record for replay, video and verification: the pose of every body and the
-// joint positions (qpos, plus mocap bodies) at a fixed frame rate, and optionally the per-step
+// joint positions (qpos, plus mocap bodies), the controls and which bodies touch the ground, at a
+// fixed frame rate, and optionally the per-step
 // sensor readings and actuator controls.
 #pragma once
 
+#include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
@@ -30,6 +32,10 @@ class Trajectory {
   const std::vector<double>& poses() const { return poses_; }
   // per frame: the model's nq joint positions, from which mj_kinematics rebuilds the whole pose
   const std::vector<double>& qpos() const { return qpos_; }
+  // per frame and body (world excluded): 1 where one of its geoms touches one of the world's
+  const std::vector<std::uint8_t>& ground_contacts() const { return ground_; }
+  // per frame and actuator: the control applied (ctrl)
+  const std::vector<double>& frame_controls() const { return frame_controls_; }
   // per frame and mocap body: x y z, then the quaternion w x y z (empty without mocap bodies)
   const std::vector<double>& mocap() const { return mocap_; }
   // simulated time of each frame and of each traced row, s
@@ -46,9 +52,11 @@ class Trajectory {
   bool trace_;
   double next_frame_ = 0.0;
   std::vector<double> frame_time_;
-  std::vector<double> poses_;  // per frame: nbody - 1 bodies x (3 position + 4 quaternion)
-  std::vector<double> qpos_;   // per frame: nq
-  std::vector<double> mocap_;  // per frame: nmocap x (3 position + 4 quaternion)
+  std::vector<double> poses_;           // per frame: nbody - 1 bodies x (3 position + 4 quaternion)
+  std::vector<double> qpos_;            // per frame: nq
+  std::vector<double> mocap_;           // per frame: nmocap x (3 position + 4 quaternion)
+  std::vector<std::uint8_t> ground_;    // per frame: nbody - 1
+  std::vector<double> frame_controls_;  // per frame: nu
   std::vector<double> step_time_;
   std::vector<double> step_sensors_;
   std::vector<double> step_controls_;

@@ -1,0 +1,39 @@
+#include "apps/sigel/subject.h"
+
+#include <fmt/format.h>
+
+#include "sigel/common/error.h"
+#include "sigel/experiment/output_folder.h"
+#include "sigel/vm/program_text.h"
+
+namespace sigel::app {
+
+Subject LoadSubject(const SubjectOptions& o, const char* command) {
+  Subject s;
+  if (o.best) {
+    if (!o.program.empty()) throw InputError(fmt::format("--best takes the best of {}; give no PROGRAM", o.target));
+    if (!o.experiment.empty()) throw InputError("--experiment: --best uses the output folder's own experiment");
+    const experiment::OutputFolder folder = experiment::OutputFolder::Open(o.target, false);
+    const std::optional<experiment::Found> found = folder.Best(o.run);
+    if (!found) throw InputError(fmt::format("{}: no stored population yet", o.target));
+    s.experiment = folder.experiment();
+    s.program = found->individual.program;
+    s.what = fmt::format("best of {}: run {}, generation {}, individual {}", o.target, found->run, found->generation,
+                         found->individual.id);
+    s.stored_fitness = found->individual.fitness;
+    s.source = fmt::format("{} with the command-line options", o.target);
+    return s;
+  }
+  if (o.program.empty()) {
+    throw InputError(fmt::format("sigel {0} ROBOT PROGRAM, or sigel {0} DIR --best: no PROGRAM given", command));
+  }
+  if (o.run) throw InputError("--run: only with --best");
+  if (!o.experiment.empty()) s.experiment = config::LoadExperiment(o.experiment);
+  s.experiment.robot.model = o.target;
+  s.program = vm::LoadProgramFile(o.program, s.experiment.controller);
+  s.what = fmt::format("program {} ({} lines)", o.program, s.program.size());
+  s.source = o.experiment.empty() ? "command line" : o.experiment;
+  return s;
+}
+
+}  // namespace sigel::app

@@ -1,0 +1,129 @@
+#include "sigel/sim/gait.h"
+
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "sigel/common/error.h"
+#include "sigel/sim/episode.h"
+#include "sigel/sim/trajectory.h"
+#include "tests/sim/sim_test_util.h"
+
+namespace sigel::sim {
+namespace {
+
+using testing::DecodeText;
+using testing::LoadBuiltin;
+using testing::SimTest;
+
+// swings actuator 3 (leg2's shoulder) back and forth: per half cycle LOAD 1 ms, MOVE 100 ms,
+// DELAY 1 ms + 100 ms, so a period of 0.404 s
+constexpr const char* kSwingLeg2 =
+    "LOAD 1,3\n"
+    "LOAD 3,100\n"
+    "LOAD 0,120\n"
+    "MOVE 1\n"
+    "DELAY 3\n"
+    "LOAD 0,-120\n"
+    "MOVE 1\n"
+    "DELAY 3\n";
+
+Gait Walk(const Robot& robot, const char* program, double seconds) {
+  Episode episode(robot);
+  SimulationDef sim;
+  sim.duration = seconds;
+  Trajectory trajectory(robot, 60.0, false);
+  episode.Run(robot, DecodeText(program), sim, FitnessDef{}, &trajectory);
+  return DescribeGait(robot, trajectory);
+}
+
+const LimbGait& Limb(const Gait& g, const std::string& name) {
+  for (const LimbGait& l : g.limbs) {
+    if (l.name == name) return l;
+  }
+  ADD_FAILURE() << "no limb " << name;
+  return g.limbs.front();
+}
+
+TEST_F(SimTest, GaitFindsTheQuadrupedsFourLegsWithTheirJoints) {
+  const Robot robot = LoadBuiltin("quadruped");
+  const Gait g = Walk(robot, "NOP\n", 2.0);
+  ASSERT_EQ(g.limbs.size(), 4u);
+  for (int leg = 1; leg <= 4; ++leg) {
+    const LimbGait& l = g.limbs[static_cast<std::size_t>(leg - 1)];
+    EXPECT_EQ(l.name, "leg" + std::to_string(leg) + "_hip");
+    ASSERT_EQ(l.joints.size(), 3u);
+    EXPECT_EQ(l.joints[0].name, "leg" + std::to_string(leg) + "_shoulder");
+    EXPECT_TRUE(l.joints[0].angular);
+  }
+  EXPECT_EQ(g.frames, 121);
+  EXPECT_NEAR(g.seconds, 2.0, 1e-9);
+}
+
+TEST_F(SimTest, GaitOfAnIdleRobotIsStillAndStandsOnAllFeet) {
+  const Robot robot = LoadBuiltin("quadruped");
+  const Gait g = Walk(robot, "NOP\n", 3.0);
+  for (const LimbGait& l : g.limbs) {
+    EXPECT_FALSE(l.moves) << l.name;
+    EXPECT_FALSE(l.driven) << l.name;
+    EXPECT_EQ(l.period, 0.0) << l.name;
+    EXPECT_EQ(l.touchdowns, 0) << l.name;
+    EXPECT_DOUBLE_EQ(l.ground_share, 1.0) << l.name;
+  }
+  EXPECT_LT(std::abs(g.forward), 0.01);
+  EXPECT_LT(g.height_max - g.height_min, 0.01);
+}
+
+TEST_F(SimTest, GaitMeasuresTheDrivenLegsSwingAndItsPeriod) {
+  const Robot robot = LoadBuiltin("quadruped");
+  const Gait g = Walk(robot, kSwingLeg2, 8.0);
+  const LimbGait& driven = Limb(g, "leg2_hip");
+  EXPECT_TRUE(driven.moves);
+  EXPECT_TRUE(driven.driven);
+  EXPECT_GT(driven.joints[0].command_span, 0.9);
+  // the other legs swing only as the body rocks: their commands stay at rest
+  for (const char* other : {"leg1_hip", "leg3_hip", "leg4_hip"}) EXPECT_FALSE(Limb(g, other).driven) << other;
+  EXPECT_NEAR(driven.period, 0.404, 0.02);
+  // the driven shoulder swings wider than any other joint, which only follow the rocking body
+  const double shoulder = driven.joints[0].range;
+  EXPECT_GT(shoulder, 40.0);
+  for (const LimbGait& l : g.limbs) {
+    for (const JointSwing& s : l.joints) {
+      if (s.name != "leg2_shoulder") {
+        EXPECT_LT(s.range, shoulder) << s.name;
+      }
+    }
+  }
+  // the driven leg leaves the ground and lands again, once or twice a period
+  EXPECT_LT(driven.ground_share, 0.9);
+  EXPECT_GE(driven.touchdowns, 8);
+}
+
+TEST_F(SimTest, GaitNamesTheStiffLegsJointsLockedAndStill) {
+  RobotDef def;
+  def.model = "quadruped";
+  def.lock_joints = {"leg1_shoulder", "leg1_knee", "leg1_ankle"};
+  const Robot robot = Robot::Load(def, 0.002);
+  // drive every actuator in turn: the locked ones stay where they are
+  const Gait g = Walk(robot, testing::kCycleActuators, 4.0);
+  const LimbGait& stiff = Limb(g, "leg1_hip");
+  EXPECT_FALSE(stiff.moves);
+  EXPECT_FALSE(stiff.driven);
+  for (const JointSwing& s : stiff.joints) {
+    EXPECT_TRUE(s.locked) << s.name;
+    EXPECT_LT(s.range, kMovingDegrees) << s.name;
+  }
+  EXPECT_TRUE(Limb(g, "leg2_hip").driven);
+  const std::string text = FormatGait(g);
+  EXPECT_NE(text.find("leg1_shoulder locked"), std::string::npos) << text;
+  EXPECT_NE(text.find("leg2_hip  driven"), std::string::npos) << text;
+}
+
+TEST_F(SimTest, GaitNeedsFrames) {
+  const Robot robot = LoadBuiltin("quadruped");
+  const Trajectory none(robot, 0.0, false);
+  EXPECT_THROW(DescribeGait(robot, none), InputError);
+}
+
+}  // namespace
+}  // namespace sigel::sim

@@ -1,7 +1,7 @@
 // sigel report: one self-contained HTML page (and SVG and CSV files beside it) comparing one or
 // several experiments: parameters side by side, fitness curves with the standard error across
-// runs, the best fitness per run and when it was reached, the cost of each experiment, a
-// two-sided Mann-Whitney U test of the runs' best fitness for every pair of experiments, and the
+// runs (and the experiments' best fitness in one chart), the best fitness per run and when it was reached, the cost of
+// each experiment, a two-sided Mann-Whitney U test of the runs' best fitness for every pair of experiments, and the
 // best program, introns marked. The summary and the tests are also printed.
 #include <algorithm>
 #include <cmath>
@@ -171,52 +171,96 @@ std::string Escape(const std::string& s) {
   return out;
 }
 
-// fitness curves: mean of the best and of the mean fitness across runs, each with a ±1 SE band
-std::string Chart(const Loaded& l) {
-  constexpr double kW = 640, kH = 320, kLeft = 60, kRight = 20, kTop = 30, kBottom = 40;
-  const std::size_t n = l.best.mean.size();
+struct Series {
+  std::string label;
+  const char* colour;
+  const Band* band;
+};
+
+// a step for about five labelled ticks over [0, span]: 1, 2 or 5 times a power of ten
+double TickStep(double span) {
+  const double raw = std::max(span, 1e-300) / 5.0;
+  const double decade = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0}) {
+    if (m * decade >= raw) return m * decade;
+  }
+  return 10.0 * decade;
+}
+
+// curves over generations, each the mean across runs with a ±1 SE band; labelled axes
+std::string Chart(const std::string& title, const std::string& subtitle, const std::vector<Series>& series) {
+  constexpr double kW = 640, kH = 340, kLeft = 64, kRight = 20, kTop = 50, kBottom = 44;
+  std::size_t n = 1;
   double top = 0.0;
-  for (std::size_t g = 0; g < n; ++g) top = std::max(top, l.best.mean[g] + l.best.se[g]);
+  for (const Series& s : series) {
+    n = std::max(n, s.band->mean.size());
+    for (std::size_t g = 0; g < s.band->mean.size(); ++g) top = std::max(top, s.band->mean[g] + s.band->se[g]);
+  }
   if (top <= 0.0) top = 1.0;
+  const double y_step = TickStep(top);
+  top = std::ceil(top / y_step - 1e-9) * y_step;
   const double span = static_cast<double>(std::max<std::size_t>(n - 1, 1));
-  auto x = [&](std::size_t g) { return kLeft + (kW - kLeft - kRight) * static_cast<double>(g) / span; };
+  auto x = [&](double g) { return kLeft + (kW - kLeft - kRight) * g / span; };
   auto y = [&](double v) { return kTop + (kH - kTop - kBottom) * (1.0 - v / top); };
-  auto line = [&](const Band& b) {
-    std::string d;
-    for (std::size_t g = 0; g < n; ++g) d += fmt::format("{}{:.1f},{:.1f} ", g == 0 ? "M" : "L", x(g), y(b.mean[g]));
-    return d;
-  };
-  auto area = [&](const Band& b) {
-    std::string d;
-    for (std::size_t g = 0; g < n; ++g)
-      d += fmt::format("{}{:.1f},{:.1f} ", g == 0 ? "M" : "L", x(g), y(b.mean[g] + b.se[g]));
-    for (std::size_t g = n; g-- > 0;) d += fmt::format("L{:.1f},{:.1f} ", x(g), y(b.mean[g] - b.se[g]));
-    return d + "Z";
-  };
   std::string svg = fmt::format(
       "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{0}\" height=\"{1}\" viewBox=\"0 0 {0} {1}\" "
       "font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"{0}\" height=\"{1}\" fill=\"white\"/>\n"
-      "<text x=\"{2}\" y=\"18\" font-size=\"14\">{3}: fitness over generations ({4} runs, mean ± standard "
-      "error)</text>\n",
-      kW, kH, kLeft, Escape(l.experiment.name), l.runs.size());
-  for (int t = 0; t <= 4; ++t) {
-    const double v = top * t / 4.0;
+      "<text x=\"{2}\" y=\"18\" font-size=\"14\" font-weight=\"bold\">{3}</text>\n"
+      "<text x=\"{2}\" y=\"35\" fill=\"#555\">{4}</text>\n",
+      kW, kH, kLeft, Escape(title), Escape(subtitle));
+  for (double v = 0.0; v <= top * (1.0 + 1e-9); v += y_step) {
     svg += fmt::format(
         "<line x1=\"{0}\" x2=\"{1}\" y1=\"{2:.1f}\" y2=\"{2:.1f}\" stroke=\"#ddd\"/>"
         "<text x=\"{3}\" y=\"{4:.1f}\" text-anchor=\"end\">{5:.3g}</text>\n",
         kLeft, kW - kRight, y(v), kLeft - 6, y(v) + 4, v);
   }
-  svg += fmt::format("<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">generation (0..{})</text>\n",
-                     (kLeft + kW - kRight) / 2, kH - 8, n - 1);
-  svg += fmt::format("<path d=\"{}\" fill=\"#1f77b4\" fill-opacity=\"0.2\"/>\n", area(l.best));
-  svg += fmt::format("<path d=\"{}\" fill=\"none\" stroke=\"#1f77b4\" stroke-width=\"2\"/>\n", line(l.best));
-  svg += fmt::format("<path d=\"{}\" fill=\"#ff7f0e\" fill-opacity=\"0.2\"/>\n", area(l.mean));
-  svg += fmt::format("<path d=\"{}\" fill=\"none\" stroke=\"#ff7f0e\" stroke-width=\"2\"/>\n", line(l.mean));
-  svg += fmt::format(
-      "<text x=\"{0}\" y=\"{1}\" fill=\"#1f77b4\">best fitness</text>"
-      "<text x=\"{0}\" y=\"{2}\" fill=\"#ff7f0e\">mean fitness</text>\n",
-      kLeft + 10, kTop + 14, kTop + 30);
+  const double x_step = std::max(1.0, TickStep(span));
+  for (double g = 0.0; g <= span + 1e-9; g += x_step) {
+    svg += fmt::format(
+        "<line x1=\"{0:.1f}\" x2=\"{0:.1f}\" y1=\"{1}\" y2=\"{2}\" stroke=\"#999\"/>"
+        "<text x=\"{0:.1f}\" y=\"{3}\" text-anchor=\"middle\">{4:.0f}</text>\n",
+        x(g), kH - kBottom, kH - kBottom + 5, kH - kBottom + 18, g);
+  }
+  svg += fmt::format("<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\">generation</text>\n",
+                     (kLeft + kW - kRight) / 2, kH - 6);
+  svg += fmt::format("<text transform=\"translate(14,{:.1f}) rotate(-90)\" text-anchor=\"middle\">fitness</text>\n",
+                     (kTop + kH - kBottom) / 2);
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    const Band& b = *series[i].band;
+    std::string line;
+    std::string area;
+    for (std::size_t g = 0; g < b.mean.size(); ++g) {
+      const auto gx = x(static_cast<double>(g));
+      line += fmt::format("{}{:.1f},{:.1f} ", g == 0 ? "M" : "L", gx, y(b.mean[g]));
+      area += fmt::format("{}{:.1f},{:.1f} ", g == 0 ? "M" : "L", gx, y(b.mean[g] + b.se[g]));
+    }
+    for (std::size_t g = b.mean.size(); g-- > 0;)
+      area += fmt::format("L{:.1f},{:.1f} ", x(static_cast<double>(g)), y(b.mean[g] - b.se[g]));
+    svg += fmt::format("<path d=\"{}Z\" fill=\"{}\" fill-opacity=\"0.2\"/>\n", area, series[i].colour);
+    svg += fmt::format("<path d=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"2\"/>\n", line, series[i].colour);
+    svg += fmt::format("<text x=\"{}\" y=\"{:.0f}\" fill=\"{}\">{}</text>\n", kLeft + 10,
+                       kTop + 14 + 16 * static_cast<double>(i), series[i].colour, Escape(series[i].label));
+  }
   return svg + "</svg>\n";
+}
+
+constexpr const char* kColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2"};
+
+// one experiment: the best and the mean fitness of its populations
+std::string ExperimentChart(const Loaded& l) {
+  return Chart(l.experiment.name,
+               fmt::format("fitness over generations, {} runs: mean ± standard error", l.runs.size()),
+               {{"best fitness", kColours[0], &l.best}, {"mean fitness", kColours[1], &l.mean}});
+}
+
+// several experiments: their best fitness side by side
+std::string ComparisonChart(const std::vector<Loaded>& all) {
+  std::vector<Series> series;
+  for (std::size_t e = 0; e < all.size(); ++e) {
+    series.push_back({fmt::format("{} ({} runs)", all[e].experiment.name, all[e].runs.size()),
+                      kColours[e % std::size(kColours)], &all[e].best});
+  }
+  return Chart("best fitness of each experiment", "over generations: mean across runs ± standard error", series);
 }
 
 struct ReportOptions {
@@ -281,7 +325,7 @@ void Report(const ReportOptions& o) {
     html += fmt::format("<h2>{}</h2>\n<p>{}: {} run(s), robot {}, fitness {}</p>\n", Escape(l.experiment.name),
                         Escape(l.dir), l.runs.size(), Escape(l.experiment.robot.model),
                         sim::FitnessName(l.experiment.fitness.function));
-    const std::string svg = Chart(l);
+    const std::string svg = ExperimentChart(l);
     html += svg;
     const std::string svg_file = fmt::format("{}-{}.svg", stem, e + 1);
     WriteTextFile(svg_file, svg);
@@ -337,6 +381,7 @@ void Report(const ReportOptions& o) {
         "runs in which the first experiment's run is better, a tie counting one half).</p>\n"
         "<table><tr><th>first</th><th>second</th><th>best (mean ± SE)</th><th>U</th><th>p</th><th>higher</th></tr>\n";
   }
+  const std::string comparison = all.size() > 1 ? ComparisonChart(all) : "";
   for (std::size_t i = 0; i < all.size(); ++i) {
     for (std::size_t j = i + 1; j < all.size(); ++j) {
       const Summary& a = summaries[i];
@@ -358,15 +403,20 @@ void Report(const ReportOptions& o) {
                                a.best_mean, b.best_mean, t.u, t.p, t.exact);
     }
   }
-  if (all.size() > 1) html += "</table>\n";
+  if (all.size() > 1) {
+    html += "</table>\n" + comparison;
+    html += fmt::format("<p>Chart also in <code>{}</code>.</p>\n", Escape(stem + "-comparison.svg"));
+    WriteTextFile(stem + "-comparison.svg", comparison);
+  }
   html += "</body></html>\n";
   WriteTextFile(o.out, html);
   if (all.size() > 1) WriteTextFile(stem + "-tests.csv", csv_tests);
   WriteTextFile(stem + "-runs.csv", csv_runs);
   WriteTextFile(stem + "-across-runs.csv", csv_across);
   fmt::print("{}", printed);
-  fmt::print("report: {} ({} experiment(s)); charts {}-N.svg; statistics {}-runs.csv, {}-across-runs.csv{}\n", o.out,
-             all.size(), stem, stem, stem, all.size() > 1 ? fmt::format(", tests {}-tests.csv", stem) : "");
+  fmt::print("report: {} ({} experiment(s)); charts {}-N.svg{}; statistics {}-runs.csv, {}-across-runs.csv{}\n", o.out,
+             all.size(), stem, all.size() > 1 ? fmt::format(" and {}-comparison.svg", stem) : "", stem, stem,
+             all.size() > 1 ? fmt::format(", tests {}-tests.csv", stem) : "");
 }
 
 }  // namespace

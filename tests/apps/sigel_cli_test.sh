@@ -186,7 +186,9 @@ check "status of a non-output folder is an error" grep -q "no sigel database her
 mkdir -p "$tmp/rep"
 "$sigel" report "$tmp/t1" "$tmp/seeded" --out "$tmp/rep/report.html" >/dev/null
 check "report exits 0" test $? -eq 0
-check "report has a chart per experiment" test "$(grep -c "<svg" "$tmp/rep/report.html")" -eq 2
+check "report has a chart per experiment and one comparing them" test "$(grep -c "<svg" "$tmp/rep/report.html")" -eq 3
+check "the comparison chart names both experiments" grep -q ">seeded (2 runs)</text>" "$tmp/rep/report-comparison.svg"
+check "charts label their axes" grep -q ">generation</text>" "$tmp/rep/report-1.svg"
 check "report shows both experiments' parameters" grep -q "<th>tiny</th><th>seeded</th>" "$tmp/rep/report.html"
 check "report marks introns of the best program" grep -q "Best program" "$tmp/rep/report.html"
 check "report writes the charts as SVG files" test -s "$tmp/rep/report-1.svg"

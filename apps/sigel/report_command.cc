@@ -244,12 +244,14 @@ std::string Chart(const std::string& title, const std::string& subtitle, const s
   return svg + "</svg>\n";
 }
 
+std::string Runs(std::size_t n) { return fmt::format("{} run{}", n, n == 1 ? "" : "s"); }
+
 constexpr const char* kColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2"};
 
 // one experiment: the best and the mean fitness of its populations
 std::string ExperimentChart(const Loaded& l) {
   return Chart(l.experiment.name,
-               fmt::format("fitness over generations, {} runs: mean ± standard error", l.runs.size()),
+               fmt::format("fitness over generations, {}: mean ± standard error", Runs(l.runs.size())),
                {{"best fitness", kColours[0], &l.best}, {"mean fitness", kColours[1], &l.mean}});
 }
 
@@ -257,7 +259,7 @@ std::string ExperimentChart(const Loaded& l) {
 std::string ComparisonChart(const std::vector<Loaded>& all) {
   std::vector<Series> series;
   for (std::size_t e = 0; e < all.size(); ++e) {
-    series.push_back({fmt::format("{} ({} runs)", all[e].experiment.name, all[e].runs.size()),
+    series.push_back({fmt::format("{} ({})", all[e].experiment.name, Runs(all[e].runs.size())),
                       kColours[e % std::size(kColours)], &all[e].best});
   }
   return Chart("best fitness of each experiment", "over generations: mean across runs ± standard error", series);

@@ -187,7 +187,8 @@ mkdir -p "$tmp/rep"
 "$sigel" report "$tmp/t1" "$tmp/seeded" --out "$tmp/rep/report.html" >/dev/null
 check "report exits 0" test $? -eq 0
 check "report has a chart per experiment and one comparing them" test "$(grep -c "<svg" "$tmp/rep/report.html")" -eq 3
-check "the comparison chart names both experiments" grep -q ">seeded (2 runs)</text>" "$tmp/rep/report-comparison.svg"
+check "the comparison chart names the first experiment" grep -q ">tiny (2 runs)</text>" "$tmp/rep/report-comparison.svg"
+check "the comparison chart names the second experiment" grep -q ">seeded (1 run)</text>" "$tmp/rep/report-comparison.svg"
 check "charts label their axes" grep -q ">generation</text>" "$tmp/rep/report-1.svg"
 check "report shows both experiments' parameters" grep -q "<th>tiny</th><th>seeded</th>" "$tmp/rep/report.html"
 check "report marks introns of the best program" grep -q "Best program" "$tmp/rep/report.html"

@@ -88,12 +88,14 @@ Gait DescribeGait(const Robot& robot, const Trajectory& trajectory) {
   g.sideways = pose(frames - 1, torso)[1] - pose(0, torso)[1];
   g.height_min = g.height_max = pose(0, torso)[2];
   double pitch_lo = 1e9, pitch_hi = -1e9, roll_lo = 1e9, roll_hi = -1e9;
+  double roll = 0.0;  // unwrapped: a roll through ±180 degrees counts what it turned, not 360
   for (std::size_t f = 0; f < frames; ++f) {
     const double* p = pose(f, torso);
     g.height_min = std::min(g.height_min, p[2]);
     g.height_max = std::max(g.height_max, p[2]);
     g.height_mean += p[2] / static_cast<double>(frames);
-    const auto [pitch, roll] = PitchRoll(p + 3);
+    const auto [pitch, wrapped] = PitchRoll(p + 3);
+    roll = f == 0 ? wrapped : roll + std::remainder(wrapped - roll, 360.0);
     pitch_lo = std::min(pitch_lo, pitch), pitch_hi = std::max(pitch_hi, pitch);
     roll_lo = std::min(roll_lo, roll), roll_hi = std::max(roll_hi, roll);
   }

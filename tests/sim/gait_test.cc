@@ -1,5 +1,9 @@
 #include "sigel/sim/gait.h"
 
+#include <mujoco/mujoco.h>
+
+#include <cmath>
+#include <numbers>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -117,6 +121,26 @@ TEST_F(SimTest, GaitNamesTheStiffLegsJointsLockedAndStill) {
   const std::string text = FormatGait(g);
   EXPECT_NE(text.find("leg1_shoulder locked"), std::string::npos) << text;
   EXPECT_NE(text.find("leg2_hip  driven"), std::string::npos) << text;
+}
+
+TEST_F(SimTest, GaitCountsARollThroughUpsideDownAsWhatItTurned) {
+  const Robot robot = LoadBuiltin("quadruped");
+  const mjModel& m = robot.model();
+  mjData* data = mj_makeData(&m);
+  robot.Reset(*data);
+  Trajectory trajectory(robot, 10.0, false);
+  // the torso rolls from 170 to 190 degrees about x: the wrapped angle jumps from 170 to -170
+  for (int f = 0; f <= 4; ++f) {
+    data->time = 0.1 * f;
+    const double half = (170.0 + 5.0 * f) * std::numbers::pi / 360.0;
+    double* q = data->xquat + 4 * robot.torso();
+    q[0] = std::cos(half), q[1] = std::sin(half), q[2] = 0.0, q[3] = 0.0;
+    trajectory.Record(*data, {});
+  }
+  mj_deleteData(data);
+  const Gait g = DescribeGait(robot, trajectory);
+  EXPECT_EQ(g.frames, 5);
+  EXPECT_NEAR(g.roll_range, 20.0, 1e-6);
 }
 
 TEST_F(SimTest, GaitNeedsFrames) {

@@ -44,13 +44,12 @@ std::string Size(std::uintmax_t bytes) {
 }
 
 void Render(const RenderOptions& o) {
+  std::string out = o.out;
+  if (out.empty() && !o.subject.best && !o.subject.program.empty())
+    throw InputError("--out FILE.mp4|.gif|.png is required");
   Subject subject = LoadSubject(o.subject, "render");
   config::Experiment& e = subject.experiment;
-  std::string out = o.out;
-  if (out.empty()) {
-    if (!o.subject.best) throw InputError("--out FILE.mp4|.gif|.png is required");
-    out = (fs::path(o.subject.target) / "best.mp4").string();
-  }
+  if (out.empty()) out = (fs::path(o.subject.target) / "best.mp4").string();
   // the stored fitness is comparable only over the episode it was measured on
   if (o.duration > 0.0) {
     e.simulation.duration = o.duration;

@@ -109,7 +109,6 @@ void Eval(const EvalOptions& o) {
   if (o.gait) gait = sim::DescribeGait(robot, *trajectory);
   if (o.json) {
     nlohmann::json j = {{"robot", robot.name()},
-                        {"program", o.subject.best ? subject.what : o.subject.program},
                         {"fitness_function", sim::FitnessName(e.fitness.function)},
                         {"fitness", r.fitness},
                         {"distance", r.distance},
@@ -117,6 +116,13 @@ void Eval(const EvalOptions& o) {
                         {"steps", r.steps},
                         {"simulated_seconds", r.simulated_seconds},
                         {"wall_seconds", wall}};
+    if (!o.subject.best) j["program"] = o.subject.program;
+    if (o.subject.best) {
+      j["best"] = {{"folder", o.subject.target},
+                   {"run", subject.run},
+                   {"generation", subject.generation},
+                   {"individual", subject.individual}};
+    }
     if (subject.stored_fitness) j["stored_fitness"] = *subject.stored_fitness;
     if (gait) j["gait"] = GaitJson(*gait);
     fmt::print("{}\n", JsonText(j));

@@ -21,6 +21,9 @@ Subject LoadSubject(const SubjectOptions& o, const char* command) {
     s.what = fmt::format("best of {}: run {}, generation {}, individual {}", o.target, found->run, found->generation,
                          found->individual.id);
     s.stored_fitness = found->individual.fitness;
+    s.run = found->run;
+    s.generation = found->generation;
+    s.individual = static_cast<std::int64_t>(found->individual.id);
     s.source = fmt::format("{} with the command-line options", o.target);
     return s;
   }

@@ -3,6 +3,7 @@
 // the folder's own experiment.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -24,6 +25,8 @@ struct Subject {
   vm::Program program;
   std::string what;                      // "program FILE (N lines)" or "best of DIR: run R, ..."
   std::optional<double> stored_fitness;  // with best: the fitness the store holds
+  int run = -1, generation = -1;         // with best: where the individual is
+  std::int64_t individual = -1;          // with best: its id in the store
   std::string source;                    // what Validate names: the experiment file, or "command line"
 };
 

@@ -34,11 +34,6 @@ std::filesystem::path RobotsDir() {
   return SIGEL_SOURCE_ROBOTS_DIR;
 }
 
-std::string NameOf(const mjModel& m, mjtObj type, int id, const char* fallback) {
-  const char* n = mj_id2name(&m, type, id);
-  return n != nullptr && *n != '\0' ? n : fmt::format("{}{}", fallback, id);
-}
-
 // the model's named keyframes, in order
 std::vector<std::string> KeyframeNames(const mjModel& m) {
   std::vector<std::string> names;
@@ -56,6 +51,11 @@ constexpr std::array<std::string_view, 2> kAddedActuatorNames = {"torque", "posi
 
 // robot.h keeps the start state in doubles without seeing MuJoCo
 static_assert(std::is_same_v<mjtNum, double>);
+
+std::string ObjectName(const mjModel& m, int type, int id, const char* fallback) {
+  const char* n = mj_id2name(&m, type, id);
+  return n != nullptr && *n != '\0' ? n : fmt::format("{}{}", fallback, id);
+}
 
 std::array<double, 2> PitchRoll(const double* q) {
   const double w = q[0], x = q[1], y = q[2], z = q[3];
@@ -172,7 +172,7 @@ Robot Robot::Load(const RobotDef& def, double timestep) {
   // actuators from the model
   for (int a = 0; a < m.nu; ++a) {
     ActuatorInfo info;
-    info.name = NameOf(m, mjOBJ_ACTUATOR, a, "actuator");
+    info.name = ObjectName(m, mjOBJ_ACTUATOR, a, "actuator");
     info.kind = m.actuator_biastype[a] == mjBIAS_AFFINE ? ActuatorKind::kPosition : ActuatorKind::kForce;
     const int trn = m.actuator_trntype[a];
     if (trn == mjTRN_JOINT || trn == mjTRN_JOINTINPARENT) info.joint = m.actuator_trnid[2 * a];
@@ -194,7 +194,7 @@ Robot Robot::Load(const RobotDef& def, double timestep) {
   robot.not_reproduced_ = prepared.not_reproduced;
   const auto joint_channel = [&m](int joint) {
     SensorChannel c;
-    c.name = NameOf(m, mjOBJ_JOINT, joint, "joint");
+    c.name = ObjectName(m, mjOBJ_JOINT, joint, "joint");
     c.id = joint;
     const bool limited = m.jnt_limited[joint] && m.jnt_range[2 * joint] < m.jnt_range[2 * joint + 1];
     c.lo = limited ? m.jnt_range[2 * joint] : -std::numbers::pi;
@@ -217,7 +217,8 @@ Robot Robot::Load(const RobotDef& def, double timestep) {
       bool leaf = true;
       for (int c = b + 1; c < m.nbody; ++c) leaf = leaf && m.body_parentid[c] != b;
       if (leaf && m.body_geomnum[b] > 0 && b != robot.torso_) {
-        robot.channels_.push_back({NameOf(m, mjOBJ_BODY, b, "body") + "_contact", ChannelKind::kContact, b, 0.0, 1.0});
+        robot.channels_.push_back(
+            {ObjectName(m, mjOBJ_BODY, b, "body") + "_contact", ChannelKind::kContact, b, 0.0, 1.0});
       }
     }
   }

@@ -2,6 +2,7 @@
 
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
 #include <string>
 
 #include <fmt/format.h>
@@ -24,19 +25,29 @@ void Trajectory::Record(const mjData& data, std::span<const double> sensors) {
       for (int k = 0; k < 4; ++k) poses_.push_back(data.xquat[4 * b + k]);
     }
     qpos_.insert(qpos_.end(), data.qpos, data.qpos + m.nq);
-    frame_controls_.insert(frame_controls_.end(), data.ctrl, data.ctrl + m.nu);
     const std::size_t first = ground_.size();
     ground_.resize(first + static_cast<std::size_t>(m.nbody - 1), 0);
     for (int k = 0; k < data.ncon; ++k) {
       const int b1 = m.geom_bodyid[data.contact[k].geom1];
       const int b2 = m.geom_bodyid[data.contact[k].geom2];
-      if ((b1 == 0) != (b2 == 0)) ground_[first + static_cast<std::size_t>(b1 == 0 ? b2 : b1) - 1] = 1;
+      const bool w1 = m.body_weldid[b1] == 0;
+      const bool w2 = m.body_weldid[b2] == 0;
+      if (w1 != w2) ground_[first + static_cast<std::size_t>(w1 ? b2 : b1) - 1] = 1;
     }
     for (int b = 0; b < m.nmocap; ++b) {
       mocap_.insert(mocap_.end(), data.mocap_pos + 3 * b, data.mocap_pos + 3 * b + 3);
       mocap_.insert(mocap_.end(), data.mocap_quat + 4 * b, data.mocap_quat + 4 * b + 4);
     }
     next_frame_ += frame_period_;
+  }
+  if (control_min_.empty()) {
+    control_min_.assign(data.ctrl, data.ctrl + m.nu);
+    control_max_.assign(data.ctrl, data.ctrl + m.nu);
+  }
+  for (int a = 0; a < m.nu; ++a) {
+    const auto i = static_cast<std::size_t>(a);
+    control_min_[i] = std::min(control_min_[i], data.ctrl[a]);
+    control_max_[i] = std::max(control_max_[i], data.ctrl[a]);
   }
   if (trace_) {
     step_time_.push_back(data.time);

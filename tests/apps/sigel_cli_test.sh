@@ -142,12 +142,13 @@ check "--out must be a .c file" grep -q "the C source must end in .c" "$tmp/err.
 check "--format c exports one program" grep -q "exports one program" "$tmp/err.txt"
 # the best of an output folder evaluated again under the folder's own experiment, with its gait
 "$sigel" eval "$tmp/t1" --best --gait >"$tmp/best-eval.txt"
-check "eval --best gives the stored fitness again" grep -Eq "^fitness \(nice_walking\): ([0-9.]+) \(stored: \1\)$" "$tmp/best-eval.txt"
+check "eval --best gives the stored fitness again" grep -Eq "^fitness \(nice_walking\): (0\.0*[1-9][0-9]*) \(stored: \1\)$" "$tmp/best-eval.txt"
 check "eval --gait describes the torso" grep -Eq "^gait over 0.30 s \([0-9]+ frames\): torso [+-][0-9.]+ m forward" "$tmp/best-eval.txt"
 check "eval --gait prints the hopper's one limb" test "$(grep -Ec "^  [a-z0-9_]+ +(driven|passive|still) +on the ground" "$tmp/best-eval.txt")" -eq 1
 "$sigel" eval "$tmp/t1" --best --run 1 --gait --json >"$tmp/best-eval.json"
 check "eval --json carries the gait and the stored fitness" grep -q '"gait":{.*"limbs":\[{.*"driven":' "$tmp/best-eval.json"
 check "eval --json --best carries the stored fitness" grep -q '"stored_fitness":' "$tmp/best-eval.json"
+check "eval --json --best says where the individual is" grep -q '"best":{"folder":"[^"]*t1","generation":2,"individual":[0-9]*,"run":1}' "$tmp/best-eval.json"
 "$sigel" eval "$tmp/t1" --best "$src/experiments/programs/oscillator.txt" 2>"$tmp/err.txt"
 check "eval --best with a PROGRAM is refused" grep -q "give no PROGRAM" "$tmp/err.txt"
 "$sigel" eval hopper 2>"$tmp/err.txt"

@@ -88,6 +88,9 @@ struct SettleReport {
 // one line: `keyframe "home", settled in 0.62 s at torso height 0.310 m`, or what went wrong
 std::string DescribeSettle(const SettleReport& r);
 
+// the name of a MuJoCo object (type an mjtObj), or fallback followed by its id where it has none
+std::string ObjectName(const mjModel& m, int type, int id, const char* fallback);
+
 // pitch and roll in degrees of a body's orientation quaternion w x y z (z up)
 std::array<double, 2> PitchRoll(const double* quat);
 

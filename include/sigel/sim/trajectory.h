@@ -1,6 +1,6 @@
 // What an episode can record for replay, video and verification: the pose of every body and the
-// joint positions (qpos, plus mocap bodies), the controls and which bodies touch the ground, at a
-// fixed frame rate, and optionally the per-step
+// joint positions (qpos, plus mocap bodies) and which bodies touch the ground, at a fixed frame
+// rate, the range of every actuator's control over all steps, and optionally the per-step
 // sensor readings and actuator controls.
 #pragma once
 
@@ -32,10 +32,13 @@ class Trajectory {
   const std::vector<double>& poses() const { return poses_; }
   // per frame: the model's nq joint positions, from which mj_kinematics rebuilds the whole pose
   const std::vector<double>& qpos() const { return qpos_; }
-  // per frame and body (world excluded): 1 where one of its geoms touches one of the world's
+  // per frame and body (world excluded): 1 where one of its geoms touches the ground, a geom of
+  // the world or of a body welded to it
   const std::vector<std::uint8_t>& ground_contacts() const { return ground_; }
-  // per frame and actuator: the control applied (ctrl)
-  const std::vector<double>& frame_controls() const { return frame_controls_; }
+  // per actuator: the lowest and the highest control applied in any recorded step (empty before
+  // the first Record)
+  const std::vector<double>& control_min() const { return control_min_; }
+  const std::vector<double>& control_max() const { return control_max_; }
   // per frame and mocap body: x y z, then the quaternion w x y z (empty without mocap bodies)
   const std::vector<double>& mocap() const { return mocap_; }
   // simulated time of each frame and of each traced row, s
@@ -52,11 +55,12 @@ class Trajectory {
   bool trace_;
   double next_frame_ = 0.0;
   std::vector<double> frame_time_;
-  std::vector<double> poses_;           // per frame: nbody - 1 bodies x (3 position + 4 quaternion)
-  std::vector<double> qpos_;            // per frame: nq
-  std::vector<double> mocap_;           // per frame: nmocap x (3 position + 4 quaternion)
-  std::vector<std::uint8_t> ground_;    // per frame: nbody - 1
-  std::vector<double> frame_controls_;  // per frame: nu
+  std::vector<double> poses_;         // per frame: nbody - 1 bodies x (3 position + 4 quaternion)
+  std::vector<double> qpos_;          // per frame: nq
+  std::vector<double> mocap_;         // per frame: nmocap x (3 position + 4 quaternion)
+  std::vector<std::uint8_t> ground_;  // per frame: nbody - 1
+  std::vector<double> control_min_;
+  std::vector<double> control_max_;
   std::vector<double> step_time_;
   std::vector<double> step_sensors_;
   std::vector<double> step_controls_;

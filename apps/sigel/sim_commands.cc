@@ -99,6 +99,20 @@ void Eval(const EvalOptions& o) {
       throw InputError(fmt::format("--frame-rate {} over {} s is {:.3g} trajectory frames; at most {:.0e}",
                                    o.frame_rate, e.simulation.duration, frames, kMaxFrames));
     }
+    // and on the values kept: frames of a large model, or a trace of every step, fill memory first
+    constexpr double kMaxValues = 5e7;  // 400 MB of doubles
+    const mjModel& m = robot.model();
+    const double per_frame = 8.0 * (m.nbody - 1) + m.nq + 7.0 * m.nmocap;
+    const double steps = e.simulation.duration / e.simulation.timestep;
+    const double values =
+        frames * per_frame +
+        (o.trace ? steps * static_cast<double>(robot.channels().size() + robot.actuators().size() + 1) : 0.0);
+    if (values > kMaxValues) {
+      throw InputError(fmt::format(
+          "--frame-rate {} over {} s{} on {} is {:.3g} values to keep; at most {:.0e} (lower --frame-rate or "
+          "--duration)",
+          o.frame_rate, e.simulation.duration, o.trace ? " with --trace" : "", robot.name(), values, kMaxValues));
+    }
     trajectory = std::make_unique<sim::Trajectory>(robot, o.frame_rate, o.trace);
   }
   const auto start = std::chrono::steady_clock::now();

@@ -152,6 +152,18 @@ Gait DescribeGait(const Robot& robot, const Trajectory& trajectory) {
   g.roll_range = roll_hi - roll_lo;
 
   const std::vector<int> root = LimbRoots(m, robot.torso());
+  // per frame and body: does a body of the limb that body starts touch the ground
+  std::vector<char> down(frames * static_cast<std::size_t>(m.nbody), 0);
+  for (std::size_t f = 0; f < frames; ++f) {
+    for (std::size_t b = 1; b <= nb; ++b) {
+      if (root[b] >= 0 && trajectory.ground_contacts()[f * nb + b - 1] != 0) {
+        down[f * static_cast<std::size_t>(m.nbody) + static_cast<std::size_t>(root[b])] = 1;
+      }
+    }
+  }
+  auto down_in = [&](std::size_t f, int limb) {
+    return down[f * static_cast<std::size_t>(m.nbody) + static_cast<std::size_t>(limb)] != 0;
+  };
   const std::vector<double> span = CommandSpans(robot, trajectory);
   std::vector<double> signal(frames);
   std::vector<double> widest_signal(frames);
@@ -186,11 +198,7 @@ Gait DescribeGait(const Robot& robot, const Trajectory& trajectory) {
     bool airborne = false;
     double lift_off = 0.0;
     for (std::size_t f = 0; f < frames; ++f) {
-      bool down = false;
-      for (std::size_t b = 1; b <= nb && !down; ++b) {
-        down = root[b] == limb && trajectory.ground_contacts()[f * nb + b - 1] != 0;
-      }
-      if (down) {
+      if (down_in(f, limb)) {
         ++on;
         if (airborne && times[f] - lift_off >= kMinFlightSeconds) ++l.touchdowns;
         seen_ground = true;

@@ -233,6 +233,7 @@ ExperimentSummary OutputFolder::Run(const RunOptions& options, Observer& observe
 std::optional<Found> OutputFolder::Best(std::optional<int> run, std::optional<int> generation) const {
   const std::vector<store::RunRecord> runs = store_.Runs();
   if (run && (*run < 0 || *run >= static_cast<int>(runs.size()))) {
+    if (runs.empty()) throw InputError(fmt::format("--run {}: {} holds no runs yet", *run, dir_));
     throw InputError(fmt::format("--run {}: {} has runs 0..{}", *run, dir_, runs.size() - 1));
   }
   std::optional<Found> best;

@@ -259,7 +259,12 @@ std::string ExperimentChart(const Loaded& l) {
 std::string ComparisonChart(const std::vector<Loaded>& all) {
   std::vector<Series> series;
   for (std::size_t e = 0; e < all.size(); ++e) {
-    series.push_back({fmt::format("{} ({})", all[e].experiment.name, Runs(all[e].runs.size())),
+    // two folders of one experiment: the folder tells them apart
+    bool shared = false;
+    for (std::size_t f = 0; f < all.size(); ++f)
+      shared = shared || (f != e && all[f].experiment.name == all[e].experiment.name);
+    series.push_back({fmt::format("{} ({}){}", all[e].experiment.name, Runs(all[e].runs.size()),
+                                  shared ? fmt::format(", {}", all[e].dir) : ""),
                       kColours[e % std::size(kColours)], &all[e].best});
   }
   return Chart("best fitness of each experiment", "over generations: mean across runs ± standard error", series);

@@ -201,6 +201,7 @@ check "report prints each experiment's best (mean ± SE) and its cost" grep -Eq 
 check "report prints the Mann-Whitney test of the pair" grep -Eq "^tiny vs seeded: best .*, U = [0-9.]+, p = [0-9.]+ \(exact\); higher: " "$tmp/rep/printed.txt"
 check "report writes the tests as CSV" test "$(wc -l <"$tmp/rep/report-tests.csv")" -eq 2
 "$sigel" report "$tmp/t1" "$tmp/t1" --out "$tmp/rep/same.html" >"$tmp/rep/same.txt"
+check "two folders of one experiment are told apart in the comparison chart" grep -q ">tiny (2 runs), $tmp/t1</text>" "$tmp/rep/same-comparison.svg"
 check "an experiment against itself: U is half the pairs and p is 1" grep -Eq "^tiny vs tiny: .*, U = [0-9.]+, p = 1.0000 \(exact\); higher: neither$" "$tmp/rep/same.txt"
 
 # the paper's experiment 5 end to end, seeded with half its population from a small experiment 1 run

@@ -101,14 +101,7 @@ void AddRenderCommand(CLI::App& app) {
   auto o = std::make_shared<RenderOptions>();
   CLI::App* cmd = app.add_subcommand(
       "render", "draw a program walking a robot (MuJoCo's renderer) into an MP4, GIF or PNG; docs/render.md");
-  cmd->add_option("target", o->subject.target,
-                  "built-in robot name or MJCF, URDF or SIGEL .rrb path; with --best an output folder")
-      ->required();
-  cmd->add_option("program", o->subject.program, "program text file (not with --best)");
-  cmd->add_flag("--best", o->subject.best,
-                "render the best individual of the output folder TARGET, with its experiment");
-  cmd->add_option("--run", o->subject.run, "with --best: the best of this run only");
-  cmd->add_option("--experiment", o->subject.experiment, "experiment file for every other parameter");
+  AddSubjectOptions(*cmd, o->subject, "render");
   cmd->add_option("--duration", o->duration, "simulated seconds (default: the experiment's)");
   cmd->add_option("--out", o->out, "FILE.mp4, FILE.gif or FILE.png (with --best default DIR/best.mp4)");
   cmd->add_option("--width", o->width, "pixels")->capture_default_str();

@@ -272,15 +272,7 @@ void AddSimCommands(CLI::App& app) {
 
   auto eval = std::make_shared<EvalOptions>();
   CLI::App* eval_cmd = app.add_subcommand("eval", "evaluate one program on a robot");
-  eval_cmd
-      ->add_option("target", eval->subject.target,
-                   "built-in robot name or MJCF, URDF or SIGEL .rrb path; with --best an output folder")
-      ->required();
-  eval_cmd->add_option("program", eval->subject.program, "program text file (not with --best)");
-  eval_cmd->add_flag("--best", eval->subject.best,
-                     "evaluate the best individual of the output folder TARGET, with its experiment");
-  eval_cmd->add_option("--run", eval->subject.run, "with --best: the best of this run only");
-  eval_cmd->add_option("--experiment", eval->subject.experiment, "experiment file for every other parameter");
+  AddSubjectOptions(*eval_cmd, eval->subject, "evaluate");
   eval_cmd->add_option("--duration", eval->duration, "simulated seconds (default: the experiment's)");
   eval_cmd->add_option("--fitness", eval->fitness, "nice_walking, distance, real_speed, force or adaptive");
   eval_cmd->add_flag("--json", eval->json, "print one JSON object");

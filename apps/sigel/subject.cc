@@ -8,6 +8,17 @@
 
 namespace sigel::app {
 
+void AddSubjectOptions(CLI::App& cmd, SubjectOptions& o, const char* verb) {
+  cmd.add_option("target", o.target,
+                 "built-in robot name or MJCF, URDF or SIGEL .rrb path; with --best an output folder")
+      ->required();
+  cmd.add_option("program", o.program, "program text file (not with --best)");
+  cmd.add_flag("--best", o.best,
+               fmt::format("{} the best individual of the output folder TARGET, with its experiment", verb));
+  cmd.add_option("--run", o.run, "with --best: the best of this run only");
+  cmd.add_option("--experiment", o.experiment, "experiment file for every other parameter");
+}
+
 Subject LoadSubject(const SubjectOptions& o, const char* command) {
   Subject s;
   if (o.best) {

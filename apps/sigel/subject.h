@@ -7,6 +7,8 @@
 #include <optional>
 #include <string>
 
+#include <CLI/CLI.hpp>
+
 #include "sigel/config/experiment.h"
 #include "sigel/vm/program.h"
 
@@ -29,6 +31,9 @@ struct Subject {
   std::int64_t individual = -1;          // with best: its id in the store
   std::string source;                    // what Validate names: the experiment file, or "command line"
 };
+
+// TARGET, PROGRAM, --best, --run and --experiment; verb says what --best does ("evaluate")
+void AddSubjectOptions(CLI::App& cmd, SubjectOptions& o, const char* verb);
 
 // command: "eval" or "render", for the messages; throws InputError on a wrong combination
 Subject LoadSubject(const SubjectOptions& o, const char* command);

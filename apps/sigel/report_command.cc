@@ -2,7 +2,9 @@
 // several experiments: parameters side by side, fitness curves with the standard error across
 // runs (and the experiments' best fitness in one chart), the best fitness per run and when it was reached, the cost of
 // each experiment, a two-sided Mann-Whitney U test of the runs' best fitness for every pair of experiments, and the
-// best program, introns marked. The summary and the tests are also printed.
+// best program, introns marked. The summary and the tests are also printed. With --evaluations or
+// --equal-evaluations every run is cut at the same number of evaluations, so that experiments whose generations cost
+// differently (a crossover tournament makes two children, a mutation one) are compared on one budget.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -130,11 +132,38 @@ Loaded Load(const std::string& dir) {
   l.record = s.Experiment();
   l.experiment = config::ParseExperiment(l.record.resolved, s.path() + " (stored experiment)");
   l.runs = s.Runs();
+  for (const store::RunRecord& r : l.runs) l.stats.push_back(s.Stats(r.run));
+  return l;
+}
+
+std::int64_t TotalEvaluations(const std::vector<evo::GenerationStats>& run) {
+  std::int64_t total = 0;
+  for (const evo::GenerationStats& g : run) total += g.evaluations;
+  return total;
+}
+
+// keeps a run's generations up to the first in which its evaluations, counted from generation 0, reach `budget`
+void CutAt(std::vector<evo::GenerationStats>& run, std::int64_t budget) {
+  std::int64_t total = 0;
+  for (std::size_t g = 0; g < run.size(); ++g) {
+    total += run[g].evaluations;
+    if (total >= budget) {
+      run.resize(g + 1);
+      return;
+    }
+  }
+}
+
+// cuts the runs at `budget` evaluations (0: not at all), then finds the best program and the curves
+void Finish(Loaded& l, std::int64_t budget) {
+  const store::Store s = store::Store::Open(l.dir, false);
   bool have_best = false;
-  for (const store::RunRecord& r : l.runs) {
-    l.stats.push_back(s.Stats(r.run));
+  for (std::size_t i = 0; i < l.runs.size(); ++i) {
+    const store::RunRecord& r = l.runs[i];
+    if (budget > 0) CutAt(l.stats[i], budget);
     if (r.generation < 0) continue;
-    for (const evo::Individual& ind : s.PopulationAt(r.run, -1)) {
+    const int generation = budget > 0 && !l.stats[i].empty() ? l.stats[i].back().generation : -1;
+    for (const evo::Individual& ind : s.PopulationAt(r.run, generation)) {
       if (!have_best || ind.fitness > l.best_individual.fitness) {
         l.best_individual = ind;
         l.best_run = r.run;
@@ -142,10 +171,35 @@ Loaded Load(const std::string& dir) {
       }
     }
   }
-  if (!have_best) throw InputError(fmt::format("{}: no stored generation to report on", dir));
+  if (!have_best) throw InputError(fmt::format("{}: no stored generation to report on", l.dir));
   l.best = Across(l.stats, &evo::GenerationStats::best);
   l.mean = Across(l.stats, &evo::GenerationStats::mean);
-  return l;
+}
+
+// the budget every run is cut at: --evaluations N, or with --equal-evaluations the fewest any run has; 0 for none
+std::int64_t Budget(const std::vector<Loaded>& all, std::int64_t evaluations, bool equal) {
+  if (evaluations <= 0 && !equal) return 0;
+  std::int64_t fewest = -1;
+  std::string where;
+  for (const Loaded& l : all) {
+    for (std::size_t i = 0; i < l.runs.size(); ++i) {
+      if (l.stats[i].empty()) continue;
+      const std::int64_t total = TotalEvaluations(l.stats[i]);
+      if (fewest < 0 || total < fewest) {
+        fewest = total;
+        where = fmt::format("{}: run {}", l.dir, l.runs[i].run);
+      }
+    }
+  }
+  if (fewest < 0) throw InputError(fmt::format("{}: no stored generation to report on", all.front().dir));
+  if (equal) return fewest;
+  if (evaluations > fewest) {
+    throw InputError(fmt::format(
+        "--evaluations {}: {} has made only {} evaluations, and every run must reach the budget (at most {}; "
+        "--equal-evaluations takes that)",
+        evaluations, where, fewest, fewest));
+  }
+  return evaluations;
 }
 
 std::string Escape(const std::string& s) {
@@ -273,11 +327,15 @@ std::string ComparisonChart(const std::vector<Loaded>& all) {
 struct ReportOptions {
   std::vector<std::string> dirs;
   std::string out = "report.html";
+  std::int64_t evaluations = 0;
+  bool equal_evaluations = false;
 };
 
 void Report(const ReportOptions& o) {
   std::vector<Loaded> all;
   for (const std::string& d : o.dirs) all.push_back(Load(d));
+  const std::int64_t budget = Budget(all, o.evaluations, o.equal_evaluations);
+  for (Loaded& l : all) Finish(l, budget);
   const fs::path html_path(o.out);
   const std::string stem = (html_path.parent_path() / html_path.stem()).string();
 
@@ -287,6 +345,9 @@ void Report(const ReportOptions& o) {
       "td,th{border:1px solid #ccc;padding:3px 8px;text-align:left}th{background:#f3f3f3}"
       "pre{background:#f8f8f8;padding:1em;overflow:auto}.intron{color:#aaa}</style></head><body>\n";
   html += "<h1>sigel report</h1>\n";
+  const std::string cut =
+      budget > 0 ? fmt::format("every run cut after the generation in which its evaluations reach {}", budget) : "";
+  if (budget > 0) html += fmt::format("<p>{}: the figures below compare the experiments on one budget.</p>\n", cut);
 
   // parameters side by side
   html += "<h2>Parameters</h2>\n<table><tr><th>key</th>";
@@ -323,6 +384,7 @@ void Report(const ReportOptions& o) {
   html += "</table>\n";
 
   std::vector<Summary> summaries;
+  summaries.reserve(all.size());
   for (const Loaded& l : all) summaries.push_back(Summarise(l.stats));
   std::string csv_runs =
       "experiment,run,generation,best,mean,worst,evaluations,cache_hits,simulated_steps,wall_seconds\n";
@@ -420,6 +482,7 @@ void Report(const ReportOptions& o) {
   if (all.size() > 1) WriteTextFile(stem + "-tests.csv", csv_tests);
   WriteTextFile(stem + "-runs.csv", csv_runs);
   WriteTextFile(stem + "-across-runs.csv", csv_across);
+  if (budget > 0) fmt::print("report: {}\n", cut);
   fmt::print("{}", printed);
   fmt::print("report: {} ({} experiment(s)); charts {}-N.svg{}; statistics {}-runs.csv, {}-across-runs.csv{}\n", o.out,
              all.size(), stem, all.size() > 1 ? fmt::format(" and {}-comparison.svg", stem) : "", stem, stem,
@@ -433,6 +496,13 @@ void AddReportCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("report", "an HTML report (with SVG charts and CSV statistics) of experiments");
   cmd->add_option("dirs", o->dirs, "output folders of sigel run")->required();
   cmd->add_option("--out", o->out, "the HTML file")->capture_default_str();
+  CLI::Option* evaluations =
+      cmd->add_option("--evaluations", o->evaluations,
+                      "cut every run after the generation in which its evaluations reach N, to compare on one budget")
+          ->check(CLI::Range(std::int64_t{1}, std::int64_t{1'000'000'000'000}));
+  cmd->add_flag("--equal-evaluations", o->equal_evaluations,
+                "cut every run at the evaluations of the run that made the fewest")
+      ->excludes(evaluations);
   cmd->callback([o] { Report(*o); });
 }
 

@@ -200,6 +200,17 @@ check "across-runs CSV has mean and standard error columns" grep -q "^experiment
 check "report prints each experiment's best (mean ± SE) and its cost" grep -Eq "^tiny: [0-9]+ run\(s\), best [0-9.]+ ± [0-9.]+ \(mean ± SE\), reached in generation [0-9.]+ on average; [0-9]+ evaluations \([0-9.]+ % from the evaluation cache\)" "$tmp/rep/printed.txt"
 check "report prints the Mann-Whitney test of the pair" grep -Eq "^tiny vs seeded: best .*, U = [0-9.]+, p = [0-9.]+ \(exact\); higher: " "$tmp/rep/printed.txt"
 check "report writes the tests as CSV" test "$(wc -l <"$tmp/rep/report-tests.csv")" -eq 2
+# one budget: runs cut at the same number of evaluations (each generation here makes at least 1)
+"$sigel" report "$tmp/t1" "$tmp/seeded" --equal-evaluations --out "$tmp/rep/equal.html" >"$tmp/rep/equal.txt"
+check "--equal-evaluations cuts at the fewest any run made (seeded: 8 in generation 0)" grep -q "^report: every run cut after the generation in which its evaluations reach 8$" "$tmp/rep/equal.txt"
+check "--equal-evaluations keeps generation 0 of each experiment only" test "$(wc -l <"$tmp/rep/equal-across-runs.csv")" -eq 3
+check "the report says it compares on one budget" grep -q "evaluations reach 8: the figures below compare the experiments on one budget" "$tmp/rep/equal.html"
+"$sigel" report "$tmp/t1" --evaluations 8 --out "$tmp/rep/eight.html" >"$tmp/rep/eight.txt"
+check "--evaluations 8 keeps generation 0 of t1's runs only" test "$(cut -d, -f3 "$tmp/rep/eight-runs.csv" | sort -u | tr '\n' ' ')" = "0 generation "
+gen0_best=$(awk -F, '$1 == "tiny" && $3 == 0 { s += $4; n++ } END { printf "%.4f", s / n }' "$tmp/rep/report-runs.csv")
+check "the cut report's best is the mean of the runs' best in generation 0" grep -q "^tiny: 2 run(s), best $gen0_best ± " "$tmp/rep/eight.txt"
+"$sigel" report "$tmp/t1" "$tmp/seeded" --evaluations 9 --out "$tmp/rep/x.html" 2>"$tmp/err.txt"
+check "a budget a run has not reached is refused, naming the run and the largest budget" grep -q "^sigel: error: --evaluations 9: $tmp/seeded: run 0 has made only 8 evaluations, .*(at most 8; " "$tmp/err.txt"
 "$sigel" report "$tmp/t1" "$tmp/t1" --out "$tmp/rep/same.html" >"$tmp/rep/same.txt"
 check "two folders of one experiment are told apart in the comparison chart" grep -q ">tiny (2 runs), $tmp/t1</text>" "$tmp/rep/same-comparison.svg"
 check "an experiment against itself: U is half the pairs and p is 1" grep -Eq "^tiny vs tiny: .*, U = [0-9.]+, p = 1.0000 \(exact\); higher: neither$" "$tmp/rep/same.txt"

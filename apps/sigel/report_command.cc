@@ -347,7 +347,12 @@ void Report(const ReportOptions& o) {
   html += "<h1>sigel report</h1>\n";
   const std::string cut =
       budget > 0 ? fmt::format("every run cut after the generation in which its evaluations reach {}", budget) : "";
-  if (budget > 0) html += fmt::format("<p>{}: the figures below compare the experiments on one budget.</p>\n", cut);
+  if (budget > 0) {
+    html += fmt::format(
+        "<p><b>One budget:</b> every run is cut after the generation in which its evaluations reach {}, so the "
+        "figures below compare the experiments on the same number of evaluations.</p>\n",
+        budget);
+  }
 
   // parameters side by side
   html += "<h2>Parameters</h2>\n<table><tr><th>key</th>";

@@ -204,7 +204,7 @@ check "report writes the tests as CSV" test "$(wc -l <"$tmp/rep/report-tests.csv
 "$sigel" report "$tmp/t1" "$tmp/seeded" --equal-evaluations --out "$tmp/rep/equal.html" >"$tmp/rep/equal.txt"
 check "--equal-evaluations cuts at the fewest any run made (seeded: 8 in generation 0)" grep -q "^report: every run cut after the generation in which its evaluations reach 8$" "$tmp/rep/equal.txt"
 check "--equal-evaluations keeps generation 0 of each experiment only" test "$(wc -l <"$tmp/rep/equal-across-runs.csv")" -eq 3
-check "the report says it compares on one budget" grep -q "evaluations reach 8: the figures below compare the experiments on one budget" "$tmp/rep/equal.html"
+check "the report says it compares on one budget" grep -q "<b>One budget:</b> every run is cut after the generation in which its evaluations reach 8, " "$tmp/rep/equal.html"
 "$sigel" report "$tmp/t1" --evaluations 8 --out "$tmp/rep/eight.html" >"$tmp/rep/eight.txt"
 check "--evaluations 8 keeps generation 0 of t1's runs only" test "$(cut -d, -f3 "$tmp/rep/eight-runs.csv" | sort -u | tr '\n' ' ')" = "0 generation "
 gen0_best=$(awk -F, '$1 == "tiny" && $3 == 0 { s += $4; n++ } END { printf "%.4f", s / n }' "$tmp/rep/report-runs.csv")

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 #include <vector>
 
@@ -71,6 +72,11 @@ FrameRenderer::FrameRenderer(const sim::Robot& robot, int width, int height)
     // the offscreen framebuffer is as large as the model's visual settings say: the picture's size
     r.model->vis.global.offwidth = width;
     r.model->vis.global.offheight = height;
+    // a body without visual geoms is drawn by its collision shapes: moved into a group MuJoCo shows
+    const std::vector<char> drawn = sim::DrawnGeoms(*r.model);
+    for (std::size_t g = 0; g < drawn.size(); ++g) {
+      if (drawn[g] != 0 && r.model->geom_group[g] > 2) r.model->geom_group[g] = 0;
+    }
     r.data = mj_makeData(r.model);
   };
   if (!sim::GuardMujoco(copy)) throw failed();

@@ -53,9 +53,10 @@ nlohmann::json SceneGeometry(const sim::Robot& robot) {
         {{"name", name != nullptr ? std::string(name) : fmt::format("body{}", b)}, {"parent", m.body_parentid[b] - 1}});
   }
   nlohmann::json geoms = nlohmann::json::array();
+  const std::vector<char> drawn = sim::DrawnGeoms(m);
   for (int g = 0; g < m.ngeom; ++g) {
     const char* type = GeomTypeName(m.geom_type[g]);
-    if (type == nullptr || m.geom_group[g] > 2) continue;
+    if (type == nullptr || drawn[static_cast<std::size_t>(g)] == 0) continue;
     // as MuJoCo draws it: a material's colour unless the geom sets its own
     const float* rgba = m.geom_rgba + 4 * g;
     const int mat = m.geom_matid[g];

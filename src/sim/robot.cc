@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
@@ -55,6 +56,21 @@ static_assert(std::is_same_v<mjtNum, double>);
 std::string ObjectName(const mjModel& m, int type, int id, const char* fallback) {
   const char* n = mj_id2name(&m, type, id);
   return n != nullptr && *n != '\0' ? n : fmt::format("{}{}", fallback, id);
+}
+
+std::vector<char> DrawnGeoms(const mjModel& m) {
+  constexpr int kShownGroups = 3;  // mjv_defaultOption draws groups 0, 1 and 2
+  const auto ngeom = static_cast<std::size_t>(m.ngeom);
+  auto body = [&m](std::size_t g) { return static_cast<std::size_t>(m.geom_bodyid[g]); };
+  std::vector<char> shown(static_cast<std::size_t>(m.nbody), 0);
+  for (std::size_t g = 0; g < ngeom; ++g) {
+    if (m.geom_group[g] < kShownGroups) shown[body(g)] = 1;
+  }
+  std::vector<char> drawn(ngeom, 0);
+  for (std::size_t g = 0; g < ngeom; ++g) {
+    drawn[g] = m.geom_group[g] < kShownGroups || (body(g) != 0 && shown[body(g)] == 0) ? 1 : 0;
+  }
+  return drawn;
 }
 
 std::array<double, 2> PitchRoll(const double* q) {

@@ -3,6 +3,7 @@
 #include <mujoco/mujoco.h>
 
 #include <cstdint>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -122,6 +123,51 @@ TEST_F(FrameRendererTest, RefusesAPictureSizeOutOfRange) {
       EXPECT_NE(std::string(e.what()).find(fmt::format("--width {} --height {}", w, h)), std::string::npos) << e.what();
     }
   }
+}
+
+// a blue torso box in group 3, which MuJoCo hides, on grey legs; with `visual` the torso also
+// has a small red sphere in group 0
+sim::Robot CollisionTorso(bool visual) {
+  const std::string xml = fmt::format(R"(<mujoco>
+  <visual><headlight ambient="0.4 0.4 0.4" diffuse="0.8 0.8 0.8"/></visual>
+  <worldbody>
+    <geom type="plane" size="5 5 0.1" rgba="0.6 0.6 0.6 1"/>
+    <body name="torso" pos="0 0 0.25">
+      <freejoint/>
+      <geom type="box" size="0.15 0.08 0.04" group="3" rgba="0.3 0.4 0.7 1"/>
+      {}
+      <body name="leg"><joint name="hip" type="hinge" axis="0 1 0" limited="true" range="-30 30"/>
+        <geom type="capsule" fromto="0.1 0 0 0.1 0 -0.2" size="0.02" rgba="0.5 0.5 0.5 1"/></body>
+      <body name="stiff_leg"><geom type="capsule" fromto="-0.1 0 0 -0.1 0 -0.2" size="0.02" rgba="0.5 0.5 0.5 1"/></body>
+    </body>
+  </worldbody>
+  <actuator><motor joint="hip" ctrlrange="-1 1" ctrllimited="true"/></actuator>
+</mujoco>)",
+                                      visual ? R"(<geom type="sphere" size="0.02" rgba="1 0 0 1"/>)" : "");
+  const std::string path = ::testing::TempDir() + (visual ? "visual_torso.xml" : "collision_torso.xml");
+  std::ofstream(path) << xml;
+  sim::RobotDef def;
+  def.model = path;
+  def.settle_time = 0.0;
+  return sim::Robot::Load(def, 0.002);
+}
+
+TEST_F(RenderTest, ABodyWithoutVisualGeomsIsDrawnByItsCollisionShapes) {
+  const OffscreenContext gl;
+  auto blue = [](const sim::Robot& robot) {
+    FrameRenderer renderer(robot, kWidth, kHeight);
+    renderer.SetPose(std::span(robot.model().qpos0, static_cast<std::size_t>(robot.model().nq)), {});
+    CameraPose pose;
+    renderer.TorsoPosition(pose.lookat);
+    pose.distance = 0.8;
+    renderer.Draw(pose, "", "");
+    return TorsoBluePixels(renderer.pixels(), kWidth, kHeight);
+  };
+  const sim::Robot stand_in = CollisionTorso(false);
+  EXPECT_GT(blue(stand_in), 200);
+  EXPECT_EQ(stand_in.model().geom_group[1], 3);  // the shared model is left as it is
+  // where the body has a visual geom, its collision box stays hidden, as in MuJoCo's viewer
+  EXPECT_EQ(blue(CollisionTorso(true)), 0);
 }
 
 }  // namespace

@@ -70,6 +70,23 @@ TEST_F(SceneExportTest, GeometryOfTheCompiledModel) {
   for (const auto& i : faces) EXPECT_LT(i.get<int>(), 4);
 }
 
+TEST_F(SceneExportTest, ABodyWithoutVisualGeomsIsExportedWithItsCollisionGeoms) {
+  // the leg's only geom in group 3: a model shipped without that body's visual mesh
+  std::string xml = kModel;
+  const std::string cylinder = R"(<geom type="cylinder" size="0.01 0.05" pos="0 0 -0.05"/>)";
+  const std::string mesh = R"(<geom type="mesh" mesh="tetra"/>)";
+  xml.erase(xml.find(mesh), mesh.size());
+  xml.replace(xml.find(cylinder), cylinder.size(), R"(<geom type="cylinder" size="0.01 0.05" group="3"/>)");
+  sim::RobotDef def;
+  def.model = Write("scene.xml", xml);
+  def.settle_time = 0.0;
+  const nlohmann::json g = SceneGeometry(sim::Robot::Load(def, 0.002));
+  // floor, box, sphere and the leg's cylinder; the torso's group-3 capsule stays hidden
+  ASSERT_EQ(g["geoms"].size(), 4U);
+  EXPECT_EQ(g["geoms"][3]["type"], "cylinder");
+  EXPECT_EQ(g["geoms"][3]["body"], 1);
+}
+
 TEST_F(SceneExportTest, NamesTheTracesColumns) {
   sim::RobotDef def;
   def.model = Write("scene.xml", kModel);

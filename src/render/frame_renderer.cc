@@ -75,7 +75,7 @@ FrameRenderer::FrameRenderer(const sim::Robot& robot, int width, int height)
     // a body without visual geoms is drawn by its collision shapes: moved into a group MuJoCo shows
     const std::vector<char> drawn = sim::DrawnGeoms(*r.model);
     for (std::size_t g = 0; g < drawn.size(); ++g) {
-      if (drawn[g] != 0 && r.model->geom_group[g] > 2) r.model->geom_group[g] = 0;
+      if (drawn[g] != 0 && r.model->geom_group[g] >= sim::kShownGeomGroups) r.model->geom_group[g] = 0;
     }
     r.data = mj_makeData(r.model);
   };

@@ -19,7 +19,6 @@ find_package(CLI11 REQUIRED)
 find_package(mujoco REQUIRED)
 find_package(tinyxml2 REQUIRED)
 find_package(nlohmann_json REQUIRED)
-find_package(toml11 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(OpenGL REQUIRED COMPONENTS EGL)
@@ -121,9 +120,10 @@ target_include_directories(sigel_store PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(sigel_store PUBLIC sigel_evo SQLite::SQLite3 PRIVATE sigel_options fmt::fmt)
 
 # --- config: experiment files ------------------------------------------------
-add_library(sigel_config src/config/experiment.cc src/config/experiment_keys.cc)
+add_library(sigel_config src/config/experiment.cc src/config/experiment_keys.cc src/config/toml_document.cc)
 target_include_directories(sigel_config PUBLIC ${PROJECT_SOURCE_DIR}/include)
-target_link_libraries(sigel_config PUBLIC sigel_sim sigel_evo PRIVATE sigel_options fmt::fmt toml11::toml11)
+target_include_directories(sigel_config PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(sigel_config PUBLIC sigel_sim sigel_evo PRIVATE sigel_options fmt::fmt)
 
 # --- experiment: the engine that runs, resumes, stops and queries experiments --------
 add_library(sigel_experiment src/experiment/output_folder.cc src/experiment/run_set.cc)

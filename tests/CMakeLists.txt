@@ -24,6 +24,7 @@ add_executable(sigel_tests
   sim/gait_test.cc
   config/experiment_test.cc
   config/experiment_keys_test.cc
+  config/toml_document_test.cc
   eval/thread_evaluator_test.cc
   eval/cached_evaluator_test.cc
   evo/variation_test.cc

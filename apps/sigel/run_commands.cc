@@ -17,6 +17,7 @@
 #include "sigel/common/json_text.h"
 #include "sigel/common/text_file.h"
 #include "sigel/config/experiment.h"
+#include "sigel/config/experiment_keys.h"
 #include "sigel/eval/evaluator.h"
 #ifdef SIGEL_HAVE_MPI
 #include "sigel/eval/mpi_evaluator.h"
@@ -292,13 +293,14 @@ void AddRunCommands(CLI::App& app) {
   run_cmd->add_option("experiment", run->experiment, "experiment file (TOML)")->required();
   run_cmd->add_option("--out", run->out, "output folder (default out/NAME)");
   run_cmd->add_option("--threads", run->runner.threads, kThreadsHelp)->check(CLI::Range(0, kMaxThreads));
-  run_cmd->add_option("--runs", run->runs, "override: independent runs, 1..10000");
-  run_cmd->add_option("--generations", run->generations, "override: generations per run, 0..10000000");
+  // the overrides: their help is the key table's (range, unit, meaning); Validate checks them
+  const auto help = [](std::string_view key) { return "override " + config::FindKey(key).full() + ": " + config::FindKey(key).Help(); };
+  run_cmd->add_option("--runs", run->runs, help("runs"));
+  run_cmd->add_option("--generations", run->generations, help("evolution.generations"));
   run_cmd->add_option("--population", run->population,
-                      "override: population size, 2..1000000 (population x max_length at most 1e8 lines)");
-  run_cmd->add_option("--duration", run->duration,
-                      "override: simulated seconds per evaluation, (0, 100000], at most 5e7 steps");
-  run_cmd->add_option("--seed", run->seed, "override: the experiment's seed, 0..9223372036854775806");
+                      help("evolution.population") + " (population x max_length at most 1e8 lines)");
+  run_cmd->add_option("--duration", run->duration, help("simulation.duration") + " (at most 5e7 steps)");
+  run_cmd->add_option("--seed", run->seed, help("seed"));
   run_cmd->add_flag("--force", run->force, "replace the results already in the output folder");
   run_cmd->add_flag("--quiet", run->runner.quiet, "no progress output");
   run_cmd->callback([run] { Run(*run); });
@@ -337,6 +339,9 @@ void AddRunCommands(CLI::App& app) {
                          "--format c: the C source to write, its header beside (default controller.c)");
   export_cmd->add_option("--experiment", ex->experiment, "--format c of a program file: the experiment it runs in");
   export_cmd->callback([ex] { Export(*ex); });
+
+  CLI::App* keys_cmd = app.add_subcommand("keys", "the keys of an experiment file: type, default, range, meaning");
+  keys_cmd->callback([] { fmt::print("{}", config::KeysMarkdown()); });
 }
 
 }  // namespace sigel::app

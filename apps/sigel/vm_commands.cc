@@ -72,7 +72,11 @@ void SyntheticSensors(double t, std::vector<double>& out) {
 }
 
 void RunProgram(const RunOptions& o) {
-  vm::Validate(o.def);
+  try {
+    vm::Validate(o.def);
+  } catch (const InputError& e) {
+    throw e.Within("controller", "command line");
+  }
   if (o.timestep <= 0.0 || !std::isfinite(o.timestep)) throw InputError("--timestep must be a positive duration");
   if (o.duration < 0.0 || !std::isfinite(o.duration)) throw InputError("--duration must be 0 or more seconds");
   // as an experiment's episode: a bound on the work, checked as a product

@@ -4,424 +4,385 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <limits>
+#include <map>
 #include <set>
-#include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <fmt/format.h>
-#include <toml.hpp>
 
 #include "sigel/common/error.h"
 #include "sigel/common/text_file.h"
+#include "sigel/config/toml_document.h"
 #include "sigel/vm/opcode.h"
+#include "src/config/experiment_key_table.h"
 
 namespace sigel::config {
 
 namespace {
 
-// one TOML table: typed reads that name the key and line on error, and a check for unknown keys
-// the integer keys' ranges: read with the key's line, and checked again by Validate, which also
-// sees the command line's overrides
-struct IntRange {
-  std::int64_t lo, hi;
-};
-constexpr IntRange kRuns{1, 10'000};
-constexpr IntRange kPopulation{2, 1'000'000};
-constexpr IntRange kGenerations{0, 10'000'000};
-constexpr IntRange kLength{1, 100'000};
-constexpr IntRange kWeight{0, 1'000'000};
-constexpr IntRange kCacheEntries{0, 100'000'000};
+using keys::Durations;
+
 // memory: every slot's program at its longest (6 bytes a line, a few copies while breeding)
 constexpr std::int64_t kMaxPopulationLines = 100'000'000;
 // time: physics steps of one evaluation
 constexpr double kMaxStepsPerEpisode = 50'000'000;
-constexpr double kMinTimestep = 1e-5;
 
-class Table {
+[[noreturn]] void Fail(const std::string& key, const std::string& message) { throw InputError(ErrorSite::Key(key), message); }
+
+// "= V: must be in RANGE (NOTE)"
+std::string OutOfRange(const KeyDoc& k, const std::string& value) {
+  const std::string note = k.note.empty() ? "" : fmt::format(" ({})", k.note);
+  if (std::isinf(k.range->hi)) {
+    return fmt::format("= {}: must be {} {}{}{}", value, k.range->lo_open ? "above" : "at least", k.range->lo,
+                       k.unit.empty() ? "" : " ", k.unit) + note;
+  }
+  return fmt::format("= {}: must be in {}{}", value, k.RangeText(), note);
+}
+
+// --- reading values of the document into fields -----------------------------------------
+
+// the keys read from a document and where they are: errors found later (Validate) name the line
+class Reader {
  public:
-  Table(const toml::value* value, std::string prefix, const std::string& source)
-      : value_(value), prefix_(std::move(prefix)), source_(source) {}
+  Reader(const TomlDocument& doc, const std::string& source) : doc_(doc), source_(source) {}
 
-  bool Has(const std::string& key) const { return value_ != nullptr && value_->contains(key); }
-
-  [[noreturn]] void Fail(const std::string& key, const std::string& message) const {
-    int line = 0;
-    if (Has(key)) line = static_cast<int>(value_->at(key).location().line());
-    const std::string where = line > 0 ? fmt::format("{}:{}", source_, line) : source_;
-    throw InputError(fmt::format("{}: {}{}: {}", where, prefix_, key, message));
-  }
-
-  void Read(const std::string& key, std::string& out) {
-    if (!Take(key)) return;
-    const toml::value& v = value_->at(key);
-    if (!v.is_string()) Fail(key, "expected a string");
-    out = v.as_string().str;
-  }
-  void Read(const std::string& key, bool& out) {
-    if (!Take(key)) return;
-    const toml::value& v = value_->at(key);
-    if (!v.is_boolean()) Fail(key, "expected true or false");
-    out = v.as_boolean();
-  }
-  void Read(const std::string& key, double& out) {
-    if (!Take(key)) return;
-    const toml::value& v = value_->at(key);
-    if (v.is_floating()) {
-      out = v.as_floating();
-    } else if (v.is_integer()) {
-      out = static_cast<double>(v.as_integer());
-    } else {
-      Fail(key, "expected a number");
-    }
-    if (!std::isfinite(out)) Fail(key, "must be finite");
-  }
-  void Read(const std::string& key, std::int64_t& out, std::int64_t lo, std::int64_t hi) {
-    if (!Take(key)) return;
-    const toml::value& v = value_->at(key);
-    if (!v.is_integer()) Fail(key, "expected an integer");
-    out = v.as_integer();
-    if (out < lo || out > hi) Fail(key, fmt::format("= {}: must be in {}..{}", out, lo, hi));
-  }
-  void Read(const std::string& key, int& out, int lo, int hi) {
-    std::int64_t wide = out;
-    Read(key, wide, lo, hi);
-    out = static_cast<int>(wide);
-  }
-  void Read(const std::string& key, int& out, IntRange r) {
-    Read(key, out, static_cast<int>(r.lo), static_cast<int>(r.hi));
-  }
-  void Read(const std::string& key, std::vector<std::string>& out) {
-    if (!Take(key)) return;
-    const toml::value& v = value_->at(key);
-    if (!v.is_array()) Fail(key, "expected an array of strings");
-    out.clear();
-    for (const toml::value& item : v.as_array()) {
-      if (!item.is_string()) Fail(key, "expected an array of strings");
-      out.push_back(item.as_string().str);
-    }
-  }
-  Table Sub(const std::string& key) {
-    if (!Take(key)) return {nullptr, prefix_ + key + ".", source_};
-    const toml::value& v = value_->at(key);
-    if (!v.is_table()) Fail(key, "expected a table");
-    return {&v, prefix_ + key + ".", source_};
-  }
-  // every key of the table, for tables whose keys are data (instruction weights)
-  std::vector<std::string> Keys() {
-    std::vector<std::string> keys;
-    if (value_ == nullptr) return keys;
-    for (const auto& [k, v] : value_->as_table()) keys.push_back(k);
-    return keys;
-  }
+  // refuses keys and sections the table does not have, at their line
   void RejectUnknown() const {
-    if (value_ == nullptr) return;
-    for (const auto& [k, v] : value_->as_table()) {
-      if (taken_.count(k) == 0) Fail(k, "unknown key");
+    std::set<std::string> sections;
+    std::set<std::string> known;
+    for (const KeyDoc& k : ExperimentKeys()) {
+      if (!k.section.empty()) sections.insert(std::string(k.section));
+      known.insert(k.full());
     }
+    const TomlValue root = doc_.root();
+    for (std::size_t i = 0; i < root.size(); ++i) {
+      const std::string key(root.key(i));
+      if (sections.count(key) != 0 && root.value(i).is(TomlKind::kTable)) {
+        const TomlValue table = root.value(i);
+        for (std::size_t j = 0; j < table.size(); ++j) {
+          const std::string full = key + "." + std::string(table.key(j));
+          if (known.count(full) == 0) Throw(full, table.key_position(j), "unknown key");
+        }
+      } else if (sections.count(key) != 0) {
+        Throw(key, root.key_position(i), "expected a table");
+      } else if (known.count(key) == 0) {
+        Throw(key, root.key_position(i), "unknown key");
+      }
+    }
+  }
+
+  template <class T>
+  void Read(const KeyDoc& k, T& field) {
+    std::optional<TomlValue> table = doc_.root();
+    if (!k.section.empty()) table = doc_.root().find(k.section);
+    if (!table) return;
+    const auto index = table->find_index(k.key);
+    if (!index) return;
+    const std::string full = k.full();
+    positions_[full] = table->key_position(*index);
+    ReadValue(k, full, table->value(*index), field);
+  }
+
+  // the line of a key read, 0 if it was not in the document
+  TomlPosition PositionOf(const std::string& key) const {
+    const auto it = positions_.find(key);
+    return it == positions_.end() ? TomlPosition{} : it->second;
   }
 
  private:
-  bool Take(const std::string& key) {
-    taken_.insert(key);
-    return Has(key);
+  [[noreturn]] void Throw(const std::string& key, TomlPosition p, const std::string& message) const {
+    throw InputError({source_, key, p.line, p.column}, message);
+  }
+  [[noreturn]] void Throw(const std::string& key, TomlValue v, const std::string& message) const {
+    const auto it = positions_.find(key);
+    Throw(key, it != positions_.end() ? it->second : v.position(), message);
   }
 
-  const toml::value* value_;
-  std::string prefix_;
+  void ReadValue(const KeyDoc&, const std::string& key, TomlValue v, std::string& out) const {
+    if (!v.is(TomlKind::kString)) Throw(key, v, "expected a string");
+    out = std::string(v.as_string());
+  }
+  void ReadValue(const KeyDoc&, const std::string& key, TomlValue v, bool& out) const {
+    if (!v.is(TomlKind::kBoolean)) Throw(key, v, "expected true or false");
+    out = v.as_boolean();
+  }
+  void ReadValue(const KeyDoc&, const std::string& key, TomlValue v, double& out) const {
+    if (v.is(TomlKind::kFloat)) {
+      out = v.as_float();
+    } else if (v.is(TomlKind::kInteger)) {
+      out = static_cast<double>(v.as_integer());
+    } else {
+      Throw(key, v, "expected a number");
+    }
+    if (!std::isfinite(out)) Throw(key, v, "must be finite");
+  }
+  // an integer that does not fit the field is out of the key's range
+  void ReadValue(const KeyDoc& k, const std::string& key, TomlValue v, int& out) const {
+    if (!v.is(TomlKind::kInteger)) Throw(key, v, "expected an integer");
+    const std::int64_t wide = v.as_integer();
+    if (wide < std::numeric_limits<int>::min() || wide > std::numeric_limits<int>::max()) {
+      Throw(key, v, OutOfRange(k, std::to_string(wide)));
+    }
+    out = static_cast<int>(wide);
+  }
+  void ReadValue(const KeyDoc& k, const std::string& key, TomlValue v, std::uint64_t& out) const {
+    if (!v.is(TomlKind::kInteger)) Throw(key, v, "expected an integer");
+    if (v.as_integer() < 0) Throw(key, v, OutOfRange(k, std::to_string(v.as_integer())));
+    out = static_cast<std::uint64_t>(v.as_integer());
+  }
+  void ReadValue(const KeyDoc&, const std::string& key, TomlValue v, std::vector<std::string>& out) const {
+    if (!v.is(TomlKind::kArray)) Throw(key, v, "expected an array of strings");
+    out.clear();
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (!v.item(i).is(TomlKind::kString)) Throw(key, v, "expected an array of strings");
+      out.emplace_back(v.item(i).as_string());
+    }
+  }
+  template <class E>
+    requires std::is_enum_v<E>
+  void ReadValue(const KeyDoc&, const std::string& key, TomlValue v, E& out) const {
+    if (!v.is(TomlKind::kString)) Throw(key, v, "expected a string");
+    std::string names;
+    for (const E value : keys::AllValues(out)) {
+      if (keys::NameOf(value) == v.as_string()) {
+        out = value;
+        return;
+      }
+      if (!names.empty()) names += ", ";
+      names += keys::NameOf(value);
+    }
+    Throw(key, v, fmt::format("\"{}\" is unknown; one of {}", v.as_string(), names));
+  }
+  // [controller.durations] and [controller.instructions]: a table of instruction mnemonics
+  template <class Each>
+  void ReadInstructionTable(const std::string& key, TomlValue v, Each&& each) {
+    if (!v.is(TomlKind::kTable)) Throw(key, v, "expected a table");
+    std::set<vm::Opcode> seen;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const std::string full = fmt::format("{}.{}", key, v.key(i));
+      positions_[full] = v.key_position(i);
+      const auto op = vm::ParseMnemonic(v.key(i));
+      if (!op) Throw(full, v.value(i), fmt::format("unknown instruction ({})", vm::MnemonicList()));
+      if (!seen.insert(*op).second) Throw(full, v.value(i), fmt::format("{} is given twice", vm::Mnemonic(*op)));
+      each(full, *op, v.value(i));
+    }
+  }
+  void ReadValue(const KeyDoc& k, const std::string& key, TomlValue v, Durations& out) {
+    ReadInstructionTable(key, v, [&](const std::string& full, vm::Opcode op, TomlValue d) {
+      double& seconds = out[static_cast<std::size_t>(vm::Index(op))];
+      ReadValue(k, full, d, seconds);
+      // 0 stands for "not set" inside, so it is refused here rather than by the range check
+      if (!k.range->Contains(seconds)) Throw(full, d, OutOfRange(k, fmt::format("{}", seconds)));
+    });
+  }
+  void ReadValue(const KeyDoc& k, const std::string& key, TomlValue v, vm::Language& out) {
+    out = vm::Language::Empty();
+    ReadInstructionTable(key, v, [&](const std::string& full, vm::Opcode op, TomlValue w) {
+      int weight = 0;
+      ReadValue(k, full, w, weight);
+      if (!k.range->Contains(weight)) Throw(full, w, OutOfRange(k, std::to_string(weight)));
+      out.SetWeight(op, static_cast<std::uint32_t>(weight));
+    });
+  }
+
+  const TomlDocument& doc_;
   const std::string& source_;
-  std::set<std::string> taken_;
+  std::map<std::string, TomlPosition> positions_;
 };
 
-void ReadController(Table t, vm::ControllerDef& c) {
-  t.Read("registers", c.registers, 1, vm::kMaxRegisters);
-  t.Read("register_bits", c.register_bits, 1, vm::kMaxRegisterBits);
-  t.Read("max_delay_ms", c.max_delay_ms, 0, 3'600'000);
-  t.Read("instruction_time", c.instruction_time);
-  t.Read("move_time", c.move_time);
-  std::string compat{vm::CompatName(c.compat)};
-  t.Read("compat", compat);
-  const auto parsed = vm::ParseCompat(compat);
-  if (!parsed) t.Fail("compat", fmt::format("\"{}\" is unknown; one of {}", compat, vm::CompatNames(", ")));
-  c.compat = *parsed;
-  if (t.Has("durations")) {
-    Table durations = t.Sub("durations");
-    std::set<vm::Opcode> seen;
-    for (const std::string& key : durations.Keys()) {
-      const auto op = vm::ParseMnemonic(key);
-      if (!op) {
-        durations.Fail(key, fmt::format("unknown instruction ({})", vm::MnemonicList()));
+// --- checks -------------------------------------------------------------------------------
+
+// every number within its key's range
+void CheckRanges(const Experiment& e) {
+  keys::ForEachKey(e, [](const KeyDoc& k, const auto& field) {
+    using T = std::decay_t<decltype(field)>;
+    if (!k.range) return;
+    if constexpr (std::is_same_v<T, std::uint64_t>) {
+      if (field > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())) {
+        Fail(k.full(), OutOfRange(k, std::to_string(field)));
       }
-      if (!seen.insert(*op).second) durations.Fail(key, fmt::format("{} is given twice", vm::Mnemonic(*op)));
-      double& d = c.durations[static_cast<std::size_t>(vm::Index(*op))];
-      durations.Read(key, d);
-      if (!(d > 0.0)) durations.Fail(key, fmt::format("= {}: must be a duration in seconds above 0", d));
+    } else if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
+      if (!k.range->Contains(static_cast<double>(field))) Fail(k.full(), OutOfRange(k, fmt::format("{}", field)));
+    } else if constexpr (std::is_same_v<T, Durations>) {
+      for (vm::Opcode op : vm::kAllOpcodes) {
+        const double d = field[static_cast<std::size_t>(vm::Index(op))];
+        if (d != 0.0 && !k.range->Contains(d)) {
+          Fail(fmt::format("{}.{}", k.full(), vm::Mnemonic(op)), OutOfRange(k, fmt::format("{}", d)));
+        }
+      }
+    } else if constexpr (std::is_same_v<T, vm::Language>) {
+      for (vm::Opcode op : vm::kAllOpcodes) {
+        if (!k.range->Contains(field.Weight(op))) {
+          Fail(fmt::format("{}.{}", k.full(), vm::Mnemonic(op)), OutOfRange(k, std::to_string(field.Weight(op))));
+        }
+      }
+    }
+  });
+}
+
+// a name as an error shows it: control characters escaped, so the message prints what is there
+std::string Shown(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 32 || u == 127) {
+      out += fmt::format("\\x{:02x}", u);
+    } else {
+      out += c;
     }
   }
-  if (t.Has("instructions")) {
-    Table weights = t.Sub("instructions");
-    c.language = vm::Language::Empty();
-    std::set<vm::Opcode> seen;
-    for (const std::string& key : weights.Keys()) {
-      const auto op = vm::ParseMnemonic(key);
-      if (!op) weights.Fail(key, fmt::format("unknown instruction ({})", vm::MnemonicList()));
-      if (!seen.insert(*op).second) weights.Fail(key, fmt::format("{} is given twice", vm::Mnemonic(*op)));
-      int w = 0;
-      weights.Read(key, w, 0, 1'000'000);
-      c.language.SetWeight(*op, static_cast<std::uint32_t>(w));
-    }
-  }
-  t.RejectUnknown();
+  return out;
 }
 
-[[noreturn]] void Bad(const std::string& source, const std::string& key, const std::string& message) {
-  throw InputError(fmt::format("{}: {}: {}", source, key, message));
-}
-
-}  // namespace
-
-// The TOML reader recurses once per nested array or inline table: refuse deep nesting before
-// it runs out of stack. A small lexer skips strings and comments, where brackets are text.
-constexpr int kMaxNesting = 64;
-
-void CheckNesting(const std::string& text, const std::string& source) {
-  int depth = 0;
-  int line = 1;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (c == '\n') {
-      ++line;
-    } else if (c == '#') {
-      while (i + 1 < text.size() && text[i + 1] != '\n') ++i;
-    } else if (c == '"' || c == '\'') {
-      const bool multi = text.compare(i, 3, std::string(3, c)) == 0;
-      const std::string close = multi ? std::string(3, c) : std::string(1, c);
-      i += close.size();
-      while (i < text.size() && text.compare(i, close.size(), close) != 0) {
-        if (text[i] == '\n') ++line;
-        if (c == '"' && text[i] == '\\') ++i;  // an escape: the next character is text
-        ++i;
-      }
-      i += close.size() - 1;
-    } else if (c == '[' || c == '{') {
-      if (++depth > kMaxNesting) {
-        throw InputError(
-            fmt::format("{}:{}: arrays and tables nested deeper than {} levels", source, line, kMaxNesting));
-      }
-    } else if ((c == ']' || c == '}') && depth > 0) {
-      --depth;
-    }
-  }
-}
-
-Experiment ParseExperiment(const std::string& text, const std::string& source) {
-  CheckNesting(text, source);
-  toml::value root;
-  try {
-    std::istringstream in(text);
-    root = toml::parse(in, source);
-  } catch (const toml::syntax_error& e) {
-    throw InputError(fmt::format("{}: TOML syntax error: {}", source, e.what()));
-  }
-  Experiment e;
-  Table top(&root, "", source);
-  top.Read("name", e.name);
-  std::int64_t seed = 1;
-  top.Read("seed", seed, 0, std::numeric_limits<std::int64_t>::max());
-  e.seed = static_cast<std::uint64_t>(seed);  // Validate refuses INT64_MAX, an overflowed literal
-  top.Read("runs", e.runs, kRuns);
-
-  Table robot = top.Sub("robot");
-  robot.Read("model", e.robot.model);
-  robot.Read("lock_joints", e.robot.lock_joints);
-  robot.Read("torso", e.robot.torso);
-  robot.Read("keyframe", e.robot.keyframe);
-  robot.Read("settle_time", e.robot.settle_time);
-  robot.Read("sense_orientation", e.robot.sense_orientation);
-  robot.Read("sense_contacts", e.robot.sense_contacts);
-  std::string added{sim::AddedActuatorsName(e.robot.add_actuators)};
-  robot.Read("add_actuators", added);
-  try {
-    e.robot.add_actuators = sim::ParseAddedActuators(added);
-  } catch (const InputError&) {
-    robot.Fail("add_actuators", fmt::format("\"{}\" is unknown; one of torque, position", added));
-  }
-  robot.Read("motor_torque", e.robot.motor_torque);
-  robot.RejectUnknown();
-
-  Table simulation = top.Sub("simulation");
-  simulation.Read("timestep", e.simulation.timestep);
-  simulation.Read("duration", e.simulation.duration);
-  simulation.Read("max_wall_seconds", e.simulation.max_wall_seconds);
-  simulation.RejectUnknown();
-
-  ReadController(top.Sub("controller"), e.controller);
-
-  Table evolution = top.Sub("evolution");
-  evolution.Read("population", e.evolution.population, kPopulation);
-  evolution.Read("generations", e.evolution.generations, kGenerations);
-  evolution.Read("tournaments_per_generation", e.evolution.tournaments_per_generation);
-  evolution.Read("min_length", e.evolution.min_length, kLength);
-  evolution.Read("max_length", e.evolution.max_length, kLength);
-  evolution.Read("reproduction", e.evolution.reproduction, kWeight);
-  evolution.Read("mutation", e.evolution.mutation, kWeight);
-  evolution.Read("crossover", e.evolution.crossover, kWeight);
-  evolution.Read("segment_swap", e.evolution.segment_swap);
-  evolution.Read("cache_entries", e.cache_entries, kCacheEntries);
-  evolution.RejectUnknown();
-
-  Table fitness = top.Sub("fitness");
-  std::string function{sim::FitnessName(e.fitness.function)};
-  fitness.Read("function", function);
-  try {
-    e.fitness.function = sim::ParseFitnessName(function);
-  } catch (const InputError&) {
-    fitness.Fail(
-        "function",
-        fmt::format("\"{}\" is unknown; one of nice_walking, distance, real_speed, force, adaptive", function));
-  }
-  fitness.Read("height_band", e.fitness.height_band);
-  fitness.RejectUnknown();
-
-  Table init = top.Sub("init");
-  init.Read("import", e.init.import);
-  init.Read("import_fraction", e.init.import_fraction);
-  init.RejectUnknown();
-  top.RejectUnknown();
-
-  Validate(e, source);
-  return e;
-}
-
-void Validate(const Experiment& e, const std::string& source) {
-  if (e.seed > kMaxSeed) {
-    Bad(source, "seed",
-        fmt::format("= {}: must be in 0..{} (TOML integers are 64-bit; larger ones read as {})", e.seed, kMaxSeed,
-                    kMaxSeed + 1));
-  }
-  if (e.name.empty()) Bad(source, "name", "must not be empty");
+// the rules that tie keys together, and those no range states; errors carry the key only
+void CheckFields(const Experiment& e) {
+  CheckRanges(e);
+  if (e.name.empty()) Fail("name", "must not be empty");
   // the default output folder is out/NAME: the name must stay one folder inside out/
-  const bool control =
-      std::any_of(e.name.begin(), e.name.end(), [](char c) { return static_cast<unsigned char>(c) < 32; });
+  const bool control = std::any_of(e.name.begin(), e.name.end(), [](char c) {
+    const auto u = static_cast<unsigned char>(c);
+    return u < 32 || u == 127;
+  });
   if (e.name == "." || e.name == ".." || e.name.find_first_of("/\\") != std::string::npos || control ||
       e.name.size() > 200) {
-    Bad(source, "name",
-        fmt::format("\"{}\" must be a plain folder name (no '/' or '\\', not '.' or '..', no control characters, at "
-                    "most 200 characters): the output folder is out/NAME",
-                    e.name));
+    Fail("name",
+         fmt::format("\"{}\" must be a plain folder name (no '/' or '\\', not '.' or '..', no control characters, at "
+                     "most 200 characters): the output folder is out/NAME",
+                     Shown(e.name.size() > 200 ? e.name.substr(0, 40) + "..." : e.name)));
   }
-  if (e.robot.model.empty()) Bad(source, "robot.model", "must name a built-in robot or a model file");
-  if (e.robot.motor_torque < 0.0) Bad(source, "robot.motor_torque", "must be 0 (automatic) or positive");
-  if (!(e.robot.settle_time >= 0.0 && e.robot.settle_time <= sim::kMaxSettleTime)) {
-    Bad(source, "robot.settle_time",
-        fmt::format("= {}: must be in [0, {}] s (0 = no settling)", e.robot.settle_time, sim::kMaxSettleTime));
+  if (e.robot.model.empty()) Fail("robot.model", "must name a built-in robot or a model file");
+  const sim::SimulationDef& s = e.simulation;
+  if (s.duration < s.timestep) {
+    Fail("simulation.duration",
+         fmt::format("= {} s is shorter than one time step (simulation.timestep = {} s)", s.duration, s.timestep));
   }
-  if (!(e.simulation.timestep >= kMinTimestep && e.simulation.timestep <= 0.1)) {
-    Bad(source, "simulation.timestep",
-        fmt::format("= {}: must be in [{}, 0.1] s", e.simulation.timestep, kMinTimestep));
-  }
-  if (!(e.simulation.duration > 0.0 && e.simulation.duration <= 1e5)) {
-    Bad(source, "simulation.duration", fmt::format("= {}: must be in (0, 100000] s", e.simulation.duration));
-  }
-  if (!(e.simulation.max_wall_seconds >= 0.0 && e.simulation.max_wall_seconds <= 86400.0)) {
-    Bad(source, "simulation.max_wall_seconds",
-        fmt::format("= {}: must be in [0, 86400] s (0 = no limit)", e.simulation.max_wall_seconds));
-  }
-  if (e.simulation.duration / e.simulation.timestep > kMaxStepsPerEpisode) {
-    Bad(source, "simulation.duration",
-        fmt::format("= {} s at simulation.timestep = {} s is {:.4g} steps an evaluation; at most {:.0f}",
-                    e.simulation.duration, e.simulation.timestep, e.simulation.duration / e.simulation.timestep,
-                    kMaxStepsPerEpisode));
-  }
-  const auto range = [&source](const char* key, std::int64_t value, IntRange r) {
-    if (value < r.lo || value > r.hi) Bad(source, key, fmt::format("= {}: must be in {}..{}", value, r.lo, r.hi));
-  };
-  range("runs", e.runs, kRuns);
-  range("evolution.population", e.evolution.population, kPopulation);
-  range("evolution.generations", e.evolution.generations, kGenerations);
-  range("evolution.min_length", e.evolution.min_length, kLength);
-  range("evolution.max_length", e.evolution.max_length, kLength);
-  range("evolution.reproduction", e.evolution.reproduction, kWeight);
-  range("evolution.mutation", e.evolution.mutation, kWeight);
-  range("evolution.crossover", e.evolution.crossover, kWeight);
-  range("evolution.cache_entries", e.cache_entries, kCacheEntries);
-  if (static_cast<std::int64_t>(e.evolution.population) * e.evolution.max_length > kMaxPopulationLines) {
-    Bad(source, "evolution.population",
-        fmt::format("= {} with evolution.max_length = {} is {} program lines (up to {} MiB); at most {}",
-                    e.evolution.population, e.evolution.max_length,
-                    static_cast<std::int64_t>(e.evolution.population) * e.evolution.max_length,
-                    static_cast<std::int64_t>(e.evolution.population) * e.evolution.max_length * 6 / (1 << 20),
-                    kMaxPopulationLines));
+  if (s.duration / s.timestep > kMaxStepsPerEpisode) {
+    Fail("simulation.duration", fmt::format("= {} s at simulation.timestep = {} s is {:.4g} steps an evaluation; at "
+                                            "most {:.0f}",
+                                            s.duration, s.timestep, s.duration / s.timestep, kMaxStepsPerEpisode));
   }
   try {
     vm::Validate(e.controller);
   } catch (const InputError& error) {
-    throw InputError(fmt::format("{}: {}", source, error.what()));
+    throw error.Within("controller", "");
   }
   const evo::EvolutionDef& v = e.evolution;
-  if (!(v.tournaments_per_generation > 0.0 && v.tournaments_per_generation <= 1000.0)) {
-    Bad(source, "evolution.tournaments_per_generation", "must be in (0, 1000]");
+  const std::int64_t lines = static_cast<std::int64_t>(v.population) * v.max_length;
+  if (lines > kMaxPopulationLines) {
+    Fail("evolution.population",
+         fmt::format("= {} with evolution.max_length = {} is {} program lines (up to {} MiB); at most {}", v.population,
+                     v.max_length, lines, lines * 6 / (1 << 20), kMaxPopulationLines));
   }
   if (v.min_length > v.max_length) {
-    Bad(source, "evolution.min_length",
-        fmt::format("= {} exceeds evolution.max_length = {}", v.min_length, v.max_length));
+    Fail("evolution.min_length", fmt::format("= {} exceeds evolution.max_length = {}", v.min_length, v.max_length));
   }
   if (v.reproduction + v.mutation + v.crossover == 0) {
-    Bad(source, "evolution.reproduction", "reproduction, mutation and crossover weights are all 0");
+    Fail("evolution.reproduction", "reproduction, mutation and crossover weights are all 0");
   }
-  if (v.crossover > 0 && v.population < 4) Bad(source, "evolution.population", "crossover needs at least 4");
-  if (!(v.segment_swap >= 0.0 && v.segment_swap <= 1.0)) Bad(source, "evolution.segment_swap", "must be in [0, 1]");
+  if (v.crossover > 0 && v.population < 4) Fail("evolution.population", "crossover needs at least 4");
   if (evo::TournamentsPerGeneration(v) < 1) {
-    Bad(source, "evolution.tournaments_per_generation", "gives no tournament at this population size");
-  }
-  if (!(e.fitness.height_band > 0.0)) Bad(source, "fitness.height_band", "must be positive");
-  if (!(e.init.import_fraction >= 0.0 && e.init.import_fraction <= 1.0)) {
-    Bad(source, "init.import_fraction", "must be in [0, 1]");
+    Fail("evolution.tournaments_per_generation", "gives no tournament at this population size");
   }
   if (e.init.import_fraction > 0.0 && e.init.import.empty()) {
-    Bad(source, "init.import", "import_fraction is above 0 but nothing is imported");
+    Fail("init.import", "import_fraction is above 0 but nothing is imported");
+  }
+}
+
+// a value as ExperimentParameters shows it: strings bare, arrays as TOML
+std::string ValueText(TomlValue v) {
+  switch (v.kind()) {
+    case TomlKind::kString:
+    case TomlKind::kDatetime:
+      return std::string(v.as_string());
+    case TomlKind::kInteger:
+      return std::to_string(v.as_integer());
+    case TomlKind::kFloat:
+      return fmt::format("{}", v.as_float());  // the shortest form that reads back the same
+    case TomlKind::kBoolean:
+      return v.as_boolean() ? "true" : "false";
+    case TomlKind::kArray: {
+      std::string items;
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        const TomlValue item = v.item(i);
+        if (i > 0) items += ", ";
+        items += item.is(TomlKind::kString) ? TomlString(item.as_string()) : ValueText(item);
+      }
+      return "[" + items + "]";
+    }
+    case TomlKind::kTable:
+      break;
+  }
+  return "";
+}
+
+}  // namespace
+
+Experiment ParseExperiment(const std::string& text, const std::string& source) {
+  TomlDocument doc;
+  try {
+    doc = TomlDocument::Parse(text, source);
+  } catch (const ParseError& e) {
+    throw ParseError(source, e.line(), e.column(), "TOML syntax error: " + e.message());
+  }
+  Reader reader(doc, source);
+  reader.RejectUnknown();
+  Experiment e;
+  keys::ForEachKey(e, [&reader](const KeyDoc& k, auto& field) { reader.Read(k, field); });
+  try {
+    CheckFields(e);
+  } catch (const InputError& error) {
+    const TomlPosition p = reader.PositionOf(error.key());
+    throw error.Within("", source, p.line, p.column);
+  }
+  return e;
+}
+
+void Validate(const Experiment& e, const std::string& source) {
+  try {
+    CheckFields(e);
+  } catch (const InputError& error) {
+    throw error.Within("", source);
   }
 }
 
 std::string FormatExperiment(const Experiment& e) {
-  auto str = [](const std::string& v) { return toml::format(toml::value(v)); };
-  std::string locks;
-  for (const std::string& j : e.robot.lock_joints) locks += (locks.empty() ? "" : ", ") + str(j);
   std::string out;
-  out += fmt::format("name = {}\nseed = {}\nruns = {}\n", str(e.name), e.seed, e.runs);
-  out += fmt::format(
-      "\n[robot]\nmodel = {}\nlock_joints = [{}]\ntorso = {}\nkeyframe = {}\nsettle_time = {}\n"
-      "sense_orientation = {}\nsense_contacts = {}\nadd_actuators = {}\nmotor_torque = {}\n",
-      str(e.robot.model), locks, str(e.robot.torso), str(e.robot.keyframe), e.robot.settle_time,
-      e.robot.sense_orientation, e.robot.sense_contacts,
-      str(std::string(sim::AddedActuatorsName(e.robot.add_actuators))), e.robot.motor_torque);
-  out += fmt::format("\n[simulation]\ntimestep = {}\nduration = {}\nmax_wall_seconds = {}\n", e.simulation.timestep,
-                     e.simulation.duration, e.simulation.max_wall_seconds);
-  const vm::ControllerDef& c = e.controller;
-  out += fmt::format(
-      "\n[controller]\nregisters = {}\nregister_bits = {}\nmax_delay_ms = {}\ninstruction_time = {}\n"
-      "move_time = {}\ncompat = {}\n\n[controller.durations]\n",
-      c.registers, c.register_bits, c.max_delay_ms, c.instruction_time, c.move_time,
-      str(std::string(vm::CompatName(c.compat))));
-  for (vm::Opcode op : vm::kAllOpcodes) {
-    const double d = c.durations[static_cast<std::size_t>(vm::Index(op))];
-    if (d != 0.0) out += fmt::format("{} = {}\n", vm::Mnemonic(op), d);
-  }
-  out += "\n[controller.instructions]\n";
-  for (vm::Opcode op : vm::kAllOpcodes) {
-    if (c.language.Allows(op)) out += fmt::format("{} = {}\n", vm::Mnemonic(op), c.language.Weight(op));
-  }
-  const evo::EvolutionDef& v = e.evolution;
-  out += fmt::format(
-      "\n[evolution]\npopulation = {}\ngenerations = {}\ntournaments_per_generation = {}\nmin_length = {}\n"
-      "max_length = {}\nreproduction = {}\nmutation = {}\ncrossover = {}\nsegment_swap = {}\ncache_entries = {}\n",
-      v.population, v.generations, v.tournaments_per_generation, v.min_length, v.max_length, v.reproduction, v.mutation,
-      v.crossover, v.segment_swap, e.cache_entries);
-  out += fmt::format("\n[fitness]\nfunction = {}\nheight_band = {}\n",
-                     str(std::string(sim::FitnessName(e.fitness.function))), e.fitness.height_band);
-  out += fmt::format("\n[init]\nimport = {}\nimport_fraction = {}\n", str(e.init.import), e.init.import_fraction);
+  std::string_view section;
+  keys::ForEachKey(e, [&](const KeyDoc& k, const auto& field) {
+    using T = std::decay_t<decltype(field)>;
+    if (k.section != section) {
+      section = k.section;
+      out += fmt::format("\n[{}]\n", section);
+    }
+    if constexpr (std::is_same_v<T, Durations>) {
+      out += fmt::format("\n[{}]\n", k.full());
+      for (vm::Opcode op : vm::kAllOpcodes) {
+        const double d = field[static_cast<std::size_t>(vm::Index(op))];
+        if (d != 0.0) out += fmt::format("{} = {}\n", vm::Mnemonic(op), d);
+      }
+    } else if constexpr (std::is_same_v<T, vm::Language>) {
+      out += fmt::format("\n[{}]\n", k.full());
+      for (vm::Opcode op : vm::kAllOpcodes) {
+        if (field.Allows(op)) out += fmt::format("{} = {}\n", vm::Mnemonic(op), field.Weight(op));
+      }
+    } else if constexpr (std::is_same_v<T, std::string>) {
+      out += fmt::format("{} = {}\n", k.key, TomlString(field));
+    } else if constexpr (std::is_same_v<T, std::vector<std::string>>) {
+      std::string items;
+      for (const std::string& s : field) {
+        if (!items.empty()) items += ", ";
+        items += TomlString(s);
+      }
+      out += fmt::format("{} = [{}]\n", k.key, items);
+    } else if constexpr (std::is_enum_v<T>) {
+      out += fmt::format("{} = {}\n", k.key, TomlString(keys::NameOf(field)));
+    } else {
+      out += fmt::format("{} = {}\n", k.key, field);  // numbers in their shortest exact form
+    }
+  });
   return out;
 }
 
@@ -441,33 +402,26 @@ Experiment LoadExperiment(const std::string& path) {
 }
 
 std::vector<std::pair<std::string, std::string>> ExperimentParameters(const Experiment& e) {
-  std::istringstream in(FormatExperiment(e));
-  const toml::value root = toml::parse(in, "<resolved experiment>");
+  const TomlDocument doc = TomlDocument::Parse(FormatExperiment(e), "<resolved experiment>");
   std::vector<std::pair<std::string, std::string>> out;
   // top-level keys first, then each table's, recursively; keys sorted within a table
-  const auto walk = [&out](const auto& self, const toml::value& table, const std::string& prefix) -> void {
-    std::vector<std::string> keys;
-    for (const auto& [k, v] : table.as_table()) keys.push_back(k);
-    std::sort(keys.begin(), keys.end());
-    std::stable_partition(keys.begin(), keys.end(), [&table](const std::string& k) { return !table.at(k).is_table(); });
-    for (const std::string& k : keys) {
-      const toml::value& v = table.at(k);
-      if (v.is_table()) {
-        self(self, v, prefix + k + ".");
+  const auto walk = [&out](const auto& self, TomlValue table, const std::string& prefix) -> void {
+    std::vector<std::size_t> order(table.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&table](std::size_t a, std::size_t b) { return table.key(a) < table.key(b); });
+    std::stable_partition(order.begin(), order.end(),
+                          [&table](std::size_t i) { return !table.value(i).is(TomlKind::kTable); });
+    for (const std::size_t i : order) {
+      const TomlValue v = table.value(i);
+      const std::string key = prefix + std::string(table.key(i));
+      if (v.is(TomlKind::kTable)) {
+        self(self, v, key + ".");
       } else {
-        std::string text;
-        if (v.is_string()) {
-          text = v.as_string().str;
-        } else if (v.is_floating()) {
-          text = fmt::format("{}", v.as_floating());  // the shortest form that reads back the same
-        } else {
-          text = toml::format(v);
-        }
-        out.emplace_back(prefix + k, text);
+        out.emplace_back(key, ValueText(v));
       }
     }
   };
-  walk(walk, root, "");
+  walk(walk, doc.root(), "");
   return out;
 }
 

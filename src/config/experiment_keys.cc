@@ -1,98 +1,141 @@
 #include "sigel/config/experiment_keys.h"
 
 #include <array>
+#include <cassert>
+#include <cmath>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "sigel/config/experiment.h"
+#include "src/config/experiment_key_table.h"
 
 namespace sigel::config {
 
+namespace keys {
+
 namespace {
-
-using enum KeyType;
-
-// the one table of keys; tests/config/experiment_keys_test.cc holds it equal to the parser's
-constexpr std::array kKeys = {
-    KeyDoc{"", "name", kString, "", "the experiment's name; also the default output folder out/NAME", ""},
-    KeyDoc{"", "seed", kInteger, "", "seed of every run's random streams", ""},
-    KeyDoc{"", "runs", kInteger, "", "independent evolutions, 1..10000", ""},
-    KeyDoc{"robot", "model", kString, "",
-           "built-in robot name, or a path to an MJCF (.xml), URDF or SIGEL 1.3 (.rrb) file", ""},
-    KeyDoc{"robot", "lock_joints", kStringList, "", "joints held at their start angle (e.g. a stiff leg)", ""},
-    KeyDoc{"robot", "torso", kString, "", "the measured body; empty = the robot's root body", ""},
-    KeyDoc{"robot", "keyframe", kString, "", "start pose; empty = the keyframe \"home\" if any, else qpos0", ""},
-    KeyDoc{"robot", "settle_time", kNumber, "s", "idle simulation until at rest before the start, [0, 600]; 0 = off",
-           ""},
-    KeyDoc{"robot", "sense_orientation", kBoolean, "", "add torso pitch and roll sensor channels", ""},
-    KeyDoc{"robot", "sense_contacts", kBoolean, "", "add one ground-contact channel per foot", ""},
-    KeyDoc{"robot", "add_actuators", kString, "", "what a model without actuators gets on every hinge and slide joint",
-           "torque position"},
-    KeyDoc{"robot", "motor_torque", kNumber, "N·m", "force limit of the added actuators (N for slides); 0 = automatic",
-           ""},
-    KeyDoc{"simulation", "timestep", kNumber, "s", "physics step, (0, 0.1]; also the controller's budget per step", ""},
-    KeyDoc{"simulation", "duration", kNumber, "s", "simulated time per evaluation", ""},
-    KeyDoc{"simulation", "max_wall_seconds", kNumber, "s",
-           "wall-clock limit of one evaluation, [0, 86400]; 0 = none (a limit makes results depend on the machine)",
-           ""},
-    KeyDoc{"controller", "registers", kInteger, "", "number of registers, 1..32", ""},
-    KeyDoc{"controller", "register_bits", kInteger, "bit", "register width, 1..16", ""},
-    KeyDoc{"controller", "max_delay_ms", kInteger, "ms", "longest wait of one DELAY", ""},
-    KeyDoc{"controller", "instruction_time", kNumber, "s", "duration of one instruction", ""},
-    KeyDoc{"controller", "move_time", kNumber, "s", "duration of MOVE; a force command lasts this long", ""},
-    KeyDoc{"controller", "compat", kString, "", "semantics: sigel's own, or SIGEL 1.3's where they differ (docs/vm.md)",
-           "none sigel-1.3"},
-    KeyDoc{"controller", "durations", kDurations, "s",
-           "an instruction's own duration, as SIGEL gives each command its own; absent = instruction_time (move_time "
-           "for MOVE)",
-           "ADD SUB MUL DIV MOD COPY LOAD CMP JMP DELAY NOP SENSE MOVE MAX MIN"},
-    KeyDoc{"controller", "instructions", kWeights, "",
-           "relative weight of each instruction in random programs; absent = not allowed",
-           "ADD SUB MUL DIV MOD COPY LOAD CMP JMP DELAY NOP SENSE MOVE MAX MIN"},
-    KeyDoc{"evolution", "population", kInteger, "", "individuals per run", ""},
-    KeyDoc{"evolution", "generations", kInteger, "", "generations per run", ""},
-    KeyDoc{"evolution", "tournaments_per_generation", kNumber, "",
-           "tournaments per generation, as a share of the population", ""},
-    KeyDoc{"evolution", "min_length", kInteger, "lines", "shortest program", ""},
-    KeyDoc{"evolution", "max_length", kInteger, "lines", "longest program", ""},
-    KeyDoc{"evolution", "reproduction", kInteger, "", "relative weight of reproduction", ""},
-    KeyDoc{"evolution", "mutation", kInteger, "", "relative weight of mutation", ""},
-    KeyDoc{"evolution", "crossover", kInteger, "", "relative weight of crossover", ""},
-    KeyDoc{"evolution", "segment_swap", kNumber, "", "share of crossovers done as SIGEL's segment swap, [0, 1]", ""},
-    KeyDoc{"evolution", "cache_entries", kInteger, "", "evaluation cache per run; 0 = off", ""},
-    KeyDoc{"fitness", "function", kString, "", "what is rewarded (docs/simulation.md)",
-           "nice_walking distance real_speed force adaptive"},
-    KeyDoc{"fitness", "height_band", kNumber, "m", "allowed torso height change before an episode counts as a fall",
-           ""},
-    KeyDoc{"init", "import", kString, "", "a program file, a folder of them, or a run's output folder", ""},
-    KeyDoc{"init", "import_fraction", kNumber, "", "share of the initial population imported, [0, 1]", ""},
-};
-
+constexpr std::array kAddedActuators = {sim::AddedActuators::kTorque, sim::AddedActuators::kPosition};
+constexpr std::array kFitnessFunctions = {sim::FitnessFunction::kNiceWalking, sim::FitnessFunction::kDistance,
+                                          sim::FitnessFunction::kRealSpeed, sim::FitnessFunction::kForce,
+                                          sim::FitnessFunction::kAdaptive};
 }  // namespace
+
+std::span<const sim::AddedActuators> AllValues(sim::AddedActuators) { return kAddedActuators; }
+std::span<const vm::Compat> AllValues(vm::Compat) { return vm::kAllCompats; }
+std::span<const sim::FitnessFunction> AllValues(sim::FitnessFunction) { return kFitnessFunctions; }
+std::string_view NameOf(sim::AddedActuators a) { return sim::AddedActuatorsName(a); }
+std::string_view NameOf(vm::Compat c) { return vm::CompatName(c); }
+std::string_view NameOf(sim::FitnessFunction f) { return sim::FitnessName(f); }
+
+}  // namespace keys
 
 std::string_view KeyTypeName(KeyType t) {
   switch (t) {
-    case kString:
+    case KeyType::kString:
       return "string";
-    case kInteger:
+    case KeyType::kInteger:
       return "integer";
-    case kNumber:
+    case KeyType::kNumber:
       return "number";
-    case kBoolean:
+    case KeyType::kBoolean:
       return "boolean";
-    case kStringList:
+    case KeyType::kStringList:
       return "string_list";
-    case kWeights:
+    case KeyType::kWeights:
       return "weights";
-    case kDurations:
+    case KeyType::kDurations:
       return "durations";
   }
   return "string";
 }
 
-std::span<const KeyDoc> ExperimentKeys() { return kKeys; }
+bool KeyRange::Contains(double v) const {
+  const bool above = lo_open ? v > lo : v >= lo;
+  const bool below = hi_open ? v < hi : v <= hi;
+  return above && below;
+}
+
+std::string KeyDoc::full() const {
+  return section.empty() ? std::string(key) : fmt::format("{}.{}", section, key);
+}
+
+std::string KeyDoc::RangeText() const {
+  if (!range) return "";
+  const KeyRange& r = *range;
+  const bool integer = type == KeyType::kInteger || type == KeyType::kWeights;
+  const auto number = [integer](double v) {
+    if (std::isinf(v)) return std::string("inf");
+    return integer ? fmt::format("{}", static_cast<long long>(v)) : fmt::format("{}", v);
+  };
+  // the seed's top is 2^63 - 1, which a double cannot hold
+  const std::string hi = full() == "seed" ? "9223372036854775807" : number(r.hi);
+  std::string text = integer ? fmt::format("{}..{}", number(r.lo), hi)
+                             : fmt::format("{}{}, {}{}", r.lo_open ? "(" : "[", number(r.lo), hi, r.hi_open ? ")" : "]");
+  if (!unit.empty()) text += fmt::format(" {}", unit);
+  return text;
+}
+
+std::string KeyDoc::Help() const {
+  std::string text(doc);
+  if (range) text += fmt::format(", {}", RangeText());
+  if (!choices.empty() && type != KeyType::kWeights && type != KeyType::kDurations) {
+    text += fmt::format(" ({})", choices);
+  }
+  if (!note.empty()) text += fmt::format("; {}", note);
+  return text;
+}
+
+std::span<const KeyDoc> ExperimentKeys() {
+  static const std::vector<KeyDoc> table = [] {
+    using namespace keys;
+    const Experiment e;
+    std::vector<KeyDoc> rows;
+#define SIGEL_KEY_DOC(section, key, field, unit, range, note, doc) \
+  rows.push_back(KeyDoc{section, #key, TypeOf(field), unit, doc, ChoicesOf(field), range, note});
+    SIGEL_EXPERIMENT_KEYS(SIGEL_KEY_DOC, e)
+#undef SIGEL_KEY_DOC
+    return rows;
+  }();
+  return table;
+}
+
+const KeyDoc& FindKey(std::string_view full) {
+  for (const KeyDoc& k : ExperimentKeys()) {
+    if (k.full() == full) return k;
+  }
+  assert(false && "a key of the table");
+  return ExperimentKeys().front();
+}
 
 std::vector<std::pair<std::string, std::string>> ExperimentDefaults() { return ExperimentParameters(Experiment{}); }
+
+std::string KeysMarkdown() {
+  std::map<std::string, std::string> defaults;
+  for (const auto& [k, v] : ExperimentDefaults()) defaults[k] = v;
+  std::string out = "| key | type | default | range | meaning |\n|---|---|---|---|---|\n";
+  for (const KeyDoc& k : ExperimentKeys()) {
+    const std::string full = k.full();
+    std::string value;
+    if (k.type == KeyType::kWeights || k.type == KeyType::kDurations) {
+      for (const auto& [name, v] : defaults) {
+        if (name.rfind(full + ".", 0) == 0) value += fmt::format("{}{}={}", value.empty() ? "" : " ", name.substr(full.size() + 1), v);
+      }
+    } else if (auto it = defaults.find(full); it != defaults.end()) {
+      value = k.type == KeyType::kString ? fmt::format("\"{}\"", it->second) : it->second;
+    }
+    std::string meaning(k.doc);
+    if (!k.note.empty()) meaning += fmt::format("; {}", k.note);
+    const bool table = k.type == KeyType::kWeights || k.type == KeyType::kDurations;
+    if (!k.choices.empty()) meaning += fmt::format(" ({}: {})", table ? "keys" : "one of", k.choices);
+    std::string range = k.RangeText();
+    out += fmt::format("| `{}` | {} | {} | {} | {} |\n", full, KeyTypeName(k.type), value.empty() ? "" : "`" + value + "`",
+                       range, meaning);
+  }
+  return out;
+}
 
 }  // namespace sigel::config

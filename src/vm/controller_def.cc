@@ -12,17 +12,16 @@ namespace sigel::vm {
 
 namespace {
 
-// one simulated hour per instruction is far beyond any sensible setting, and keeps sums in range
-constexpr double kMaxDurationSeconds = 3600.0;
+[[noreturn]] void Fail(std::string_view key, const std::string& message) {
+  throw InputError(ErrorSite::Key(std::string(key)), message);
+}
 
 void RequireDuration(std::string_view key, double seconds) {
   if (!std::isfinite(seconds) || seconds <= 0.0 || seconds > kMaxDurationSeconds) {
-    throw InputError(
-        fmt::format("controller.{} = {}: must be a duration in seconds in (0, {}]", key, seconds, kMaxDurationSeconds));
+    Fail(key, fmt::format("= {}: must be a duration in seconds in (0, {}]", seconds, kMaxDurationSeconds));
   }
   if (SecondsToTicks(seconds) < 1) {
-    throw InputError(
-        fmt::format("controller.{} = {}: shorter than the 1 ns resolution of simulated time", key, seconds));
+    Fail(key, fmt::format("= {}: shorter than the 1 ns resolution of simulated time", seconds));
   }
 }
 
@@ -51,14 +50,13 @@ double TicksToSeconds(Ticks ticks) { return static_cast<double>(ticks) / static_
 
 void Validate(const ControllerDef& def) {
   if (def.registers < 1 || def.registers > kMaxRegisters) {
-    throw InputError(fmt::format("controller.registers = {}: must be in 1..{}", def.registers, kMaxRegisters));
+    Fail("registers", fmt::format("= {}: must be in 1..{}", def.registers, kMaxRegisters));
   }
   if (def.register_bits < 1 || def.register_bits > kMaxRegisterBits) {
-    throw InputError(
-        fmt::format("controller.register_bits = {}: must be in 1..{}", def.register_bits, kMaxRegisterBits));
+    Fail("register_bits", fmt::format("= {}: must be in 1..{}", def.register_bits, kMaxRegisterBits));
   }
   if (def.max_delay_ms < 0 || def.max_delay_ms > 3'600'000) {
-    throw InputError(fmt::format("controller.max_delay_ms = {}: must be in 0..3600000", def.max_delay_ms));
+    Fail("max_delay_ms", fmt::format("= {}: must be in 0..3600000", def.max_delay_ms));
   }
   RequireDuration("instruction_time", def.instruction_time);
   RequireDuration("move_time", def.move_time);
@@ -67,7 +65,7 @@ void Validate(const ControllerDef& def) {
     if (d != 0.0) RequireDuration(fmt::format("durations.{}", Mnemonic(op)), d);
   }
   if (def.language.TotalWeight() == 0) {
-    throw InputError("controller.instructions: no instruction has a weight above 0, so no program can be built");
+    Fail("instructions", "no instruction has a weight above 0, so no program can be built");
   }
 }
 

@@ -45,7 +45,7 @@ check "missing program exits 1" test $? -eq 1
 check "missing program named" grep -q "missing.txt: program file not found" "$tmp/err.txt"
 "$sigel" vm run "$src/experiments/programs/oscillator.txt" --register-bits 17 2>"$tmp/err.txt"
 check "bad controller exits 1" test $? -eq 1
-check "bad controller names key" grep -q "controller.register_bits = 17" "$tmp/err.txt"
+check "bad controller names key" grep -q "command line: controller.register_bits: = 17: must be in 1..16" "$tmp/err.txt"
 
 # robots and evaluation
 "$sigel" robots >"$tmp/robots.txt"

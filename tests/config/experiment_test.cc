@@ -115,7 +115,7 @@ TEST(Experiment, UnknownKeysAreErrorsNamingKeyAndLine) {
 TEST(Experiment, BadValuesNameTheKey) {
   EXPECT_EQ(ErrorOf("runs = 0\n"), "exp.toml:1: runs: = 0: must be in 1..10000");
   EXPECT_EQ(ErrorOf("[controller]\nregister_bits = 17\n"),
-            "exp.toml:2: controller.register_bits: = 17: must be in 1..16");
+            "exp.toml:2: controller.register_bits: = 17: must be in 1..16 bits");
   EXPECT_EQ(ErrorOf("[robot]\nmodel = 3\n"), "exp.toml:2: robot.model: expected a string");
   EXPECT_EQ(ErrorOf("[simulation]\ntimestep = \"fast\"\n"), "exp.toml:2: simulation.timestep: expected a number");
   EXPECT_NE(ErrorOf("[simulation]\ntimestep = -1.0\n").find("simulation.timestep"), std::string::npos);
@@ -128,12 +128,12 @@ TEST(Experiment, BadValuesNameTheKey) {
   EXPECT_NE(ErrorOf("[robot]\nlock_joints = [1, 2]\n").find("robot.lock_joints: expected an array of strings"),
             std::string::npos);
   EXPECT_EQ(ErrorOf("[robot]\nsettle_time = -1\n"),
-            "exp.toml: robot.settle_time: = -1: must be in [0, 600] s (0 = no settling)");
+            "exp.toml:2: robot.settle_time: = -1: must be in [0, 600] s (0 = no settling)");
   EXPECT_EQ(ErrorOf("[robot]\nsettle_time = \"long\"\n"), "exp.toml:2: robot.settle_time: expected a number");
   EXPECT_EQ(ErrorOf("[robot]\nkeyframe = 1\n"), "exp.toml:2: robot.keyframe: expected a string");
   EXPECT_EQ(ErrorOf("[robot]\nadd_actuators = \"velocity\"\n"),
             "exp.toml:2: robot.add_actuators: \"velocity\" is unknown; one of torque, position");
-  EXPECT_NE(ErrorOf("name = \"x\"\nname = \"y\"\n").find("exp.toml: TOML syntax error"), std::string::npos);
+  EXPECT_EQ(ErrorOf("name = \"x\"\nname = \"y\"\n").rfind("exp.toml:2:1: TOML syntax error: name is defined twice", 0), 0u);
   EXPECT_NE(ErrorOf("[controller]\nmove_time = 0\n").find("controller.move_time"), std::string::npos);
 }
 

@@ -28,34 +28,46 @@ TEST(ControllerDef, DefaultsAreSigels) {
   EXPECT_EQ(ErrorOf(def), "");
 }
 
+// the field an error names; the experiment file adds "controller." and the line
+std::string KeyOf(const ControllerDef& def) {
+  try {
+    Validate(def);
+  } catch (const InputError& e) {
+    return e.key();
+  }
+  return "";
+}
+
 TEST(ControllerDef, BadValuesNameTheirKey) {
   ControllerDef def;
   def.register_bits = 17;
-  EXPECT_NE(ErrorOf(def).find("controller.register_bits = 17"), std::string::npos);
+  EXPECT_EQ(ErrorOf(def), "register_bits: = 17: must be in 1..16");
+  def.register_bits = 17;
+  EXPECT_EQ(KeyOf(def), "register_bits");
   def = {};
   def.register_bits = 0;
-  EXPECT_NE(ErrorOf(def).find("controller.register_bits"), std::string::npos);
+  EXPECT_EQ(KeyOf(def), "register_bits");
   def = {};
   def.registers = 0;
-  EXPECT_NE(ErrorOf(def).find("controller.registers"), std::string::npos);
+  EXPECT_EQ(KeyOf(def), "registers");
   def = {};
   def.registers = 33;
-  EXPECT_NE(ErrorOf(def).find("controller.registers"), std::string::npos);
+  EXPECT_EQ(KeyOf(def), "registers");
   def = {};
   def.max_delay_ms = -1;
-  EXPECT_NE(ErrorOf(def).find("controller.max_delay_ms"), std::string::npos);
+  EXPECT_EQ(KeyOf(def), "max_delay_ms");
   def = {};
   def.instruction_time = 0.0;
-  EXPECT_NE(ErrorOf(def).find("controller.instruction_time"), std::string::npos);
+  EXPECT_EQ(KeyOf(def), "instruction_time");
   def = {};
   def.move_time = -0.1;
-  EXPECT_NE(ErrorOf(def).find("controller.move_time"), std::string::npos);
+  EXPECT_EQ(KeyOf(def), "move_time");
   def = {};
   def.move_time = 1e-12;
   EXPECT_NE(ErrorOf(def).find("resolution"), std::string::npos);
   def = {};
   def.language = Language::Empty();
-  EXPECT_NE(ErrorOf(def).find("controller.instructions"), std::string::npos);
+  EXPECT_EQ(KeyOf(def), "instructions");
 }
 
 TEST(ControllerDef, TicksRoundToNanoseconds) {

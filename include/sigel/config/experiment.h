@@ -24,10 +24,6 @@ struct InitDef {
 
 // --- the experiment -----------------------------------------------------------
 
-// the largest seed: TOML integers are 64-bit signed, and toml11 reads a larger literal as
-// INT64_MAX, so that value is refused to tell an overflow from a seed stored exactly
-inline constexpr std::uint64_t kMaxSeed = 9'223'372'036'854'775'806ULL;
-
 struct Experiment {
   std::string name = "experiment";
   std::uint64_t seed = 1;
@@ -42,7 +38,8 @@ struct Experiment {
   InitDef init;
 };
 
-// parses TOML text; `source` names it in errors ("FILE:LINE: key: message")
+// parses TOML text; `source` names it in errors ("FILE:LINE: key: message"), which carry the
+// source, key, line and column as fields (InputError::site)
 Experiment ParseExperiment(const std::string& text, const std::string& source);
 
 // reads a file; relative robot and import paths are taken relative to the file's folder
@@ -55,7 +52,8 @@ std::string FormatExperiment(const Experiment& e);
 // keys sorted within a table; for showing experiments side by side
 std::vector<std::pair<std::string, std::string>> ExperimentParameters(const Experiment& e);
 
-// checks every value; throws InputError naming the key. Parse and Load call it.
+// checks every value (the key table's ranges, then the rules between keys); throws InputError
+// naming `source` and the key. Parse and Load call it.
 void Validate(const Experiment& e, const std::string& source);
 
 }  // namespace sigel::config

@@ -28,6 +28,8 @@ double TicksToSeconds(Ticks ticks);
 
 inline constexpr int kMaxRegisters = 32;
 inline constexpr int kMaxRegisterBits = 16;
+// the longest duration of one instruction: far beyond any sensible setting, and keeps sums in range
+inline constexpr double kMaxDurationSeconds = 3600.0;
 
 // whose semantics the machine follows where SIGEL 1.3 differs from sigel's own (docs/vm.md)
 enum class Compat : std::uint8_t { kNone, kSigel13 };
@@ -49,7 +51,7 @@ struct ControllerDef {
   Compat compat = Compat::kNone;
 };
 
-// throws InputError naming the offending key ("controller.register_bits = 17: ...")
+// throws InputError whose key is the offending field ("register_bits": "= 17: must be in 1..16")
 void Validate(const ControllerDef& def);
 
 // duration of one execution of `op`, DELAY's wait not included

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <type_traits>
@@ -338,6 +339,27 @@ Experiment ParseExperiment(const std::string& text, const std::string& source) {
     throw error.Within("", source, p.line, p.column);
   }
   return e;
+}
+
+int KeyLine(const std::string& text, const std::string& key) {
+  std::optional<TomlDocument> doc;
+  try {
+    doc = TomlDocument::Parse(text, "");
+  } catch (const InputError&) {
+    return 0;
+  }
+  // "a.b.c": the table path, then the key
+  TomlValue v = doc->root();
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = key.find('.', start);
+    const std::string part = key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    const auto index = v.is(TomlKind::kTable) ? v.find_index(part) : std::nullopt;
+    if (!index) return 0;
+    if (dot == std::string::npos) return v.key_position(*index).line;
+    v = v.value(*index);
+    start = dot + 1;
+  }
 }
 
 void Validate(const Experiment& e, const std::string& source) {

@@ -12,7 +12,6 @@
 #include <memory>
 #include <mutex>
 #include <optional>
-#include <regex>
 #include <set>
 #include <string>
 #include <string_view>
@@ -146,83 +145,14 @@ json Parents(const evo::Individual& ind) {
 
 // --- errors of the experiment parser as field and line --------------------------
 
-// the keys a field may name
-const std::set<std::string>& KnownFields() {
-  static const std::set<std::string> fields = [] {
-    std::set<std::string> f;
-    for (const config::KeyDoc& k : config::ExperimentKeys()) {
-      f.insert(k.section.empty() ? std::string(k.key) : fmt::format("{}.{}", k.section, k.key));
-    }
-    return f;
-  }();
-  return fields;
-}
-
-// the line of `field` ("section.key" or "section.sub.key") in TOML text, 0 if not found
-int FindKeyLine(const std::string& text, const std::string& field) {
-  const std::size_t dot = field.rfind('.');
-  const std::string table = dot == std::string::npos ? "" : field.substr(0, dot);
-  const std::string key = dot == std::string::npos ? field : field.substr(dot + 1);
-  std::string current;
-  int number = 0;
-  std::size_t start = 0;
-  const std::regex header(R"(^\s*\[\s*([A-Za-z0-9_.]+)\s*\]\s*(#.*)?$)");
-  const std::regex assignment("^\\s*\"?" + key + "\"?\\s*=");
-  while (start <= text.size()) {
-    std::size_t end = text.find('\n', start);
-    if (end == std::string::npos) end = text.size();
-    const std::string line = text.substr(start, end - start);
-    ++number;
-    std::smatch m;
-    if (std::regex_search(line, m, header)) {
-      current = m[1];
-    } else if (current == table && std::regex_search(line, assignment)) {
-      return number;
-    }
-    start = end + 1;
-  }
-  return 0;
-}
-
-// "SOURCE:LINE: key: message" / "SOURCE: key = v: message" -> 400 with field and line
-ApiError ExperimentError(const std::string& message, const std::string& source, const std::string& text) {
-  std::string rest = message;
-  int line = 0;
-  if (rest.rfind(source, 0) == 0) {
-    rest = rest.substr(source.size());
-    std::smatch m;
-    static const std::regex kLine(R"(^:(\d+):\s*)");
-    if (std::regex_search(rest, m, kLine)) {
-      line = std::stoi(m[1]);
-      rest = m.suffix();
-    } else if (!rest.empty() && rest[0] == ':') {
-      rest = rest.substr(1);
-    }
-  }
-  while (!rest.empty() && rest[0] == ' ') rest.erase(0, 1);
-  std::string field;
-  std::smatch m;
-  static const std::regex kKey(R"(^([A-Za-z_][A-Za-z0-9_.]*)( =|:))");
-  if (std::regex_search(rest, m, kKey)) {
-    const std::string key = m[1];
-    const bool weight = key.rfind("controller.instructions.", 0) == 0;
-    const bool unknown = m.suffix().str().find("unknown key") != std::string::npos;
-    if (KnownFields().count(key) != 0 || weight || unknown) field = key;
-  }
-  // toml11's syntax errors quote the line: " 3 | foo ="
-  if (line == 0 && field.empty()) {
-    static const std::regex kQuoted(R"(\n\s*(\d+)\s*\|)");
-    if (std::regex_search(message, m, kQuoted)) line = std::stoi(m[1]);
-  }
-  if (line == 0 && !field.empty()) line = FindKeyLine(text, field);
-  return ApiError(400, message, field, line);
-}
+// the error's own fields: no text is read back
+ApiError ExperimentError(const InputError& e) { return ApiError(400, e.what(), e.key(), e.line()); }
 
 config::Experiment ParseChecked(const std::string& text) {
   try {
     return config::ParseExperiment(text, "experiment");
   } catch (const InputError& e) {
-    throw ExperimentError(e.what(), "experiment", text);
+    throw ExperimentError(e);
   }
 }
 
@@ -263,13 +193,11 @@ std::vector<vm::Program> CheckedPrograms(const std::string& text, const vm::Cont
     try {
       vm::Decode(programs[i], controller);
     } catch (const InputError& e) {
-      std::smatch m;
       const std::string message = programs.size() > 1 ? fmt::format("program {}: {}", i + 1, e.what()) : e.what();
-      static const std::regex kLine(R"(program line (\d+))");
-      int line = 0;
-      if (programs.size() == 1 && std::regex_search(message, m, kLine)) {
-        line = InstructionLine(text, std::stoul(m[1]) - 1);
-      }
+      // Decode's line is the instruction's number; the text line is found by counting
+      const int line = programs.size() == 1 && e.line() > 0
+                           ? InstructionLine(text, static_cast<std::size_t>(e.line() - 1))
+                           : 0;
       throw ApiError(400, message, field, line);
     }
   }
@@ -734,14 +662,14 @@ json Check(const Catalog& catalog, const ApiRequest& r) {
   try {
     catalog.CheckReads(e);
   } catch (const ApiError& error) {
-    throw ApiError(error.status(), error.what(), error.field(), FindKeyLine(text, error.field()));
+    throw ApiError(error.status(), error.what(), error.field(), config::KeyLine(text, error.field()));
   }
   try {
     return {{"ok", true},
             {"summary", fmt::format("experiment \"{}\", {} run(s), robot {}, fitness {}", e.name, e.runs,
                                     RobotSummary(e), sim::FitnessName(e.fitness.function))}};
   } catch (const InputError& error) {
-    throw ApiError(400, error.what(), "robot.model", FindKeyLine(text, "robot.model"));
+    throw ApiError(400, error.what(), "robot.model", config::KeyLine(text, "robot.model"));
   }
 }
 

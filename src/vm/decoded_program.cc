@@ -93,8 +93,10 @@ DecodedProgram DecodeImpl(const Program& program, const ControllerDef& def, cons
       continue;
     }
     if (!def.language.Allows(ins.op)) {
-      throw InputError(
-          fmt::format("program line {}: {} is not allowed by the experiment's instructions", i + 1, Mnemonic(ins.op)));
+      ErrorSite site;
+      site.line = static_cast<int>(i + 1);  // the instruction's number: a front end finds its text line
+      throw InputError(site, fmt::format("program line {}: {} is not allowed by the experiment's instructions", i + 1,
+                                         Mnemonic(ins.op)));
     }
     ticks[i] = InstructionTicks(def, ins.op);
     if (kept_line[i]) decoded_index[i] = kept++;

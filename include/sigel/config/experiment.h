@@ -52,6 +52,9 @@ std::string FormatExperiment(const Experiment& e);
 // keys sorted within a table; for showing experiments side by side
 std::vector<std::pair<std::string, std::string>> ExperimentParameters(const Experiment& e);
 
+// the line of "section.key" in experiment text, 0 if it is not there or the text is not TOML
+int KeyLine(const std::string& text, const std::string& key);
+
 // checks every value (the key table's ranges, then the rules between keys); throws InputError
 // naming `source` and the key. Parse and Load call it.
 void Validate(const Experiment& e, const std::string& source);

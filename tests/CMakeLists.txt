@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(sigel_tests
   common/rng_test.cc
   common/header_hygiene_test.cc
+  common/text_file_test.cc
   vm/machine_test.cc
   vm/program_text_test.cc
   vm/program_binary_test.cc

@@ -14,8 +14,10 @@
 #include "apps/sigel/commands.h"
 #include "apps/sigel/subject.h"
 #include "sigel/common/error.h"
+#include "sigel/common/text_file.h"
 #include "sigel/config/experiment.h"
 #include "sigel/render/video_renderer.h"
+#include "sigel/render/video_writer.h"
 #include "sigel/sim/episode.h"
 #include "sigel/sim/robot.h"
 #include "sigel/vm/decoded_program.h"
@@ -28,7 +30,7 @@ namespace {
 
 struct RenderOptions {
   SubjectOptions subject;
-  double duration = 0.0;
+  std::optional<double> duration;
   std::string out;
   int width = 640;
   int height = 480;
@@ -50,9 +52,13 @@ void Render(const RenderOptions& o) {
   Subject subject = LoadSubject(o.subject, "render");
   config::Experiment& e = subject.experiment;
   if (out.empty()) out = (fs::path(o.subject.target) / "best.mp4").string();
-  // the stored fitness is comparable only over the episode it was measured on
-  if (o.duration > 0.0) {
-    e.simulation.duration = o.duration;
+  // before anything is simulated: never into a store's files, its links followed
+  render::FormatOfPath(out);
+  CheckOutputPath(out, "the video");
+  // the stored fitness is comparable only over the episode it was measured on; Validate
+  // refuses a duration out of range (0, -1 and nan included)
+  if (o.duration) {
+    e.simulation.duration = *o.duration;
     subject.stored_fitness.reset();
   }
   config::Validate(e, subject.source);

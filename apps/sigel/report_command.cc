@@ -331,13 +331,44 @@ struct ReportOptions {
   bool equal_evaluations = false;
 };
 
+// a folder given twice would be compared with itself
+void CheckDistinct(const std::vector<std::string>& dirs) {
+  std::vector<fs::path> seen;
+  for (const std::string& d : dirs) {
+    std::error_code error;
+    const fs::path real = fs::weakly_canonical(fs::absolute(d), error);
+    for (std::size_t i = 0; i < seen.size(); ++i) {
+      if (!error && seen[i] == real) {
+        throw InputError(
+            fmt::format("{}: is the output folder {} again; give each folder once (a folder compared with itself "
+                        "proves nothing)",
+                        d, dirs[i]));
+      }
+    }
+    seen.push_back(real);
+  }
+}
+
+// every file the report writes, checked before any is written
+void CheckOutputs(const std::string& html, const std::string& stem, std::size_t experiments) {
+  CheckOutputPath(html, "the report");
+  for (std::size_t e = 1; e <= experiments; ++e) CheckOutputPath(fmt::format("{}-{}.svg", stem, e), "a chart");
+  for (const char* suffix : {"-runs.csv", "-across-runs.csv"}) CheckOutputPath(stem + suffix, "the statistics");
+  if (experiments > 1) {
+    CheckOutputPath(stem + "-comparison.svg", "a chart");
+    CheckOutputPath(stem + "-tests.csv", "the statistics");
+  }
+}
+
 void Report(const ReportOptions& o) {
+  CheckDistinct(o.dirs);
+  const fs::path html_path(o.out);
+  const std::string stem = (html_path.parent_path() / html_path.stem()).string();
+  CheckOutputs(o.out, stem, o.dirs.size());
   std::vector<Loaded> all;
   for (const std::string& d : o.dirs) all.push_back(Load(d));
   const std::int64_t budget = Budget(all, o.evaluations, o.equal_evaluations);
   for (Loaded& l : all) Finish(l, budget);
-  const fs::path html_path(o.out);
-  const std::string stem = (html_path.parent_path() / html_path.stem()).string();
 
   std::string html =
       "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>sigel report</title><style>"

@@ -86,6 +86,7 @@ void Eval(const EvalOptions& o) {
     subject.stored_fitness.reset();
   }
   config::Validate(e, subject.source);
+  if (!o.trajectory.empty()) CheckOutputPath(o.trajectory, "the trajectory");
 
   const sim::Robot robot = sim::Robot::Load(e.robot, e.simulation.timestep);
   const vm::DecodedProgram decoded = vm::Decode(subject.program, e.controller);
@@ -193,6 +194,7 @@ void Convert(const ConvertOptions& o) {
                                    source == converted.sources.front() ? "the robot" : "a mesh of the robot"));
     }
   }
+  CheckOutputPath(o.out, "the MJCF file");
   // what MuJoCo makes of it, before anything is written
   sim::RobotDef def;
   def.model = o.rrb;

@@ -1,7 +1,9 @@
 // sigel vm: run, analyse and generate controller programs without any physics.
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -122,12 +124,24 @@ void AnalyseProgram(const AnalyseOptions& o) {
 }
 
 struct GenerateOptions {
-  std::uint64_t seed = 1;
+  std::string seed = "1";  // read here: CLI11 would wrap -1 round to 2^64 - 1
   std::size_t min_length = 100;
   std::size_t max_length = 1000;
   std::string language = "all";
   std::string binary_out;
 };
+
+// a seed is a whole number in 0..2^64 - 1, written in decimal digits only
+std::uint64_t ParseSeed(const std::string& text) {
+  std::uint64_t seed = 0;
+  const char* end = text.data() + text.size();
+  const auto [stop, error] = std::from_chars(text.data(), end, seed);
+  if (text.empty() || error != std::errc() || stop != end) {
+    throw InputError(
+        fmt::format("--seed {}: must be an integer in 0..{}", text, std::numeric_limits<std::uint64_t>::max()));
+  }
+  return seed;
+}
 
 void GenerateProgram(const GenerateOptions& o) {
   if (o.min_length > o.max_length) throw InputError("--min-length must not exceed --max-length");
@@ -136,13 +150,14 @@ void GenerateProgram(const GenerateOptions& o) {
                                  kMaxGeneratedLines));
   }
   const vm::Language language = o.language == "sigel" ? vm::Language::SigelWalking() : vm::Language::AllInstructions();
-  Rng rng(o.seed);
+  Rng rng(ParseSeed(o.seed));
   const vm::Program program = vm::RandomProgram(language, o.min_length, o.max_length, rng);
   if (o.binary_out.empty()) {
     fmt::print("{}", vm::FormatProgram(program));
     return;
   }
   const std::vector<std::uint8_t> bytes = vm::EncodeProgram(program);
+  CheckOutputPath(o.binary_out, "the program");
   WriteTextFile(o.binary_out, std::string(bytes.begin(), bytes.end()));
 }
 
@@ -172,7 +187,7 @@ void AddVmCommands(CLI::App& app) {
 
   auto generate = std::make_shared<GenerateOptions>();
   CLI::App* gen_cmd = vm_cmd->add_subcommand("generate", "print a random program");
-  gen_cmd->add_option("--seed", generate->seed, "random seed")->capture_default_str();
+  gen_cmd->add_option("--seed", generate->seed, "random seed, 0..18446744073709551615")->capture_default_str();
   gen_cmd->add_option("--min-length", generate->min_length, "fewest lines")->capture_default_str();
   gen_cmd->add_option("--max-length", generate->max_length, "most lines, at most 100000")->capture_default_str();
   gen_cmd->add_option("--language", generate->language, "all (weight 1000 each) or sigel (SIGEL's walking set)")

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <array>
 #include <cctype>
 #include <string>
 #include <string_view>
@@ -24,6 +26,18 @@ std::string ReplaceAll(std::string text, std::string_view from, std::string_view
     text.replace(at, from.size(), to);
   }
   return text;
+}
+
+// the headers of standard C (C99, C11, C17 and C23)
+constexpr std::array<std::string_view, 31> kStandardHeaders = {
+    "assert",    "complex", "ctype",  "errno", "fenv",   "float",       "inttypes", "iso646",
+    "limits",    "locale",  "math",   "setjmp", "signal", "stdalign",   "stdarg",   "stdatomic",
+    "stdbit",    "stdbool", "stdckdint", "stddef", "stdint", "stdio",   "stdlib",   "stdnoreturn",
+    "string",    "tgmath",  "threads", "time",  "uchar",  "wchar",       "wctype"};
+
+std::string Lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
 }
 
 std::string Upper(std::string s) {
@@ -86,6 +100,15 @@ void CheckCName(const std::string& name) {
   for (char c : name) ok = ok && (std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_');
   if (!ok) {
     throw InputError(fmt::format("C name \"{}\": use letters, digits and '_', not starting with a digit", name));
+  }
+  // NAME.h found before the system's would break every file that includes that header, the
+  // controller's own <stdint.h> first; lower case: some file systems ignore case
+  const std::string header = Lower(name);
+  if (std::find(kStandardHeaders.begin(), kStandardHeaders.end(), header) != kStandardHeaders.end()) {
+    throw InputError(fmt::format(
+        "C name \"{}\": its header {}.h would shadow the standard C header <{}.h> for every file compiled beside it; "
+        "choose another file name",
+        name, name, header));
   }
 }
 

@@ -22,6 +22,7 @@
 #include <fmt/format.h>
 
 #include "sigel/common/error.h"
+#include "sigel/common/text_file.h"
 #include "sigel/render/offscreen_context.h"
 
 extern char** environ;  // NOLINT: POSIX, for posix_spawn
@@ -116,8 +117,10 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, double 
     throw InputError(fmt::format("--width {} --height {}: an MP4 (H.264, yuv420p) needs even sides", width, height));
   }
   if (!(fps > 0.0 && fps <= 240.0)) throw InputError(fmt::format("--fps {}: must be in (0, 240]", fps));
-  const fs::path folder = fs::path(path).parent_path();
-  if (!folder.empty() && !fs::is_directory(folder)) {
+  CheckOutputPath(path, "the video");
+  target_ = ResolveOutputPath(path);
+  const fs::path folder = target_.parent_path();
+  if (!fs::is_directory(folder)) {
     throw InputError(fmt::format("--out {}: the folder {} does not exist", path, folder.string()));
   }
   const std::string ffmpeg = FindFfmpeg();
@@ -126,13 +129,27 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, double 
   const int log_fd = ::mkstemp(log.data());
   if (log_fd < 0) throw RenderError(fmt::format("cannot make a temporary file for ffmpeg: {}", std::strerror(errno)));
   log_ = log;
+  // ffmpeg writes a file of sigel's own, renamed over the target once complete, so a failed
+  // render leaves what was there; a constructor that throws runs no destructor: clean up here
+  const auto give_up = [this, log_fd] {
+    ::close(log_fd);
+    RemoveTemporary();
+    std::remove(log_.c_str());
+  };
+  try {
+    temporary_ = CreateTemporaryBeside(target_, path);
+  } catch (...) {
+    give_up();
+    throw;
+  }
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) {
-    ::close(log_fd);
-    throw RenderError(fmt::format("cannot make a pipe to ffmpeg: {}", std::strerror(errno)));
+    const int error = errno;
+    give_up();
+    throw RenderError(fmt::format("cannot make a pipe to ffmpeg: {}", std::strerror(error)));
   }
 
-  const std::vector<std::string> args = FfmpegArguments(ffmpeg, format_, width, height, fps, path);
+  const std::vector<std::string> args = FfmpegArguments(ffmpeg, format_, width, height, fps, temporary_.string());
   std::vector<char*> argv;
   for (const std::string& s : args) argv.push_back(const_cast<char*>(s.c_str()));
   argv.push_back(nullptr);
@@ -145,12 +162,12 @@ VideoWriter::VideoWriter(const std::string& path, int width, int height, double 
   const int spawned = ::posix_spawn(&pid, ffmpeg.c_str(), &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   ::close(fds[0]);
-  ::close(log_fd);
   if (spawned != 0) {
     ::close(fds[1]);
-    std::remove(log_.c_str());
+    give_up();
     throw RenderError(fmt::format("cannot start {}: {}", ffmpeg, std::strerror(spawned)));
   }
+  ::close(log_fd);
   pipe_ = fds[1];
   pid_ = pid;
 }
@@ -160,9 +177,16 @@ VideoWriter::~VideoWriter() {
     if (pipe_ >= 0) ::close(pipe_);
     ::kill(pid_, SIGKILL);
     Wait();
-    std::remove(path_.c_str());
   }
+  RemoveTemporary();
   if (!log_.empty()) std::remove(log_.c_str());
+}
+
+void VideoWriter::RemoveTemporary() {
+  if (temporary_.empty()) return;
+  std::error_code ignored;
+  fs::remove(temporary_, ignored);
+  temporary_.clear();
 }
 
 std::string VideoWriter::FfmpegMessage() const {
@@ -229,7 +253,7 @@ void VideoWriter::Write(std::span<const std::uint8_t> rgb) {
     ::close(pipe_);
     pipe_ = -1;
     const int status = Wait();
-    std::remove(path_.c_str());
+    RemoveTemporary();
     throw RenderError(fmt::format("ffmpeg stopped while writing {} (exit status {}, {}): {}", path_, status,
                                   std::strerror(error), FfmpegMessage()));
   }
@@ -242,13 +266,20 @@ void VideoWriter::Finish() {
   pipe_ = -1;
   const int status = Wait();
   if (status != 0) {
-    std::remove(path_.c_str());
+    RemoveTemporary();
     throw RenderError(fmt::format("ffmpeg could not write {} (exit status {}): {}", path_, status, FfmpegMessage()));
   }
   if (frames_ == 0) {
-    std::remove(path_.c_str());
+    RemoveTemporary();
     throw RenderError(path_ + ": no frame to write");
   }
+  std::error_code error;
+  fs::rename(temporary_, target_, error);
+  if (error) {
+    RemoveTemporary();
+    throw RenderError(fmt::format("{}: cannot write: {}", path_, error.message()));
+  }
+  temporary_.clear();
 }
 
 }  // namespace sigel::render

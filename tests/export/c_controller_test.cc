@@ -314,5 +314,20 @@ TEST(ExportedControllerFile, RefusesBadNamesAndDisallowedInstructions) {
   EXPECT_THROW(ExportC(vm::ParseProgram("MUL 1,2\n"), def), InputError);
 }
 
+TEST(ExportedControllerFile, RefusesNamesWhoseHeaderShadowsAStandardOne) {
+  // `--out stdint.c` wrote a stdint.h that the controller's own #include <stdint.h> then found
+  for (const char* name : {"stdint", "math", "String", "stdbool", "time", "assert", "stdatomic"}) {
+    try {
+      CheckCName(name);
+      ADD_FAILURE() << name << " passed";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("would shadow the standard C header"), std::string::npos) << e.what();
+    }
+  }
+  for (const char* name : {"stdint2", "walker", "mathematics", "sigel_controller"}) {
+    EXPECT_NO_THROW(CheckCName(name)) << name;
+  }
+}
+
 }  // namespace
 }  // namespace sigel::exporter

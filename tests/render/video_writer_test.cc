@@ -1,8 +1,11 @@
 #include "sigel/render/video_writer.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -81,18 +84,84 @@ TEST(VideoWriter, AFrameOfTheWrongSizeIsAnError) {
   EXPECT_THROW(writer.Write(Picture(16, 24, 0)), RenderError);
 }
 
-TEST(VideoWriter, FfmpegsOwnMessageExplainsItsFailure) {
-  // a folder where the file should go: ffmpeg cannot open it for writing
-  const std::string path = Temp("folder.mp4");
-  fs::create_directories(path);
-  const std::string message = ErrorOf([&] {
-    VideoWriter writer(path, 32, 24, 10.0);
-    for (int f = 0; f < 3; ++f) writer.Write(Picture(32, 24, f));
-    writer.Finish();
+// runs `f` with PATH holding only a fake ffmpeg that prints `message` and fails
+template <typename F>
+void WithFailingFfmpeg(const std::string& message, F&& f) {
+  const fs::path bin = fs::path(Temp("fake_bin"));
+  fs::create_directories(bin);
+  {
+    std::ofstream script(bin / "ffmpeg");
+    script << "#!/bin/sh\necho '" << message << "' >&2\nexit 1\n";
+  }
+  fs::permissions(bin / "ffmpeg", fs::perms::owner_all);
+  const std::string saved = std::getenv("PATH") != nullptr ? std::getenv("PATH") : "";
+  setenv("PATH", bin.c_str(), 1);
+  f();
+  setenv("PATH", saved.c_str(), 1);
+}
+
+std::string Contents(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// the files of a folder sigel did not make (its temporary files are gone)
+std::vector<std::string> Entries(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+TEST(VideoWriter, FfmpegsOwnMessageExplainsItsFailureAndTheOldFileStays) {
+  const fs::path dir = Temp("failing");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string path = (dir / "walk.mp4").string();
+  { std::ofstream(path) << "the user's old video"; }
+  std::string message;
+  WithFailingFfmpeg("fake ffmpeg: no encoder", [&] {
+    message = ErrorOf([&] {
+      VideoWriter writer(path, 32, 24, 10.0);
+      for (int f = 0; f < 50; ++f) writer.Write(Picture(32, 24, f));
+      writer.Finish();
+    });
   });
   EXPECT_NE(message.find("ffmpeg"), std::string::npos) << message;
   EXPECT_NE(message.find(path), std::string::npos) << message;
-  EXPECT_NE(message.find("Is a directory"), std::string::npos) << message;
+  EXPECT_NE(message.find("fake ffmpeg: no encoder"), std::string::npos) << message;
+  EXPECT_EQ(Contents(path), "the user's old video");
+  EXPECT_EQ(Entries(dir), std::vector<std::string>{"walk.mp4"});
+}
+
+TEST(VideoWriter, NeverWritesOverAFolderOrAStoresFileAndFollowsLinks) {
+  const fs::path dir = Temp("targets");
+  fs::remove_all(dir);
+  fs::create_directories(dir / "folder.mp4");
+  // a failed render once deleted a folder named as its output
+  const std::string folder = ErrorOf([&] { VideoWriter((dir / "folder.mp4").string(), 32, 24, 10.0); });
+  EXPECT_NE(folder.find("folder.mp4: is a directory; give a file name"), std::string::npos) << folder;
+  EXPECT_TRUE(fs::is_directory(dir / "folder.mp4"));
+
+  // best.mp4 -> sigel.db once destroyed the database
+  { std::ofstream(dir / "sigel.db") << "SQLite format 3" << '\0' << "the results"; }
+  fs::create_symlink("sigel.db", dir / "best.mp4");
+  const std::string link = ErrorOf([&] { VideoWriter((dir / "best.mp4").string(), 32, 24, 10.0); });
+  EXPECT_NE(link.find("best.mp4: links to " + (fs::canonical(dir) / "sigel.db").string() +
+                      ", a database or a store's file; sigel writes no output over it"),
+            std::string::npos)
+      << link;
+  EXPECT_EQ(Contents((dir / "sigel.db").string()).substr(16), "the results");
+
+  // a link to a video of the user's: the video is replaced, the link kept
+  { std::ofstream(dir / "real.gif") << "old"; }
+  fs::create_symlink("real.gif", dir / "linked.gif");
+  VideoWriter writer((dir / "linked.gif").string(), 32, 24, 10.0);
+  for (int f = 0; f < 3; ++f) writer.Write(Picture(32, 24, f));
+  writer.Finish();
+  EXPECT_TRUE(fs::is_symlink(dir / "linked.gif"));
+  EXPECT_EQ(Contents((dir / "real.gif").string()).substr(0, 3), "GIF");
+  EXPECT_EQ(Entries(dir), (std::vector<std::string>{"best.mp4", "folder.mp4", "linked.gif", "real.gif", "sigel.db"}));
 }
 
 TEST(VideoWriter, AnUnfinishedVideoLeavesNoFile) {
@@ -102,6 +171,9 @@ TEST(VideoWriter, AnUnfinishedVideoLeavesNoFile) {
     writer.Write(Picture(32, 24, 0));
   }
   EXPECT_FALSE(fs::exists(path));
+  for (const std::string& name : Entries(fs::path(path).parent_path())) {
+    EXPECT_FALSE(name.starts_with(".unfinished.mp4.")) << name << ": a temporary file was left";
+  }
 }
 
 TEST(VideoWriter, WithoutFfmpegOnThePathTheErrorSaysHowToInstallIt) {

@@ -53,7 +53,8 @@ struct CController {
   std::string source;  // includes NAME.h
 };
 
-// a C identifier (letters, digits, '_', not starting with a digit), else InputError
+// a C identifier (letters, digits, '_', not starting with a digit) whose header NAME.h shadows
+// no standard C header (stdint.h, math.h, ...; any case), else InputError
 void CheckCName(const std::string& name);
 
 // Throws InputError for a program the controller's language rejects (as Decode does) and for

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <span>
 #include <string>
 #include <string_view>
@@ -19,11 +20,12 @@ std::string FindFfmpeg();
 
 class VideoWriter {
  public:
-  // starts ffmpeg writing `path` (replaced if it exists); throws InputError for a size the
-  // format cannot take (odd sides for MP4) or a folder that does not exist, RenderError when
-  // ffmpeg cannot start. A PNG keeps the first frame written.
+  // starts ffmpeg writing a temporary file beside `path`, which Finish renames over it (links
+  // followed); throws InputError for a path CheckOutputPath refuses (a store's file, a
+  // directory), a size the format cannot take (odd sides for MP4) or a folder that does not
+  // exist, RenderError when ffmpeg cannot start. A PNG keeps the first frame written.
   VideoWriter(const std::string& path, int width, int height, double fps);
-  // an unfinished writer stops ffmpeg and removes the partial file
+  // an unfinished writer stops ffmpeg and removes its temporary file; the target is untouched
   ~VideoWriter();
   VideoWriter(const VideoWriter&) = delete;
   VideoWriter& operator=(const VideoWriter&) = delete;
@@ -33,7 +35,8 @@ class VideoWriter {
   // one picture: width x height x 3 bytes, RGB, rows from the top; throws RenderError (with
   // ffmpeg's own message) if ffmpeg has gone
   void Write(std::span<const std::uint8_t> rgb);
-  // closes the pipe and waits for ffmpeg; throws RenderError with its message if it failed
+  // closes the pipe, waits for ffmpeg and puts the file in place; throws RenderError with its
+  // message if it failed
   void Finish();
 
   int frames() const { return frames_; }
@@ -42,8 +45,11 @@ class VideoWriter {
   // ffmpeg's stderr, kept in a temporary file, for the error message
   std::string FfmpegMessage() const;
   int Wait();
+  void RemoveTemporary();
 
-  std::string path_;
+  std::string path_;                // as given, for messages
+  std::filesystem::path target_;    // where its links lead
+  std::filesystem::path temporary_;  // what ffmpeg writes; empty once renamed or removed
   VideoFormat format_;
   int width_;
   int height_;

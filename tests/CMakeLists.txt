@@ -14,6 +14,7 @@ add_executable(sigel_tests
   vm/machine_fuzz_test.cc
   vm/compat_test.cc
   sim/robot_test.cc
+  sim/model_check_test.cc
   sim/episode_test.cc
   sim/fitness_test.cc
   sim/shared_models_test.cc

@@ -27,8 +27,10 @@
 #include <fmt/ranges.h>
 
 #include "sigel/common/error.h"
+#include "sigel/common/text_file.h"
 #include "sigel/sim/mujoco_errors.h"
 #include "sigel/sim/rrb_mjcf.h"
+#include "src/sim/model_check.h"
 
 namespace sigel::sim {
 
@@ -427,6 +429,9 @@ PreparedModel PrepareModel(const std::string& path, const RobotDef& def, double 
   VirtualFiles files;
   ModelPtr m0;
   const bool rrb = IsRrbPath(path);
+  // what MuJoCo would open or silently replace, before it reads anything (a SIGEL robot is
+  // read by sigel itself)
+  if (!rrb) CheckModelSource(path);
   std::optional<UrdfEdit> urdf = !rrb && IsUrdf(path) ? EditUrdf(path) : std::nullopt;
   if (rrb) {
     // SIGEL 1.3's robot, assembled as MJCF with its meshes inline
@@ -437,6 +442,11 @@ PreparedModel PrepareModel(const std::string& path, const RobotDef& def, double 
     m0 = LoadXml(staged, path, files.vfs());
   } else if (urdf) {
     for (const auto& [name, file] : urdf->meshes) {
+      try {
+        CheckInputFile(file.string(), "mesh");
+      } catch (const InputError& error) {
+        throw InputError(fmt::format("{}: {}", path, error.what()));
+      }
       const std::optional<std::string> bytes = ReadBytes(file);
       if (!bytes) throw InputError(fmt::format("{}: cannot read mesh file {}", path, file.string()));
       files.Add(name, *bytes, path);
@@ -448,6 +458,7 @@ PreparedModel PrepareModel(const std::string& path, const RobotDef& def, double 
   } else {
     m0 = LoadXml(path, path, nullptr);
   }
+  CheckModelNumbers(*m0, path);
   if (m0->nbody < 2) throw InputError(fmt::format("{}: the model has no movable body", path));
   out.added_floor = !HasPlane(*m0);
   out.added_actuators = m0->nu == 0;
@@ -544,6 +555,7 @@ PreparedModel PrepareModel(const std::string& path, const RobotDef& def, double 
   const std::string staged = StagedName(path, ".sigel.xml");
   files.Add(staged, PrintXml(doc), path);
   ModelPtr prepared_model = LoadXml(staged, path, files.vfs());
+  CheckModelNumbers(*prepared_model, path);  // and what sigel added
   out.root = RobotRoot(*prepared_model, def.torso, path);
   out.model = prepared_model.release();
   return out;

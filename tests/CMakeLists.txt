@@ -4,6 +4,7 @@ include(GoogleTest)
 add_executable(sigel_tests
   common/rng_test.cc
   common/header_hygiene_test.cc
+  common/text_file_test.cc
   vm/machine_test.cc
   vm/program_text_test.cc
   vm/program_binary_test.cc
@@ -13,6 +14,7 @@ add_executable(sigel_tests
   vm/machine_fuzz_test.cc
   vm/compat_test.cc
   sim/robot_test.cc
+  sim/model_check_test.cc
   sim/episode_test.cc
   sim/fitness_test.cc
   sim/shared_models_test.cc

@@ -6,17 +6,21 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <functional>
+#include <iterator>
 #include <optional>
 #include <span>
 #include <string>
 #include <string_view>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include <fmt/format.h>
@@ -33,18 +37,18 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* kSchema = R"SQL(
-CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL, checksum INTEGER);
 CREATE TABLE experiment (
   id INTEGER PRIMARY KEY CHECK (id = 1),
-  name TEXT NOT NULL, source_path TEXT NOT NULL, given TEXT NOT NULL, resolved TEXT NOT NULL);
+  name TEXT NOT NULL, source_path TEXT NOT NULL, given TEXT NOT NULL, resolved TEXT NOT NULL, checksum INTEGER);
 CREATE TABLE runs (
   run INTEGER PRIMARY KEY, seed INTEGER NOT NULL, generations INTEGER NOT NULL,
   generation INTEGER NOT NULL DEFAULT -1, finished INTEGER NOT NULL DEFAULT 0,
-  best_fitness REAL, digest TEXT);
+  best_fitness REAL, digest TEXT, checksum INTEGER);
 CREATE TABLE generations (
   run INTEGER NOT NULL, generation INTEGER NOT NULL, best REAL, mean REAL, worst REAL,
   evaluations INTEGER, simulated_steps INTEGER, wall_seconds REAL, busy_seconds REAL,
-  cache_hits INTEGER NOT NULL DEFAULT 0, PRIMARY KEY (run, generation));
+  cache_hits INTEGER NOT NULL DEFAULT 0, checksum INTEGER, PRIMARY KEY (run, generation));
 CREATE TABLE individuals (
   run INTEGER NOT NULL, id INTEGER NOT NULL, generation INTEGER NOT NULL, origin TEXT NOT NULL,
   parent1 INTEGER NOT NULL, parent2 INTEGER NOT NULL, fitness REAL NOT NULL, evaluated INTEGER NOT NULL,
@@ -69,12 +73,22 @@ void BeforeWrite(const char* what) {
   std::raise(SIGKILL);
 }
 
+// a new database is built under this name beside DIR/sigel.db and renamed once complete
+constexpr const char* kBuildingSuffix = ".new";
+
 // SQLite's failure as an InputError naming the database; a full disk or a read-only one says
-// what to do, since what is stored is intact (the failed generation is rolled back)
+// what to do, since what is stored is intact (the failed generation is rolled back). A database
+// still being built holds nothing to resume: the run starts again.
 InputError DatabaseError(sqlite3* db, const std::string& path, const std::string& text) {
   const std::string dir = fs::path(path).parent_path().string();
   switch (sqlite3_errcode(db)) {
     case SQLITE_FULL:
+      if (path.ends_with(kBuildingSuffix)) {
+        return InputError(fmt::format(
+            "{}: the disk is full ({}); nothing was stored yet: free some space, then start again with sigel run "
+            "EXPERIMENT --out {}",
+            path, text, dir));
+      }
       return InputError(
           fmt::format("{}: the disk is full ({}); what is stored is intact: free some space, then sigel resume {}",
                       path, text, dir));
@@ -85,12 +99,16 @@ InputError DatabaseError(sqlite3* db, const std::string& path, const std::string
   }
 }
 
+// one field of a row as SQLite stores it (the decision tables hold no blobs)
+using Field = std::variant<std::nullptr_t, std::int64_t, double, std::string>;
+
 // a prepared statement; every failure becomes an InputError naming the database
 class Statement {
  public:
   Statement(sqlite3* db, const std::string& path, const char* sql) : db_(db), path_(path), sql_(sql) {
     if (sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr) != SQLITE_OK) Fail();
   }
+  Statement(sqlite3* db, const std::string& path, const std::string& sql) : Statement(db, path, sql.c_str()) {}
   Statement(const Statement&) = delete;
   Statement& operator=(const Statement&) = delete;
   ~Statement() { sqlite3_finalize(stmt_); }
@@ -106,6 +124,18 @@ class Statement {
   }
   Statement& Bind(int i, const std::string& v) {
     Check(sqlite3_bind_text(stmt_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
+    return *this;
+  }
+  Statement& Bind(int i, const Field& f) {
+    if (const auto* v = std::get_if<std::int64_t>(&f)) return Bind(i, *v);
+    if (const auto* v = std::get_if<double>(&f)) return Bind(i, *v);
+    if (const auto* v = std::get_if<std::string>(&f)) return Bind(i, *v);
+    Check(sqlite3_bind_null(stmt_, i));
+    return *this;
+  }
+  // the fields as parameters 1..n
+  Statement& BindRow(const std::vector<Field>& fields) {
+    for (std::size_t i = 0; i < fields.size(); ++i) Bind(static_cast<int>(i) + 1, fields[i]);
     return *this;
   }
   Statement& BindBlob(int i, const void* data, std::size_t size) {
@@ -131,6 +161,7 @@ class Statement {
   }
   std::int64_t Int(int col) const { return sqlite3_column_int64(stmt_, col); }
   bool Null(int col) const { return sqlite3_column_type(stmt_, col) == SQLITE_NULL; }
+  int Type(int col) const { return sqlite3_column_type(stmt_, col); }
   double Real(int col) const { return sqlite3_column_double(stmt_, col); }
   std::string Text(int col) const {
     const auto* p = sqlite3_column_text(stmt_, col);
@@ -225,6 +256,89 @@ std::int64_t CheckpointChecksum(int run, int generation, std::span<const std::ui
       .value();
 }
 
+// A decision row's checksum (schema 2): FNV-1a 64 over each field's SQLite type code and value,
+// so that a flipped bit anywhere in the row, or a field read back as another type, is an error
+// naming the row instead of a run silently finished, a wrong best or a wrong digest.
+std::int64_t FieldsChecksum(const std::vector<Field>& fields) {
+  RowHash h;
+  for (const Field& f : fields) {
+    if (const auto* v = std::get_if<std::int64_t>(&f)) {
+      h.Add(std::int64_t{SQLITE_INTEGER}).Add(*v);
+    } else if (const auto* d = std::get_if<double>(&f); d != nullptr && !std::isnan(*d)) {
+      h.Add(std::int64_t{SQLITE_FLOAT}).Add(*d);
+    } else if (const auto* t = std::get_if<std::string>(&f)) {
+      h.Add(std::int64_t{SQLITE_TEXT}).Add(std::string_view(*t));
+    } else {
+      h.Add(std::int64_t{SQLITE_NULL});  // SQLite stores a NaN as NULL
+    }
+  }
+  return h.value();
+}
+
+// columns 0..n-1 of the current row as stored (a blob where text belongs reads as its bytes)
+std::vector<Field> ReadFields(const Statement& q, int n) {
+  std::vector<Field> fields;
+  for (int c = 0; c < n; ++c) {
+    switch (q.Type(c)) {
+      case SQLITE_INTEGER:
+        fields.emplace_back(q.Int(c));
+        break;
+      case SQLITE_FLOAT:
+        fields.emplace_back(q.Real(c));
+        break;
+      case SQLITE_NULL:
+        fields.emplace_back(nullptr);
+        break;
+      default:
+        fields.emplace_back(q.Text(c));
+    }
+  }
+  return fields;
+}
+
+// a table whose rows drive decisions (resume, status, report), with its fields in checksum order
+struct DecisionTable {
+  const char* name;
+  const char* fields;
+  int count;
+};
+constexpr DecisionTable kMetaTable{"meta", "key, value", 2};
+constexpr DecisionTable kExperimentTable{"experiment", "id, name, source_path, given, resolved", 5};
+constexpr DecisionTable kRunsTable{"runs", "run, seed, generations, generation, finished, best_fitness, digest", 7};
+constexpr DecisionTable kGenerationsTable{
+    "generations",
+    "run, generation, best, mean, worst, evaluations, simulated_steps, wall_seconds, busy_seconds, cache_hits", 10};
+// a database from before cache_hits (schema 1, read-only) reads 0 for it
+constexpr const char* kGenerationFieldsWithoutCacheHits =
+    "run, generation, best, mean, worst, evaluations, simulated_steps, wall_seconds, busy_seconds, 0";
+
+InputError Damaged(const std::string& path, const std::string& row) {
+  return InputError(
+      fmt::format("{}: {} is damaged (checksum mismatch); restore the database from a copy", path, row));
+}
+
+// a decision row read as its fields, then its checksum. `strict` (schema 2): a row without one is
+// damaged too; otherwise (schema 1, opened read-only) the column reads NULL and the row is unverified.
+void VerifyRow(const Statement& q, int n, bool strict, const std::string& path,
+               const std::function<std::string()>& row) {
+  if (q.Null(n) && !strict) return;
+  if (q.Null(n) || q.Int(n) != FieldsChecksum(ReadFields(q, n))) throw Damaged(path, row());
+}
+
+// "?, " for each of n parameters
+std::string Placeholders(int n) {
+  std::string out;
+  for (int i = 0; i < n; ++i) out += "?, ";
+  return out;
+}
+
+// a new decision row with its checksum
+void InsertRow(sqlite3* db, const std::string& path, const DecisionTable& t, const std::vector<Field>& fields) {
+  Statement q(db, path,
+              fmt::format("INSERT INTO {} ({}, checksum) VALUES ({}?)", t.name, t.fields, Placeholders(t.count)));
+  q.BindRow(fields).Bind(t.count + 1, FieldsChecksum(fields)).Run();
+}
+
 std::vector<std::uint8_t> EncodeIds(const evo::Population& population) {
   std::vector<std::uint8_t> out(population.size() * 8);
   for (std::size_t i = 0; i < population.size(); ++i) {
@@ -284,6 +398,7 @@ struct Store::Lock {
 Store::Store(Store&& other) noexcept
     : db_(std::exchange(other.db_, nullptr)),
       path_(std::move(other.path_)),
+      version_(other.version_),
       has_cache_hits_(other.has_cache_hits_),
       has_checksums_(other.has_checksums_),
       saved_(other.saved_),
@@ -294,6 +409,7 @@ Store& Store::operator=(Store&& other) noexcept {
     sqlite3_close(db_);
     db_ = std::exchange(other.db_, nullptr);
     path_ = std::move(other.path_);
+    version_ = other.version_;
     has_cache_hits_ = other.has_cache_hits_;
     has_checksums_ = other.has_checksums_;
     saved_ = other.saved_;
@@ -318,7 +434,7 @@ Store Store::Create(const std::string& dir, const ExperimentRecord& experiment, 
     for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(s.path_ + suffix);
   }
   // built under a temporary name and renamed: the folder holds a complete database or none
-  const std::string tmp = s.path_ + ".new";
+  const std::string tmp = s.path_ + kBuildingSuffix;
   for (const char* suffix : {"", "-wal", "-shm", "-journal"}) fs::remove(tmp + suffix);
   {
     sqlite3* db = nullptr;
@@ -331,18 +447,17 @@ Store Store::Create(const std::string& dir, const ExperimentRecord& experiment, 
     builder.path_ = tmp;
     Exec(db, tmp, "BEGIN");
     Exec(db, tmp, kSchema);
-    Statement meta(db, tmp, "INSERT INTO meta (key, value) VALUES (?, ?)");
-    meta.Bind(1, std::string("schema_version")).Bind(2, std::to_string(kSchemaVersion)).Run();
-    meta.Bind(1, std::string("written_by")).Bind(2, VersionLine()).Run();
-    Statement e(db, tmp, "INSERT INTO experiment (id, name, source_path, given, resolved) VALUES (1, ?, ?, ?, ?)");
-    e.Bind(1, experiment.name)
-        .Bind(2, experiment.source_path)
-        .Bind(3, experiment.given)
-        .Bind(4, experiment.resolved)
-        .Run();
-    Statement r(db, tmp, "INSERT INTO runs (run, seed, generations) VALUES (?, ?, ?)");
+    for (const auto& [key, value] :
+         {std::pair<std::string, std::string>{"schema_version", std::to_string(kSchemaVersion)},
+          {"written_by", VersionLine()}}) {
+      InsertRow(db, tmp, kMetaTable, {key, value});
+    }
+    InsertRow(db, tmp, kExperimentTable,
+              {std::int64_t{1}, experiment.name, experiment.source_path, experiment.given, experiment.resolved});
     for (const RunRecord& run : runs) {
-      r.Bind(1, run.run).Bind(2, static_cast<std::int64_t>(run.seed)).Bind(3, run.generations).Run();
+      InsertRow(db, tmp, kRunsTable,
+                {std::int64_t{run.run}, static_cast<std::int64_t>(run.seed), std::int64_t{run.generations},
+                 std::int64_t{-1}, std::int64_t{0}, nullptr, nullptr});
     }
     Exec(db, tmp, "COMMIT");
   }
@@ -354,10 +469,186 @@ Store Store::Create(const std::string& dir, const ExperimentRecord& experiment, 
   return s;
 }
 
+namespace {
+
+bool HasColumn(sqlite3* db, const std::string& path, const char* table, const char* column) {
+  Statement q(db, path,
+              fmt::format("SELECT COUNT(*) FROM pragma_table_info('{}') WHERE name = '{}'", table, column));
+  return q.Step() && q.Int(0) > 0;
+}
+
+// How a reader opens the database: read-only, as a URI. A WAL database needs its -shm file, which
+// SQLite creates beside it where the folder can be written. Where it cannot (read-only media, a
+// folder of another user), a database whose write-ahead log is empty or gone holds everything in
+// its file and is read as immutable; a log with content needs its -shm, and without one the
+// file alone would be an older state, so that is refused.
+std::string ReaderUri(const std::string& path) {
+  const std::string dir = fs::path(path).parent_path().string();
+  bool immutable = false;
+  if (::access(dir.empty() ? "." : dir.c_str(), W_OK) != 0) {
+    std::error_code error;
+    const std::uintmax_t wal = fs::file_size(path + "-wal", error);
+    immutable = error || wal == 0;
+    if (!immutable && !fs::exists(path + "-shm")) {
+      throw InputError(fmt::format(
+          "{}-wal: holds results not yet copied into {}, and its -shm file is missing in a folder that cannot be "
+          "written; copy the folder to writable storage to read it",
+          path, path));
+    }
+  }
+  std::string uri = "file://";
+  for (const char c : fs::absolute(path).string()) {
+    const auto u = static_cast<unsigned char>(c);
+    if (std::isalnum(u) != 0 || std::strchr("/-._~", c) != nullptr) {
+      uri += c;
+    } else {
+      uri += fmt::format("%{:02X}", u);
+    }
+  }
+  return uri + (immutable ? "?mode=ro&immutable=1" : "?mode=ro");
+}
+
+// the schema version, its row verified where meta has checksums; the first read also tells a
+// database from any other file
+int ReadSchemaVersion(sqlite3* db, const std::string& path) {
+  bool checksums = false;
+  std::vector<Field> row;
+  std::optional<std::int64_t> checksum;
+  try {
+    checksums = HasColumn(db, path, "meta", "checksum");
+    Statement q(db, path,
+                fmt::format("SELECT key, value, {} FROM meta WHERE key = 'schema_version'",
+                            checksums ? "checksum" : "NULL"));
+    if (q.Step()) {
+      row = ReadFields(q, 2);
+      if (!q.Null(2)) checksum = q.Int(2);
+    }
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{}: not a readable sigel database ({})", path,
+                                 std::string(e.what()).substr(path.size() + 2)));
+  }
+  if (row.empty()) throw InputError(fmt::format("{}: not a sigel database (no schema version)", path));
+  if (checksums && checksum != FieldsChecksum(row)) throw Damaged(path, "meta row schema_version");
+  const std::string* text = std::get_if<std::string>(&row[1]);
+  const int v = text != nullptr ? std::atoi(text->c_str()) : 0;
+  if (v > kSchemaVersion) {
+    throw InputError(fmt::format("{}: schema version {} is newer than this sigel reads ({}); use a newer sigel", path,
+                                 v, kSchemaVersion));
+  }
+  if (v < 1) {
+    throw InputError(fmt::format("{}: schema version {} is older than this sigel reads (1 to {})", path,
+                                 text != nullptr ? *text : "?", kSchemaVersion));
+  }
+  if (v >= 2 && !checksums) {
+    throw InputError(fmt::format(
+        "{}: meta row schema_version is damaged (version {} without checksums); restore the database from a copy",
+        path, v));
+  }
+  return v;
+}
+
+// SQLite's own check of every page; a writer runs it before writing anything
+void QuickCheck(sqlite3* db, const std::string& path) {
+  // it answers with rows: "ok", or one per problem found
+  Statement check(db, path, "PRAGMA quick_check");
+  const std::string verdict = check.Step() ? check.Text(0) : "no answer";
+  if (verdict != "ok") {
+    throw InputError(fmt::format("{}: the database is damaged ({}); restore it from a copy", path, verdict));
+  }
+}
+
+// the checksums of every row of `t` that has none yet, from its fields as stored
+void FillChecksums(sqlite3* db, const std::string& path, const DecisionTable& t) {
+  std::vector<std::pair<std::int64_t, std::int64_t>> sums;  // rowid, checksum
+  {
+    Statement q(db, path, fmt::format("SELECT {}, rowid FROM {} WHERE checksum IS NULL", t.fields, t.name));
+    while (q.Step()) sums.emplace_back(q.Int(t.count), FieldsChecksum(ReadFields(q, t.count)));
+  }
+  Statement u(db, path, fmt::format("UPDATE {} SET checksum = ? WHERE rowid = ?", t.name));
+  for (const auto& [rowid, sum] : sums) u.Bind(1, sum).Bind(2, rowid).Run();
+}
+
+// the same for individuals and checkpoints, by their own checksums; `sum` reads a row
+void FillChecksums(sqlite3* db, const std::string& path, const char* select, const char* update,
+                   const std::function<std::int64_t(const Statement&)>& sum) {
+  std::vector<std::pair<std::int64_t, std::int64_t>> sums;  // rowid, checksum
+  {
+    Statement q(db, path, select);
+    while (q.Step()) sums.emplace_back(q.Int(0), sum(q));
+  }
+  Statement u(db, path, update);
+  for (const auto& [rowid, s] : sums) u.Bind(1, s).Bind(2, rowid).Run();
+}
+
+// schema 1 to 2: checksums on the decision rows, and on every individual and checkpoint written
+// before they had them (so that from here on a row without one is damage)
+void AddChecksums(sqlite3* db, const std::string& path) {
+  // columns schema 1 gained during its life: an old database may lack them
+  if (!HasColumn(db, path, "generations", "cache_hits")) {
+    Exec(db, path, "ALTER TABLE generations ADD COLUMN cache_hits INTEGER NOT NULL DEFAULT 0");
+  }
+  for (const char* table : {"individuals", "checkpoints"}) {
+    if (!HasColumn(db, path, table, "checksum")) {
+      Exec(db, path, fmt::format("ALTER TABLE {} ADD COLUMN checksum INTEGER", table).c_str());
+    }
+  }
+  for (const DecisionTable& t : {kMetaTable, kExperimentTable, kRunsTable, kGenerationsTable}) {
+    Exec(db, path, fmt::format("ALTER TABLE {} ADD COLUMN checksum INTEGER", t.name).c_str());
+    FillChecksums(db, path, t);
+  }
+  FillChecksums(db, path,
+                "SELECT rowid, run, id, generation, origin, parent1, parent2, fitness, evaluated, program FROM "
+                "individuals WHERE checksum IS NULL",
+                "UPDATE individuals SET checksum = ? WHERE rowid = ?", [](const Statement& q) {
+                  return IndividualChecksum(static_cast<int>(q.Int(1)), static_cast<std::uint64_t>(q.Int(2)),
+                                            static_cast<int>(q.Int(3)), q.Text(4),
+                                            static_cast<std::uint64_t>(q.Int(5)),
+                                            static_cast<std::uint64_t>(q.Int(6)), q.Real(7), q.Int(8) != 0,
+                                            q.Blob(9));
+                });
+  FillChecksums(db, path,
+                "SELECT rowid, run, generation, master, next_id, slots FROM checkpoints WHERE checksum IS NULL",
+                "UPDATE checkpoints SET checksum = ? WHERE rowid = ?", [](const Statement& q) {
+                  return CheckpointChecksum(static_cast<int>(q.Int(1)), static_cast<int>(q.Int(2)), q.Blob(3),
+                                            static_cast<std::uint64_t>(q.Int(4)), q.Blob(5));
+                });
+}
+
+// The schema's history: each step brings a database of version `to` - 1 to `to`, in order, each
+// in one transaction with the new version number, so a writer killed midway leaves the old one.
+struct Migration {
+  int to;
+  void (*apply)(sqlite3* db, const std::string& path);
+};
+constexpr Migration kMigrations[] = {{2, AddChecksums}};
+static_assert(static_cast<int>(std::size(kMigrations)) == kSchemaVersion - 1,
+              "a migration for every schema version after 1");
+
+int Migrate(sqlite3* db, const std::string& path, int version) {
+  for (const Migration& m : kMigrations) {
+    if (m.to <= version) continue;
+    Exec(db, path, "BEGIN IMMEDIATE");
+    try {
+      m.apply(db, path);
+      const std::vector<Field> row = {std::string("schema_version"), std::to_string(m.to)};
+      Statement q(db, path, "UPDATE meta SET value = ?, checksum = ? WHERE key = 'schema_version'");
+      q.Bind(1, row[1]).Bind(2, FieldsChecksum(row)).Run();
+      Exec(db, path, "COMMIT");
+    } catch (...) {
+      sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
+      throw;
+    }
+    version = m.to;
+  }
+  return version;
+}
+
+}  // namespace
+
 Store Store::Open(const std::string& dir, bool write) {
   Store s;
   s.path_ = DbPath(dir);
-  if (!fs::is_regular_file(s.path_) && fs::exists(s.path_ + ".new")) {
+  if (!fs::is_regular_file(s.path_) && fs::exists(s.path_ + kBuildingSuffix)) {
     throw InputError(
         fmt::format("{}: holds no finished database: sigel run was stopped while creating it, before anything was "
                     "computed; start it again with sigel run EXPERIMENT --out {}",
@@ -367,103 +658,126 @@ Store Store::Open(const std::string& dir, bool write) {
     throw InputError(fmt::format("{}: no sigel database here (not an output folder of sigel run)", dir));
   }
   if (write) s.lock_ = std::make_unique<Lock>(dir);
-  const int flags = write ? SQLITE_OPEN_READWRITE : SQLITE_OPEN_READONLY;
-  if (sqlite3_open_v2(s.path_.c_str(), &s.db_, flags, nullptr) != SQLITE_OK) {
+  const int rc = write ? sqlite3_open_v2(s.path_.c_str(), &s.db_, SQLITE_OPEN_READWRITE, nullptr)
+                       : sqlite3_open_v2(ReaderUri(s.path_).c_str(), &s.db_, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI,
+                                         nullptr);
+  if (rc != SQLITE_OK) {
     throw InputError(fmt::format("{}: cannot open the database: {}", s.path_, sqlite3_errmsg(s.db_)));
   }
   sqlite3_busy_timeout(s.db_, 5000);
-  // the first read tells a database from any other file
-  std::string version;
-  try {
-    Statement q(s.db_, s.path_, "SELECT value FROM meta WHERE key = 'schema_version'");
-    if (q.Step()) version = q.Text(0);
-  } catch (const InputError& e) {
-    throw InputError(fmt::format("{}: not a readable sigel database ({})", s.path_,
-                                 std::string(e.what()).substr(s.path_.size() + 2)));
+  s.version_ = ReadSchemaVersion(s.db_, s.path_);
+  QuickCheck(s.db_, s.path_);  // before anything is written
+  if (write) {
+    if (sqlite3_db_readonly(s.db_, "main") == 1) {
+      throw InputError(
+          fmt::format("{}: cannot write: the database file is read-only; a writer needs a writable database", s.path_));
+    }
+    Exec(s.db_, s.path_, "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL;");
+    s.version_ = Migrate(s.db_, s.path_, s.version_);
   }
-  if (version.empty()) throw InputError(fmt::format("{}: not a sigel database (no schema version)", s.path_));
-  const int v = std::atoi(version.c_str());
-  if (v > kSchemaVersion) {
-    throw InputError(fmt::format("{}: schema version {} is newer than this sigel reads ({}); use a newer sigel",
-                                 s.path_, version, kSchemaVersion));
-  }
-  if (v < kSchemaVersion) {
-    throw InputError(
-        fmt::format("{}: schema version {} is older than this sigel reads ({})", s.path_, version, kSchemaVersion));
-  }
-  if (write) Exec(s.db_, s.path_, "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL;");
-  // cache_hits came later within schema version 1: a writer adds it, a reader reads 0
-  {
-    Statement q(s.db_, s.path_, "SELECT COUNT(*) FROM pragma_table_info('generations') WHERE name = 'cache_hits'");
-    s.has_cache_hits_ = q.Step() && q.Int(0) > 0;
-  }
-  if (!s.has_cache_hits_ && write) {
-    Exec(s.db_, s.path_, "ALTER TABLE generations ADD COLUMN cache_hits INTEGER NOT NULL DEFAULT 0");
-    s.has_cache_hits_ = true;
-  }
-  // so did the rows' checksums: older rows have none (NULL) and are read unverified
-  {
-    Statement q(s.db_, s.path_, "SELECT COUNT(*) FROM pragma_table_info('checkpoints') WHERE name = 'checksum'");
-    s.has_checksums_ = q.Step() && q.Int(0) > 0;
-  }
-  if (!s.has_checksums_ && write) {
-    Exec(s.db_, s.path_,
-         "ALTER TABLE individuals ADD COLUMN checksum INTEGER; ALTER TABLE checkpoints ADD COLUMN checksum INTEGER");
-    s.has_checksums_ = true;
-  }
-  // quick_check answers with rows: "ok", or one per problem found
-  Statement check(s.db_, s.path_, "PRAGMA quick_check");
-  const std::string verdict = check.Step() ? check.Text(0) : "no answer";
-  if (verdict != "ok") {
-    throw InputError(fmt::format("{}: the database is damaged ({}); restore it from a copy", s.path_, verdict));
-  }
+  s.has_cache_hits_ = HasColumn(s.db_, s.path_, "generations", "cache_hits");
+  s.has_checksums_ = HasColumn(s.db_, s.path_, "checkpoints", "checksum");
+  // every meta row, so that a damaged key is found too (a lookup by key would just miss it)
+  Statement meta(s.db_, s.path_, fmt::format("SELECT key, value, {} FROM meta", s.ChecksumColumn()));
+  while (meta.Step()) VerifyRow(meta, 2, s.checksummed(), s.path_, [&] { return "meta row " + meta.Text(0); });
   return s;
 }
 
 ExperimentRecord Store::Experiment() const {
-  Statement q(db_, path_, "SELECT name, source_path, given, resolved FROM experiment WHERE id = 1");
+  Statement q(db_, path_, fmt::format("SELECT {}, {} FROM experiment WHERE id = 1", kExperimentTable.fields,
+                                      ChecksumColumn()));
   if (!q.Step()) throw InputError(fmt::format("{}: the database holds no experiment", path_));
-  return {q.Text(0), q.Text(1), q.Text(2), q.Text(3)};
+  VerifyRow(q, kExperimentTable.count, checksummed(), path_, [] { return std::string("experiment row"); });
+  return {q.Text(1), q.Text(2), q.Text(3), q.Text(4)};
 }
 
 std::optional<std::string> Store::Meta(const std::string& key) const {
-  Statement q(db_, path_, "SELECT value FROM meta WHERE key = ?");
+  Statement q(db_, path_, fmt::format("SELECT key, value, {} FROM meta WHERE key = ?", ChecksumColumn()));
   q.Bind(1, key);
   if (!q.Step()) return std::nullopt;
-  return q.Text(0);
+  VerifyRow(q, kMetaTable.count, checksummed(), path_, [&] { return "meta row " + key; });
+  return q.Text(1);
 }
 
 void Store::SetMeta(const std::string& key, const std::string& value) {
-  Statement q(db_, path_, "INSERT INTO meta (key, value) VALUES (?, ?) ON CONFLICT (key) DO UPDATE SET value = ?");
-  q.Bind(1, key).Bind(2, value).Bind(3, value).Run();
+  const std::int64_t checksum = FieldsChecksum({key, value});
+  Statement q(db_, path_,
+              "INSERT INTO meta (key, value, checksum) VALUES (?, ?, ?) ON CONFLICT (key) DO UPDATE SET value = ?, "
+              "checksum = ?");
+  q.Bind(1, key).Bind(2, value).Bind(3, checksum).Bind(4, value).Bind(5, checksum).Run();
+}
+
+namespace {
+
+RunRecord RunFromRow(const Statement& q) {
+  RunRecord r;
+  r.run = static_cast<int>(q.Int(0));
+  r.seed = static_cast<std::uint64_t>(q.Int(1));
+  r.generations = static_cast<int>(q.Int(2));
+  r.generation = static_cast<int>(q.Int(3));
+  r.finished = q.Int(4) != 0;
+  r.best_fitness = q.Real(5);
+  r.digest = q.Text(6);
+  return r;
+}
+
+evo::GenerationStats StatsFromRow(const Statement& q) {
+  evo::GenerationStats s;
+  s.generation = static_cast<int>(q.Int(1));
+  s.best = q.Real(2);
+  s.mean = q.Real(3);
+  s.worst = q.Real(4);
+  s.evaluations = q.Int(5);
+  s.simulated_steps = q.Int(6);
+  s.wall_seconds = q.Real(7);
+  s.busy_seconds = q.Real(8);
+  s.cache_hits = q.Int(9);
+  return s;
+}
+
+std::string RunRow(const Statement& q) { return fmt::format("runs row {}", q.Int(0)); }
+std::string GenerationRow(const Statement& q) {
+  return fmt::format("generations row of run {}, generation {}", q.Int(0), q.Int(1));
+}
+
+}  // namespace
+
+std::string Store::GenerationsQuery(const char* where) const {
+  return fmt::format("SELECT {}, {} FROM generations {} ORDER BY run, generation",
+                     has_cache_hits_ ? kGenerationsTable.fields : kGenerationFieldsWithoutCacheHits,
+                     ChecksumColumn(), where);
 }
 
 std::vector<RunRecord> Store::Runs() const {
   std::vector<RunRecord> runs;
-  const std::string sql = fmt::format(
-      "SELECT run, seed, generations, generation, finished, best_fitness, digest, "
-      "(SELECT COALESCE(SUM(evaluations), 0) FROM generations g WHERE g.run = runs.run), "
-      "(SELECT COALESCE(SUM({}), 0) FROM generations g WHERE g.run = runs.run) FROM runs ORDER BY run",
-      has_cache_hits_ ? "cache_hits" : "0");
-  Statement q(db_, path_, sql.c_str());
-  while (q.Step()) {
-    runs.push_back({static_cast<int>(q.Int(0)), static_cast<std::uint64_t>(q.Int(1)), static_cast<int>(q.Int(2)),
-                    static_cast<int>(q.Int(3)), q.Int(4) != 0, q.Real(5), q.Text(6), q.Int(7), q.Int(8)});
+  {
+    Statement q(db_, path_, fmt::format("SELECT {}, {} FROM runs ORDER BY run", kRunsTable.fields, ChecksumColumn()));
+    while (q.Step()) {
+      VerifyRow(q, kRunsTable.count, checksummed(), path_, [&] { return RunRow(q); });
+      runs.push_back(RunFromRow(q));
+    }
+  }
+  // evaluations and cache hits summed over the runs' verified generation rows
+  Statement g(db_, path_, GenerationsQuery(""));
+  std::size_t i = 0;
+  while (g.Step()) {
+    VerifyRow(g, kGenerationsTable.count, checksummed(), path_, [&] { return GenerationRow(g); });
+    const int run = static_cast<int>(g.Int(0));
+    while (i < runs.size() && runs[i].run < run) ++i;  // both in run order
+    if (i == runs.size() || runs[i].run != run) continue;
+    runs[i].evaluations += g.Int(5);
+    runs[i].cache_hits += g.Int(9);
   }
   return runs;
 }
 
 std::vector<evo::GenerationStats> Store::Stats(int run) const {
   std::vector<evo::GenerationStats> out;
-  const std::string sql = fmt::format(
-      "SELECT generation, best, mean, worst, evaluations, {}, simulated_steps, wall_seconds, busy_seconds "
-      "FROM generations WHERE run = ? ORDER BY generation",
-      has_cache_hits_ ? "cache_hits" : "0");
-  Statement q(db_, path_, sql.c_str());
+  Statement q(db_, path_, GenerationsQuery("WHERE run = ?"));
   q.Bind(1, run);
   while (q.Step()) {
-    out.push_back({static_cast<int>(q.Int(0)), q.Real(1), q.Real(2), q.Real(3), q.Int(4), q.Int(5), q.Int(6), q.Real(7),
-                   q.Real(8)});
+    VerifyRow(q, kGenerationsTable.count, checksummed(), path_, [&] { return GenerationRow(q); });
+    out.push_back(StatsFromRow(q));
   }
   return out;
 }
@@ -478,9 +792,9 @@ std::string IndividualColumns(bool checksums, bool program = true) {
 }
 
 // individual `id` of `run` from a row of IndividualColumns (starting at column `c`), its
-// checksum verified when the row has one and the program was read
+// checksum verified when the program was read and the row has one (`strict`: it must)
 evo::Individual ReadIndividual(const Statement& q, int c, int run, std::uint64_t id, const std::string& path,
-                               bool program = true) {
+                               bool strict, bool program = true) {
   evo::Individual x;
   x.id = id;
   x.generation = static_cast<int>(q.Int(c));
@@ -491,9 +805,10 @@ evo::Individual ReadIndividual(const Statement& q, int c, int run, std::uint64_t
   x.fitness = q.Real(c + 4);
   x.evaluated = q.Int(c + 5) != 0;
   const std::vector<std::uint8_t> bytes = q.Blob(c + 6);
-  if (program && !q.Null(c + 7) &&
-      q.Int(c + 7) !=
-          IndividualChecksum(run, id, x.generation, origin, x.parent1, x.parent2, x.fitness, x.evaluated, bytes)) {
+  if (program && (strict || !q.Null(c + 7)) &&
+      (q.Null(c + 7) ||
+       q.Int(c + 7) !=
+           IndividualChecksum(run, id, x.generation, origin, x.parent1, x.parent2, x.fitness, x.evaluated, bytes))) {
     throw InputError(fmt::format(
         "{}: damaged row: run {}, generation {}, individual {} does not match its checksum; restore the database "
         "from a copy",
@@ -504,8 +819,8 @@ evo::Individual ReadIndividual(const Statement& q, int c, int run, std::uint64_t
 }
 
 // the individuals a checkpoint's slot list names, in slot order
-evo::Population ReadSlots(sqlite3* db, const std::string& path, bool checksums, int run, int generation,
-                          const std::vector<std::uint8_t>& slots) {
+evo::Population ReadSlots(sqlite3* db, const std::string& path, bool checksums, bool strict, int run,
+                          int generation, const std::vector<std::uint8_t>& slots) {
   if (slots.size() % 8 != 0) {
     throw InputError(fmt::format("{}: corrupt checkpoint of run {} generation {}", path, run, generation));
   }
@@ -521,7 +836,7 @@ evo::Population ReadSlots(sqlite3* db, const std::string& path, bool checksums, 
       throw InputError(
           fmt::format("{}: generation {} of run {} names missing individual {}", path, generation, run, id));
     }
-    population.push_back(ReadIndividual(ind, 0, run, id, path));
+    population.push_back(ReadIndividual(ind, 0, run, id, path, strict));
     ind.Reset();
   }
   return population;
@@ -535,7 +850,9 @@ std::vector<evo::Individual> Store::Individuals(int run) const {
       fmt::format("SELECT id, {} FROM individuals WHERE run = ? ORDER BY id", IndividualColumns(has_checksums_));
   Statement q(db_, path_, sql.c_str());
   q.Bind(1, run);
-  while (q.Step()) out.push_back(ReadIndividual(q, 1, run, static_cast<std::uint64_t>(q.Int(0)), path_));
+  while (q.Step()) {
+    out.push_back(ReadIndividual(q, 1, run, static_cast<std::uint64_t>(q.Int(0)), path_, checksummed()));
+  }
   return out;
 }
 
@@ -545,7 +862,7 @@ std::optional<evo::Individual> Store::FindIndividual(int run, std::uint64_t id, 
   Statement q(db_, path_, sql.c_str());
   q.Bind(1, run).Bind(2, static_cast<std::int64_t>(id));
   if (!q.Step()) return std::nullopt;
-  return ReadIndividual(q, 0, run, id, path_, program);
+  return ReadIndividual(q, 0, run, id, path_, checksummed(), program);
 }
 
 std::optional<evo::EvolutionState> Store::LatestCheckpoint(int run) const {
@@ -564,13 +881,14 @@ std::optional<evo::EvolutionState> Store::LatestCheckpoint(int run) const {
   std::memcpy(state.master.data(), master.data(), master.size());
   state.next_id = static_cast<std::uint64_t>(q.Int(2));
   const std::vector<std::uint8_t> slots = q.Blob(3);
-  if (!q.Null(4) && q.Int(4) != CheckpointChecksum(run, state.generation, master, state.next_id, slots)) {
+  if ((checksummed() || !q.Null(4)) &&
+      (q.Null(4) || q.Int(4) != CheckpointChecksum(run, state.generation, master, state.next_id, slots))) {
     throw InputError(
         fmt::format("{}: damaged row: the checkpoint of run {}, generation {} does not match its checksum; restore the "
                     "database from a copy",
                     path_, run, state.generation));
   }
-  state.population = ReadSlots(db_, path_, has_checksums_, run, state.generation, slots);
+  state.population = ReadSlots(db_, path_, has_checksums_, checksummed(), run, state.generation, slots);
   return state;
 }
 
@@ -587,14 +905,35 @@ evo::Population Store::PopulationAt(int run, int generation) const {
   c.Bind(1, run).Bind(2, generation);
   if (!c.Step()) throw InputError(fmt::format("{}: run {} has no generation {}", path_, run, generation));
   const std::vector<std::uint8_t> slots = c.Blob(0);
-  if (!c.Null(3) &&
-      c.Int(3) != CheckpointChecksum(run, generation, c.Blob(1), static_cast<std::uint64_t>(c.Int(2)), slots)) {
+  if ((checksummed() || !c.Null(3)) &&
+      (c.Null(3) ||
+       c.Int(3) != CheckpointChecksum(run, generation, c.Blob(1), static_cast<std::uint64_t>(c.Int(2)), slots))) {
     throw InputError(
         fmt::format("{}: damaged row: the checkpoint of run {}, generation {} does not match its checksum; restore the "
                     "database from a copy",
                     path_, run, generation));
   }
-  return ReadSlots(db_, path_, has_checksums_, run, generation, slots);
+  return ReadSlots(db_, path_, has_checksums_, checksummed(), run, generation, slots);
+}
+
+// the run's row after a generation, read (and verified) first for the fields that stay
+void Store::UpdateRun(int run, int generation, bool finished, double best_fitness, const std::string& digest) {
+  std::vector<Field> fields;
+  {
+    Statement q(db_, path_, fmt::format("SELECT {}, checksum FROM runs WHERE run = ?", kRunsTable.fields));
+    q.Bind(1, run);
+    if (!q.Step()) throw InputError(fmt::format("{}: holds no run {}", path_, run));
+    VerifyRow(q, kRunsTable.count, true, path_, [&] { return RunRow(q); });
+    fields = ReadFields(q, kRunsTable.count);
+  }
+  fields[3] = std::int64_t{generation};
+  fields[4] = std::int64_t{finished ? 1 : 0};
+  fields[5] = best_fitness;
+  fields[6] = digest;
+  Statement u(db_, path_,
+              "UPDATE runs SET generation = ?, finished = ?, best_fitness = ?, digest = ?, checksum = ? WHERE run = ?");
+  u.Bind(1, fields[3]).Bind(2, fields[4]).Bind(3, fields[5]).Bind(4, fields[6]).Bind(5, FieldsChecksum(fields));
+  u.Bind(6, run).Run();
 }
 
 void Store::SaveGeneration(int run, const evo::GenerationStats& s, const std::vector<evo::Individual>& created,
@@ -602,12 +941,9 @@ void Store::SaveGeneration(int run, const evo::GenerationStats& s, const std::ve
                            bool finished) {
   Exec(db_, path_, "BEGIN IMMEDIATE");
   try {
-    Statement g(db_, path_,
-                "INSERT INTO generations (run, generation, best, mean, worst, evaluations, simulated_steps, "
-                "wall_seconds, busy_seconds, cache_hits) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-    g.Bind(1, run).Bind(2, s.generation).Bind(3, s.best).Bind(4, s.mean).Bind(5, s.worst);
-    g.Bind(6, s.evaluations).Bind(7, s.simulated_steps).Bind(8, s.wall_seconds).Bind(9, s.busy_seconds);
-    g.Bind(10, s.cache_hits).Run();
+    InsertRow(db_, path_, kGenerationsTable,
+              {std::int64_t{run}, std::int64_t{s.generation}, s.best, s.mean, s.worst, s.evaluations,
+               s.simulated_steps, s.wall_seconds, s.busy_seconds, s.cache_hits});
     Statement ind(
         db_, path_,
         "INSERT INTO individuals (run, id, generation, origin, parent1, parent2, fitness, evaluated, program, "
@@ -632,8 +968,7 @@ void Store::SaveGeneration(int run, const evo::GenerationStats& s, const std::ve
     c.Bind(1, run).Bind(2, state.generation).BindBlob(3, master.data(), master.size());
     c.Bind(4, static_cast<std::int64_t>(state.next_id)).BindBlob(5, slots.data(), slots.size());
     c.Bind(6, CheckpointChecksum(run, state.generation, master, state.next_id, slots)).Run();
-    Statement r(db_, path_, "UPDATE runs SET generation = ?, finished = ?, best_fitness = ?, digest = ? WHERE run = ?");
-    r.Bind(1, state.generation).Bind(2, finished ? 1 : 0).Bind(3, best.fitness).Bind(4, digest).Bind(5, run).Run();
+    UpdateRun(run, state.generation, finished, best.fitness, digest);
     Exec(db_, path_, "COMMIT");
   } catch (...) {
     sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);

@@ -5,12 +5,14 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "sigel/common/error.h"
+#include "sigel/common/hash.h"
 #include "sigel/common/rng.h"
 #include "sigel/vm/program_generator.h"
 
@@ -163,6 +165,37 @@ std::string Error(const std::function<void()>& f) {
   return "";
 }
 
+// a database as a sigel of schema 1 left it: no checksums on the decision rows; `before_row_checksums`:
+// none on individuals and checkpoints either, `before_cache`: no cache_hits column
+void MakeSchema1(const std::string& db, bool before_row_checksums = false, bool before_cache = false) {
+  std::string sql;
+  for (const char* table : {"meta", "experiment", "runs", "generations"}) {
+    sql += std::string("ALTER TABLE ") + table + " DROP COLUMN checksum; ";
+  }
+  sql += "UPDATE meta SET value = '1' WHERE key = 'schema_version'; ";
+  if (before_row_checksums) sql += "UPDATE individuals SET checksum = NULL; UPDATE checkpoints SET checksum = NULL; ";
+  if (before_cache) sql += "ALTER TABLE generations DROP COLUMN cache_hits; ";
+  ExecSql(db, sql);
+}
+
+// a row's checksum as docs/store.md defines it for the decision tables: FNV-1a 64 over each
+// field's SQLite type code (8 bytes, little-endian) and value (integers and doubles as 8 bytes
+// little-endian, text as its length in 8 bytes and its bytes)
+std::int64_t DocumentedChecksum(const std::vector<std::string>& texts) {
+  std::uint64_t h = kFnvOffset;
+  const auto word = [&h](std::uint64_t v) {
+    std::uint8_t b[8];
+    for (int k = 0; k < 8; ++k) b[k] = static_cast<std::uint8_t>(v >> (8 * k));
+    h = Fnv1a64(b, h);
+  };
+  for (const std::string& t : texts) {
+    word(SQLITE_TEXT);
+    word(t.size());
+    h = Fnv1a64(t, h);
+  }
+  return static_cast<std::int64_t>(h);
+}
+
 // a row changed behind sigel's back (a flipped bit, a hand edit) no longer matches its checksum
 TEST_F(StoreTest, ADamagedProgramOrCheckpointRowIsAnErrorNamingIt) {
   {
@@ -194,9 +227,134 @@ TEST_F(StoreTest, ADamagedProgramOrCheckpointRowIsAnErrorNamingIt) {
               Store::Open(dir_, false).PopulationAt(0, 0);
             }).find("damaged row: the checkpoint of run 0, generation 0 does not match its checksum"),
             std::string::npos);
+  // from schema 2 on every row has a checksum: one without is damaged
+  ExecSql(db, "UPDATE checkpoints SET checksum = NULL WHERE run = 0 AND generation = 1");
+  EXPECT_NE(Error([&] {
+              Store::Open(dir_, false).PopulationAt(0, 1);
+            }).find("damaged row: the checkpoint of run 0, generation 1 does not match its checksum"),
+            std::string::npos);
+  ExecSql(db, "UPDATE individuals SET checksum = NULL WHERE run = 0 AND id = 21");
+  EXPECT_NE(Error([&] {
+              Store::Open(dir_, false).FindIndividual(0, 21);
+            }).find("damaged row: run 0, generation 2, individual 21 does not match its checksum"),
+            std::string::npos);
   // rows of a database from before the checksums are read unverified
-  ExecSql(db, "UPDATE individuals SET checksum = NULL; UPDATE checkpoints SET checksum = NULL");
+  MakeSchema1(db, true);
   EXPECT_EQ(Error([&] { Store::Open(dir_, false).PopulationAt(0, 0); }), "");
+}
+
+// the rows that drive decisions (resume, status, report) carry checksums too: a run marked
+// finished, a changed statistic, experiment or note is an error naming the table and the row
+TEST_F(StoreTest, ADamagedDecisionRowIsAnErrorNamingTableAndRow) {
+  {
+    Store store = Store::Create(dir_, Experiment(), Runs(), false);
+    for (int g = 0; g < 3; ++g) Save(store, 0, State(g, static_cast<std::uint64_t>(g)));
+    store.SetMeta("model_hash", "0123456789abcdef");
+  }
+  const std::string db = dir_ + "/sigel.db";
+  const std::string copy = dir_ + "/intact.db";
+  fs::copy_file(db, copy);
+  const auto restore = [&] { fs::copy_file(copy, db, fs::copy_options::overwrite_existing); };
+  const auto expect = [&](const std::string& sql, const std::function<void()>& read, const std::string& row) {
+    restore();
+    ExecSql(db, sql);
+    const std::string error = Error(read);
+    EXPECT_NE(error.find(db + ": " + row + " is damaged (checksum mismatch); restore the database from a copy"),
+              std::string::npos)
+        << sql << ": " << error;
+  };
+  const auto runs = [&] { Store::Open(dir_, false).Runs(); };
+  expect("UPDATE runs SET finished = 1 WHERE run = 0", runs, "runs row 0");
+  expect("UPDATE runs SET digest = 'x' || substr(digest, 2) WHERE run = 0", runs, "runs row 0");
+  expect("UPDATE runs SET best_fitness = 2.5 WHERE run = 1", runs, "runs row 1");
+  expect("UPDATE generations SET evaluations = 7 WHERE run = 0 AND generation = 1", runs,
+         "generations row of run 0, generation 1");
+  expect("UPDATE generations SET best = best + 1e-12 WHERE run = 0 AND generation = 2",
+         [&] { Store::Open(dir_, false).Stats(0); }, "generations row of run 0, generation 2");
+  expect("UPDATE generations SET wall_seconds = NULL WHERE run = 0 AND generation = 0", runs,
+         "generations row of run 0, generation 0");
+  expect("UPDATE experiment SET resolved = replace(resolved, 'runs = 2', 'runs = 3')",
+         [&] { Store::Open(dir_, false).Experiment(); }, "experiment row");
+  expect("UPDATE meta SET value = 'fedcba9876543210' WHERE key = 'model_hash'", [&] { Store::Open(dir_, false); },
+         "meta row model_hash");
+  // a damaged key would only make a lookup miss: every meta row is verified at opening
+  expect("UPDATE meta SET key = 'model_hasi' WHERE key = 'model_hash'", [&] { Store::Open(dir_, true); },
+         "meta row model_hasi");
+  // a writer verifies the run's row before it writes the next generation over it
+  restore();
+  ExecSql(db, "UPDATE runs SET generation = 7 WHERE run = 0");
+  Store writer = Store::Open(dir_, true);
+  EXPECT_NE(Error([&] { Save(writer, 0, State(3, 3)); }).find("runs row 0 is damaged"), std::string::npos);
+  EXPECT_EQ(writer.Stats(0).size(), 3u);  // the generation was not stored
+}
+
+std::int64_t Count(const std::string& db, const std::string& sql) {
+  sqlite3* h = nullptr;
+  sqlite3_stmt* q = nullptr;
+  EXPECT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
+  EXPECT_EQ(sqlite3_prepare_v2(h, sql.c_str(), -1, &q, nullptr), SQLITE_OK) << sqlite3_errmsg(h);
+  const std::int64_t n = sqlite3_step(q) == SQLITE_ROW ? sqlite3_column_int64(q, 0) : -1;
+  sqlite3_finalize(q);
+  sqlite3_close(h);
+  return n;
+}
+
+// a database of schema 1 reads as it is; a writer migrates it at opening, filling every checksum
+TEST_F(StoreTest, ASchema1DatabaseIsReadAndAWriterMigratesIt) {
+  {
+    Store store = Store::Create(dir_, Experiment(), Runs(), false);
+    for (int g = 0; g < 3; ++g) Save(store, 0, State(g, static_cast<std::uint64_t>(g)));
+  }
+  const std::string db = dir_ + "/sigel.db";
+  MakeSchema1(db, true);
+  {
+    const Store reader = Store::Open(dir_, false);
+    EXPECT_EQ(reader.Meta("schema_version"), "1");
+    EXPECT_EQ(reader.Runs()[0].generation, 2);
+    EXPECT_EQ(reader.Runs()[0].evaluations, 18);
+    ExpectSame(reader.PopulationAt(0, 1), State(1, 1).population);
+  }
+  EXPECT_EQ(Count(db, "SELECT COUNT(*) FROM pragma_table_info('runs') WHERE name = 'checksum'"), 0);
+  {
+    Store writer = Store::Open(dir_, true);
+    EXPECT_EQ(writer.Meta("schema_version"), "2");
+    Save(writer, 0, State(3, 3));
+  }
+  for (const char* table : {"meta", "experiment", "runs", "generations", "individuals", "checkpoints"}) {
+    EXPECT_EQ(Count(db, std::string("SELECT COUNT(*) FROM ") + table + " WHERE checksum IS NULL"), 0) << table;
+  }
+  const Store migrated = Store::Open(dir_, false);
+  EXPECT_EQ(migrated.Runs()[0].generation, 3);
+  EXPECT_EQ(migrated.Runs()[0].evaluations, 24);
+  ExpectSame(migrated.PopulationAt(0, 1), State(1, 1).population);
+  ExecSql(db, "UPDATE runs SET finished = 1 WHERE run = 1");
+  EXPECT_NE(Error([&] { Store::Open(dir_, false).Runs(); }).find("runs row 1 is damaged"), std::string::npos);
+}
+
+std::string Bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// SQLite's quick check runs before a writer writes anything: a damaged page changes nothing
+TEST_F(StoreTest, AWriterRefusesADamagedDatabaseBeforeWriting) {
+  {
+    Store store = Store::Create(dir_, Experiment(), Runs(), false);
+    for (int g = 0; g < 5; ++g) Save(store, 0, State(g, static_cast<std::uint64_t>(g)));
+  }
+  const std::string db = dir_ + "/sigel.db";
+  MakeSchema1(db);  // a writer would migrate this one at once
+  {
+    std::fstream f(db, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(fs::file_size(db) / 2));
+    const std::string junk(3000, '\x5a');
+    f.write(junk.data(), static_cast<std::streamsize>(junk.size()));
+  }
+  const std::string before = Bytes(db);
+  const std::string error = Error([&] { Store::Open(dir_, true); });
+  EXPECT_NE(error.find(db + ": the database is damaged ("), std::string::npos) << error;
+  EXPECT_EQ(Bytes(db), before);
+  EXPECT_FALSE(fs::exists(db + "-wal") && fs::file_size(db + "-wal") > 0);
 }
 
 // every kCheckpointEvery generations the log is copied into the database file: a lost -wal loses
@@ -218,12 +376,10 @@ TEST_F(StoreTest, TheDatabaseFileAloneHoldsAllButTheLastFewGenerations) {
   fs::remove_all(copy);
 }
 
+// as another sigel would write it: with the row's checksum
 void SetSchemaVersion(const std::string& db, const std::string& version) {
-  sqlite3* h = nullptr;
-  ASSERT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
-  const std::string sql = "UPDATE meta SET value = '" + version + "' WHERE key = 'schema_version'";
-  ASSERT_EQ(sqlite3_exec(h, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
-  sqlite3_close(h);
+  ExecSql(db, "UPDATE meta SET value = '" + version + "', checksum = " +
+                  std::to_string(DocumentedChecksum({"schema_version", version})) + " WHERE key = 'schema_version'");
 }
 
 std::string OpenError(const std::string& dir) {
@@ -238,11 +394,18 @@ std::string OpenError(const std::string& dir) {
 TEST_F(StoreTest, OtherSchemaVersionsAreRejectedClearly) {
   { Store::Create(dir_, Experiment(), Runs(), false); }
   const std::string db = dir_ + "/sigel.db";
-  SetSchemaVersion(db, "2");
-  EXPECT_NE(OpenError(dir_).find("schema version 2 is newer than this sigel reads (1)"), std::string::npos);
+  SetSchemaVersion(db, "3");
+  EXPECT_NE(OpenError(dir_).find("schema version 3 is newer than this sigel reads (2)"), std::string::npos)
+      << OpenError(dir_);
   SetSchemaVersion(db, "0");
-  EXPECT_NE(OpenError(dir_).find("schema version 0 is older than this sigel reads (1)"), std::string::npos);
-  SetSchemaVersion(db, "1");
+  EXPECT_NE(OpenError(dir_).find("schema version 0 is older than this sigel reads (1 to 2)"), std::string::npos)
+      << OpenError(dir_);
+  // a version changed without its checksum is damage, not another version
+  ExecSql(db, "UPDATE meta SET value = '3' WHERE key = 'schema_version'");
+  EXPECT_NE(OpenError(dir_).find("sigel.db: meta row schema_version is damaged (checksum mismatch)"),
+            std::string::npos)
+      << OpenError(dir_);
+  SetSchemaVersion(db, "2");
   EXPECT_EQ(OpenError(dir_), "");
 }
 
@@ -257,12 +420,7 @@ TEST_F(StoreTest, CountsEvaluationsAndCacheHitsPerRunAndReadsDatabasesFromBefore
     EXPECT_EQ(store.Individuals(0).size(), 18u);
   }
   // a database written before the column existed
-  {
-    sqlite3* h = nullptr;
-    ASSERT_EQ(sqlite3_open((dir_ + "/sigel.db").c_str(), &h), SQLITE_OK);
-    ASSERT_EQ(sqlite3_exec(h, "ALTER TABLE generations DROP COLUMN cache_hits", nullptr, nullptr, nullptr), SQLITE_OK);
-    sqlite3_close(h);
-  }
+  MakeSchema1(dir_ + "/sigel.db", false, true);
   {
     const Store reader = Store::Open(dir_, false);
     EXPECT_EQ(reader.Runs()[0].evaluations, 18);

@@ -2,8 +2,10 @@
 // experiment as given and as resolved, the runs, per-generation statistics, every individual
 // ever made with its parents, and a checkpoint per generation (slots + master stream state).
 // Each generation is one transaction, so a killed process loses at most the generation it was
-// in; every stored program and checkpoint carries a checksum that reading verifies. A writer locks
-// the folder and DIR/sigel.lock, so two processes never write one database. Schema: docs/store.md.
+// in; every row carries a checksum that reading verifies, so damage is an error naming the row. A
+// writer locks the folder and DIR/sigel.lock, so two processes never write one database, and
+// upgrades an older schema at opening; a reader opens read-only, so read-only media read.
+// Schema: docs/store.md.
 #pragma once
 
 #include <cstdint>
@@ -20,7 +22,8 @@ struct sqlite3;
 
 namespace sigel::store {
 
-inline constexpr int kSchemaVersion = 1;
+// 2: checksums on the meta, experiment, runs and generations rows (a writer migrates version 1)
+inline constexpr int kSchemaVersion = 2;
 // the write-ahead log is copied into the database file after every this many saved generations
 inline constexpr int kCheckpointEvery = 5;
 
@@ -49,8 +52,10 @@ class Store {
   // `replace`; takes the lock
   static Store Create(const std::string& dir, const ExperimentRecord& experiment, const std::vector<RunRecord>& runs,
                       bool replace);
-  // an existing database; `write` takes the lock. Throws InputError for a missing, corrupt,
-  // truncated or foreign file, or a schema version this sigel does not read.
+  // an existing database; `write` takes the lock, runs SQLite's quick check and migrates an older
+  // schema before anything else is written. A reader opens read-only (immutable where the folder
+  // cannot be written). Throws InputError for a missing, corrupt, truncated, damaged or foreign
+  // file, or a schema version this sigel does not read.
   static Store Open(const std::string& dir, bool write);
 
   Store(Store&&) noexcept;
@@ -81,11 +86,19 @@ class Store {
  private:
   Store() = default;
   struct Lock;
+  // schema 2 and later: every row has a checksum, and one without is damaged
+  bool checksummed() const { return version_ >= 2; }
+  // the checksum column of the decision tables, or NULL (schema 1: they have none)
+  const char* ChecksumColumn() const { return checksummed() ? "checksum" : "NULL"; }
+  // every generation row (`where` narrows it) with its checksum, in run and generation order
+  std::string GenerationsQuery(const char* where) const;
+  void UpdateRun(int run, int generation, bool finished, double best_fitness, const std::string& digest);
 
   sqlite3* db_ = nullptr;
   std::string path_;
-  bool has_cache_hits_ = true;  // false: a database from before the column, opened read-only
-  bool has_checksums_ = true;   // the same for the rows' checksums
+  int version_ = kSchemaVersion;  // older: a database of an earlier schema, opened read-only
+  bool has_cache_hits_ = true;    // false: a database from before the column, opened read-only
+  bool has_checksums_ = true;     // the same for the checksums of individuals and checkpoints
   int saved_ = 0;               // generations saved through this connection
   std::unique_ptr<Lock> lock_;
 };

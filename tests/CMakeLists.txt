@@ -118,6 +118,10 @@ if(SIGEL_BUILD_WEB)
   set_tests_properties(sigel_web PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 endif()
 
+# a store on read-only media read by every reader, a writer refused there, a full disk at creation
+add_test(NAME sigel_readonly_store COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/readonly_store_test.sh
+                                           $<TARGET_FILE:sigel>)
+
 # 20 SIGKILLs resumed on threads and MPI, a full disk, a read-only folder (the disk parts need root)
 add_test(NAME sigel_soak COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/soak_test.sh $<TARGET_FILE:sigel>)
 set_tests_properties(sigel_soak PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)

@@ -1,16 +1,19 @@
 #include "sigel/experiment/output_folder.h"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "sigel/common/error.h"
 #include "sigel/common/hash.h"
@@ -52,6 +55,45 @@ void CheckUnchanged(store::Store& store, const std::string& dir, const std::stri
 
 std::string Hex(std::uint64_t h) { return fmt::format("{:016x}", h); }
 
+// the parameters in which two experiments differ, as "KEY = A there, B stored" (the first few)
+std::string Differences(const config::Experiment& there, const config::Experiment& stored) {
+  const auto a = config::ExperimentParameters(there);
+  const auto b = config::ExperimentParameters(stored);
+  std::vector<std::string> out;
+  for (const auto& [key, value] : a) {
+    const auto it = std::find_if(b.begin(), b.end(), [&](const auto& kv) { return kv.first == key; });
+    const std::string other = it != b.end() ? it->second : "(none)";
+    if (value != other) out.push_back(fmt::format("{} = {} there, {} stored", key, value, other));
+  }
+  if (out.empty()) return "the text differs";
+  if (out.size() > 3) {
+    out.resize(3);
+    out.emplace_back("...");
+  }
+  return fmt::format("{}", fmt::join(out, "; "));
+}
+
+// DIR/experiment.toml is a copy of the experiment stored in the database, which alone is what a
+// resume goes on with: an edited copy is refused, saying what changed, instead of being ignored
+// without a word (a careful user who edits it expects the edit to count, and it cannot)
+void CheckCopyUnchanged(const std::string& dir, const std::string& db, const config::Experiment& stored) {
+  const std::string file = (fs::path(dir) / "experiment.toml").string();
+  if (!fs::exists(fs::symlink_status(file))) return;  // written again below
+  const std::string advice = fmt::format(
+      "a resume goes on with the experiment stored in {} only: undo the edit, or delete the file (resume writes it "
+      "again); to run the edited experiment, start a new folder: sigel run {} --out NEW_FOLDER",
+      db, file);
+  std::string changes;
+  try {
+    const config::Experiment copy = config::ParseExperiment(ReadTextFile(file, "experiment"), file);
+    if (config::FormatExperiment(copy) == config::FormatExperiment(stored)) return;
+    changes = Differences(copy, stored);
+  } catch (const InputError& error) {
+    changes = fmt::format("it no longer reads: {}", error.what());
+  }
+  throw InputError(fmt::format("{}: was edited since the runs started ({}); {}", file, changes, advice));
+}
+
 }  // namespace
 
 OutputFolder::OutputFolder(std::string dir, config::Experiment e, store::Store store)
@@ -91,6 +133,7 @@ OutputFolder OutputFolder::Open(const std::string& dir, bool write) {
   store::Store store = store::Store::Open(dir, write);
   const store::ExperimentRecord record = store.Experiment();
   config::Experiment e = config::ParseExperiment(record.resolved, store.path() + " (stored experiment)");
+  if (write) CheckCopyUnchanged(dir, store.path(), e);
   // a run killed right after creating its database had not written it yet
   if (write && !fs::exists(fs::path(dir) / "experiment.toml")) WriteResolved(dir, record.source_path, record.resolved);
   return OutputFolder(dir, std::move(e), std::move(store));
@@ -247,46 +290,157 @@ std::optional<Found> OutputFolder::Best(std::optional<int> run, std::optional<in
   return best;
 }
 
+namespace {
+
+// the most program lines an import may bring: the bound on a population's memory (config's
+// evolution.population x evolution.max_length), so a folder of imports cannot exhaust it either
+constexpr std::int64_t kMaxImportedLines = 100'000'000;
+
+// a program to import and where it comes from: program `index` of a program file, or the store's
+// individual named by `where`
+struct Imported {
+  vm::Program program;
+  std::string file;
+  int index = 0;
+  std::string where;
+};
+
+std::string Upper(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return out;
+}
+
+// The line of a program file at which program `index` grows past `max` instructions. Its lines are
+// read one at a time as the program parser reads them: a file with PROGRAM BEGIN blocks holds one
+// program a block, any other file is one program; `#` starts a comment.
+int LineBeyond(const std::string& file, int index, std::size_t max, const vm::ControllerDef& def) {
+  const std::string text = ReadTextFile(file, "program");
+  std::vector<std::string> lines;
+  for (std::size_t begin = 0; begin <= text.size();) {
+    const std::size_t end = std::min(text.find('\n', begin), text.size());
+    const std::string line = text.substr(begin, end - begin);
+    lines.push_back(line.substr(0, line.find('#')));
+    begin = end + 1;
+  }
+  const bool blocks = std::any_of(lines.begin(), lines.end(), [](const std::string& l) {
+    return Upper(l).find("PROGRAM BEGIN") != std::string::npos;
+  });
+  int block = -1;
+  bool inside = !blocks;
+  std::size_t count = 0;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    if (blocks && Upper(lines[i]).find("PROGRAM BEGIN") != std::string::npos) {
+      inside = ++block == index;
+      continue;
+    }
+    if (blocks && Upper(lines[i]).find("PROGRAM END") != std::string::npos) inside = false;
+    if (!inside || lines[i].find_first_not_of(" \t\r\v\f") == std::string::npos) continue;
+    try {
+      count += vm::ParsePrograms(lines[i], file, def).size();
+    } catch (const vm::EmptyProgramError&) {
+      // a line that holds no instruction (a SIGEL 1.3 line without a mnemonic)
+    }
+    if (count > max) return static_cast<int>(i) + 1;
+  }
+  return 1;
+}
+
+// an imported program longer than the experiment allows, named by its file and line
+InputError TooLong(const Imported& x, const config::Experiment& e) {
+  const auto max = static_cast<std::size_t>(e.evolution.max_length);
+  const std::string where =
+      x.file.empty() ? x.where
+                     : fmt::format("{}:{}: program {} of the file", x.file,
+                                   LineBeyond(x.file, x.index, max, e.controller), x.index + 1);
+  return InputError(fmt::format("init.import: {} has {} instructions, more than evolution.max_length = {}", where,
+                                x.program.size(), max));
+}
+
+// every program of the path, counting their lines against kMaxImportedLines as they come
+class ImportLoader {
+ public:
+  ImportLoader(const std::string& path, const vm::ControllerDef& controller) : path_(path), controller_(controller) {}
+
+  std::vector<Imported> Load() {
+    if (!fs::exists(path_)) throw InputError(fmt::format("init.import: {}: no such file or folder", path_));
+    if (!fs::is_directory(path_)) {
+      AddFile(path_);
+    } else if (fs::exists(fs::path(path_) / "sigel.db")) {
+      AddStore();
+      if (out_.empty()) throw InputError(fmt::format("init.import: {}: holds no stored population yet", path_));
+    } else {
+      std::vector<std::string> files;
+      for (const auto& entry : fs::directory_iterator(path_)) {
+        if (entry.is_regular_file()) files.push_back(entry.path().string());
+      }
+      std::sort(files.begin(), files.end());
+      for (const std::string& f : files) AddFile(f);
+      if (out_.empty()) throw InputError(fmt::format("init.import: {}: the folder holds no program files", path_));
+    }
+    return std::move(out_);
+  }
+
+ private:
+  void Add(Imported x) {
+    lines_ += static_cast<std::int64_t>(x.program.size());
+    if (lines_ > kMaxImportedLines) {
+      throw InputError(fmt::format(
+          "init.import: {}: the imported programs hold more than {} lines, the most a population may hold "
+          "(evolution.population x evolution.max_length)",
+          path_, kMaxImportedLines));
+    }
+    out_.push_back(std::move(x));
+  }
+  void AddFile(const std::string& file) {
+    std::vector<vm::Program> programs = vm::LoadProgramsFile(file, controller_);
+    for (std::size_t i = 0; i < programs.size(); ++i) Add({std::move(programs[i]), file, static_cast<int>(i), ""});
+  }
+  // every run's latest population, best first
+  void AddStore() {
+    const store::Store source = store::Store::Open(path_, false);
+    std::vector<Found> all;
+    for (const store::RunRecord& run : source.Runs()) {
+      if (run.generation < 0) continue;
+      for (evo::Individual& ind : source.PopulationAt(run.run, -1)) all.push_back({run.run, run.generation, ind});
+    }
+    std::stable_sort(all.begin(), all.end(),
+                     [](const Found& a, const Found& b) { return a.individual.fitness > b.individual.fitness; });
+    for (Found& f : all) {
+      Add({std::move(f.individual.program), "", 0,
+           fmt::format("{}: run {}, generation {}, individual {}", source.path(), f.run, f.generation,
+                       f.individual.id)});
+    }
+  }
+
+  const std::string& path_;
+  const vm::ControllerDef& controller_;
+  std::vector<Imported> out_;
+  std::int64_t lines_ = 0;
+};
+
+}  // namespace
+
 std::vector<vm::Program> CheckedImports(const config::Experiment& e) {
   if (e.init.import_fraction <= 0.0) return {};
-  std::vector<vm::Program> programs = ImportPrograms(e.init.import, e.controller);
-  for (std::size_t i = 0; i < programs.size(); ++i) {
+  std::vector<Imported> imported = ImportLoader(e.init.import, e.controller).Load();
+  std::vector<vm::Program> programs;
+  for (std::size_t i = 0; i < imported.size(); ++i) {
     try {
-      vm::Decode(programs[i], e.controller);
+      vm::Decode(imported[i].program, e.controller);
     } catch (const InputError& error) {
       throw InputError(fmt::format("init.import: {}: program {}: {}", e.init.import, i + 1, error.what()));
     }
+    // the population's bounds hold for imports too: no program longer than evolution.max_length
+    if (imported[i].program.size() > static_cast<std::size_t>(e.evolution.max_length)) throw TooLong(imported[i], e);
+    programs.push_back(std::move(imported[i].program));
   }
   return programs;
 }
 
 std::vector<vm::Program> ImportPrograms(const std::string& path, const vm::ControllerDef& controller) {
   std::vector<vm::Program> programs;
-  if (!fs::exists(path)) throw InputError(fmt::format("init.import: {}: no such file or folder", path));
-  if (!fs::is_directory(path)) {
-    return vm::LoadProgramsFile(path, controller);
-  }
-  if (fs::exists(fs::path(path) / "sigel.db")) {
-    const store::Store source = store::Store::Open(path, false);
-    evo::Population all;
-    for (const store::RunRecord& run : source.Runs()) {
-      if (run.generation < 0) continue;
-      for (evo::Individual& ind : source.PopulationAt(run.run, -1)) all.push_back(std::move(ind));
-    }
-    std::stable_sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.fitness > b.fitness; });
-    for (evo::Individual& ind : all) programs.push_back(std::move(ind.program));
-    if (programs.empty()) throw InputError(fmt::format("init.import: {}: holds no stored population yet", path));
-    return programs;
-  }
-  std::vector<std::string> files;
-  for (const auto& entry : fs::directory_iterator(path)) {
-    if (entry.is_regular_file()) files.push_back(entry.path().string());
-  }
-  std::sort(files.begin(), files.end());
-  for (const std::string& f : files) {
-    for (vm::Program& p : vm::LoadProgramsFile(f, controller)) programs.push_back(std::move(p));
-  }
-  if (programs.empty()) throw InputError(fmt::format("init.import: {}: the folder holds no program files", path));
+  for (Imported& x : ImportLoader(path, controller).Load()) programs.push_back(std::move(x.program));
   return programs;
 }
 

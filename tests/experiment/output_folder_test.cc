@@ -3,11 +3,16 @@
 // uninterrupted one, and the queries find the best individual.
 #include "sigel/experiment/output_folder.h"
 
+#include <sqlite3.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -284,6 +289,206 @@ TEST_F(OutputFolderTest, BestIsTheFittestOfTheAskedPopulations) {
     for (const evo::Individual& ind : folder.Population(run, 0)) EXPECT_LE(ind.fitness, in_run->individual.fitness);
   }
   EXPECT_THROW(folder.Best(2), InputError);
+}
+
+// --- a real store damaged byte by byte --------------------------------------------
+
+std::string Bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// the offset of the one place `pattern` is in `bytes` (npos, failing, where it is not exactly one)
+std::size_t FindOnce(const std::string& bytes, const std::string& pattern) {
+  const std::size_t at = bytes.find(pattern);
+  EXPECT_NE(at, std::string::npos) << "pattern not found";
+  EXPECT_EQ(bytes.find(pattern, at + 1), std::string::npos) << "pattern found twice";
+  return at;
+}
+
+// a double as SQLite stores it in a record: 8 bytes, big-endian
+std::string BigEndian(double v) {
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, &v, sizeof bits);
+  std::string out(8, '\0');
+  for (int k = 0; k < 8; ++k) out[static_cast<std::size_t>(k)] = static_cast<char>(bits >> (8 * (7 - k)));
+  return out;
+}
+
+std::string QueryText(const fs::path& db, const char* sql) {
+  sqlite3* h = nullptr;
+  sqlite3_stmt* q = nullptr;
+  std::string out;
+  if (sqlite3_open_v2(db.c_str(), &h, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK &&
+      sqlite3_prepare_v2(h, sql, -1, &q, nullptr) == SQLITE_OK && sqlite3_step(q) == SQLITE_ROW) {
+    out = reinterpret_cast<const char*>(sqlite3_column_text(q, 0));
+  }
+  sqlite3_finalize(q);
+  sqlite3_close(h);
+  return out;
+}
+
+std::string Error(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// One flipped byte in a runs, generations or meta row of a real store: status and resume both
+// give the error naming the store, the table and the row, and nothing is written. Unchecked, the
+// first would mark the stopped run finished (resume: "nothing to resume").
+TEST_F(OutputFolderTest, AFlippedByteInARunGenerationOrMetaRowIsAnErrorAndNothingIsWritten) {
+  std::string one = kExperiment;
+  one.replace(one.find("runs = 2"), 8, "runs = 1");
+  std::ofstream(source_) << one;
+  const std::string dir = (dir_ / "flipped").string();
+  std::string digest;
+  std::string model_hash;
+  double wall = 0.0;
+  {
+    OutputFolder folder = Create("flipped");
+    Recorder recorder;
+    recorder.stop_run = 0;
+    recorder.stop_generation = 2;
+    folder.Run({1, nullptr}, recorder, recorder.stop.token());
+    ASSERT_FALSE(folder.finished());
+    digest = folder.Runs()[0].digest;
+    wall = folder.Stats(0)[1].wall_seconds;
+    model_hash = folder.store().Meta("model_hash").value_or("");
+  }
+  const fs::path db = fs::path(dir) / "sigel.db";
+  ASSERT_FALSE(fs::exists(db.string() + "-wal"));  // closed: everything is in the file itself
+  const std::string intact = Bytes(db);
+  struct Damage {
+    std::string what;
+    std::size_t at;
+    std::string row;
+  };
+  // the runs row's header: finished 0 (serial type 8), best_fitness a double (7), the digest 16
+  // characters of text (45), the checksum 8 bytes (6); type 8 -> 9 reads finished = 1
+  const std::vector<Damage> damages = {
+      {"the run's finished flag", FindOnce(intact, std::string("\x08\x07\x2d\x06", 4)), "runs row 0"},
+      {"a character of the run's digest", FindOnce(intact, digest) + 5, "runs row 0"},
+      {"a bit of generation 1's wall time", FindOnce(intact, BigEndian(wall)) + 7,
+       "generations row of run 0, generation 1"},
+      {"a character of the model's hash", FindOnce(intact, model_hash) + 3, "meta row model_hash"},
+  };
+  for (const Damage& d : damages) {
+    ASSERT_NE(d.at, std::string::npos) << d.what;
+    std::string flipped = intact;
+    flipped[d.at] = static_cast<char>(flipped[d.at] ^ 1);
+    std::ofstream(db, std::ios::binary | std::ios::trunc) << flipped;
+    if (&d == &damages.front()) {
+      EXPECT_EQ(QueryText(db, "SELECT finished FROM runs"), "1");
+    }
+    const std::string expected = db.string() + ": " + d.row + " is damaged (checksum mismatch)";
+    const std::string status = Error([&] { store::Store::Open(dir, false).Runs(); });
+    EXPECT_NE(status.find(expected), std::string::npos) << d.what << ": " << status;
+    const std::string resume = Error([&] {
+      OutputFolder folder = OutputFolder::Open(dir, true);
+      if (folder.finished()) return;
+      Recorder recorder;
+      folder.Run({1, nullptr}, recorder);
+    });
+    EXPECT_NE(resume.find(expected), std::string::npos) << d.what << ": " << resume;
+    EXPECT_EQ(Bytes(db), flipped) << d.what << ": the database was written";
+  }
+  // the intact store resumes
+  std::ofstream(db, std::ios::binary | std::ios::trunc) << intact;
+  OutputFolder folder = OutputFolder::Open(dir, true);
+  Recorder recorder;
+  folder.Run({1, nullptr}, recorder);
+  EXPECT_TRUE(folder.finished());
+}
+
+// DIR/experiment.toml is a copy: resume goes on with the stored experiment, so an edit is refused,
+// naming the file and what changed, instead of being ignored; a comment, or no copy, is fine
+TEST_F(OutputFolderTest, ResumeRefusesAnEditedExperimentCopy) {
+  const std::string dir = (dir_ / "edited").string();
+  {
+    OutputFolder folder = Create("edited");
+    Recorder recorder;
+    recorder.stop_run = 0;
+    recorder.stop_generation = 1;
+    folder.Run({1, nullptr, false}, recorder, recorder.stop.token());
+  }
+  const fs::path copy = fs::path(dir) / "experiment.toml";
+  const std::string text = ReadAll(copy);
+  std::ofstream(copy, std::ios::app) << "# a note of mine\n";
+  EXPECT_EQ(Error([&] { OutputFolder::Open(dir, true); }), "");
+  std::string edited = text;
+  edited.replace(edited.find("generations = 4"), 15, "generations = 9");
+  std::ofstream(copy) << edited;
+  const std::string error = Error([&] { OutputFolder::Open(dir, true); });
+  EXPECT_NE(error.find(copy.string() + ": was edited since the runs started (evolution.generations = 9 there, 4 "
+                                       "stored); a resume goes on with the experiment stored in " +
+                       dir + "/sigel.db only: undo the edit, or delete the file (resume writes it again)"),
+            std::string::npos)
+      << error;
+  EXPECT_EQ(Error([&] { OutputFolder::Open(dir, false); }), "");  // readers do not care
+  std::ofstream(copy) << "runs = [";
+  EXPECT_NE(Error([&] { OutputFolder::Open(dir, true); }).find("was edited since the runs started (it no longer reads"),
+            std::string::npos);
+  fs::remove(copy);
+  {
+    OutputFolder folder = OutputFolder::Open(dir, true);
+    Recorder recorder;
+    folder.Run({1, nullptr}, recorder);
+    EXPECT_TRUE(folder.finished());
+  }
+  EXPECT_EQ(ReadAll(copy), text);
+}
+
+// imports obey the population's bounds: a program longer than evolution.max_length is refused,
+// named by its file and the line where it grows past it, or by the store's individual
+TEST_F(OutputFolderTest, AnImportLongerThanMaxLengthIsRefusedNamingFileAndLine) {
+  const fs::path plain = dir_ / "long.txt";
+  {
+    std::ofstream out(plain);
+    out << "# a comment, then 31 instructions and a blank line\n";
+    for (int i = 0; i < 31; ++i) out << (i == 10 ? "\n" : "") << "LOAD 0," << i << "\n";
+  }
+  const fs::path blocks = dir_ / "blocks.txt";
+  {
+    std::ofstream out(blocks);
+    out << "name: first\nPROGRAM BEGIN{\nMOVE 1\n}PROGRAM END;\nPROGRAM BEGIN{\n";
+    for (int i = 0; i < 32; ++i) out << "ADD 1," << i << "\n";
+    out << "}PROGRAM END;\n";
+  }
+  const auto imports = [&](const fs::path& from, int max_length) {
+    config::Experiment e = config::LoadExperiment(source_);
+    e.evolution.min_length = 2;
+    e.evolution.max_length = max_length;
+    e.init.import = from.string();
+    e.init.import_fraction = 0.5;
+    return Error([&] { CheckedImports(e); });
+  };
+  EXPECT_EQ(imports(plain, 31), "");
+  // line 1 a comment, 2..11 instructions 1..10, 12 blank, 13 on instruction 11 on: the 31st on 33
+  EXPECT_EQ(imports(plain, 30), "init.import: " + plain.string() +
+                                    ":33: program 1 of the file has 31 instructions, more than evolution.max_length = 30");
+  EXPECT_EQ(imports(blocks, 30), "init.import: " + blocks.string() +
+                                     ":36: program 2 of the file has 32 instructions, more than evolution.max_length = 30");
+  // a folder of program files: the same, per file
+  fs::create_directories(dir_ / "programs");
+  std::ofstream(dir_ / "programs" / "a.txt") << "MOVE 1\n";
+  fs::copy_file(blocks, dir_ / "programs" / "b.txt");
+  EXPECT_EQ(imports(dir_ / "programs", 30), "init.import: " + (dir_ / "programs" / "b.txt").string() +
+                                                 ":36: program 2 of the file has 32 instructions, more than "
+                                                 "evolution.max_length = 30");
+  // an output folder's populations
+  {
+    OutputFolder folder = Create("source");
+    Recorder recorder;
+    folder.Run({1, nullptr}, recorder);
+  }
+  const std::string error = imports(dir_ / "source", 2);
+  EXPECT_NE(error.find("init.import: " + (dir_ / "source" / "sigel.db").string() + ": run "), std::string::npos)
+      << error;
+  EXPECT_NE(error.find(" instructions, more than evolution.max_length = 2"), std::string::npos) << error;
 }
 
 }  // namespace

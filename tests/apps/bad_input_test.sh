@@ -23,6 +23,25 @@ printf 'name = "kept"\nruns = 1\n[robot]\nmodel = "hopper"\n[simulation]\ndurati
 "$sigel" run "$tmp/kept.toml" --out "$work/store" --quiet >/dev/null
 "$sigel" status "$work/store" --json >"$tmp/store_status.json"
 "$sigel" export "$work/store" --population >"$tmp/store_population.txt"
+# damaged copies of the store (issue 26): one byte flipped in its runs row (a character of the
+# digest; the finished flag, serial type 9 -> 8 before the row's double, text and checksum) and in
+# its meta row model_hash; and a copy whose experiment.toml was edited. Checked unchanged after.
+flip() {  # FOLDER OFFSET: flips the lowest bit of the database's byte at OFFSET
+  local b
+  b=$(od -An -tu1 -j "$2" -N 1 "$work/$1/sigel.db" | tr -d ' ')
+  # shellcheck disable=SC2059
+  printf "\\$(printf %03o $((b ^ 1)))" | dd of="$work/$1/sigel.db" bs=1 seek="$2" conv=notrunc status=none
+}
+at() {  # FOLDER PATTERN: the offset of the first match of a grep -P pattern in the database
+  LC_ALL=C grep -obUaP -m 1 "$2" "$work/$1/sigel.db" | head -n 1 | cut -d: -f1
+}
+digest=$(sed -n 's/.*"digest":"\([0-9a-f]*\)".*/\1/p' "$tmp/store_status.json")
+for d in damaged_runs damaged_finished damaged_meta edited; do cp -r "$work/store" "$work/$d"; done
+flip damaged_runs $(($(at damaged_runs "$digest") + 3))
+flip damaged_finished "$(at damaged_finished '\x09\x07\x2d\x06')"
+flip damaged_meta $(($(at damaged_meta 'model_hash[0-9a-f]{16}') + 12))
+sed -i 's/^generations = 2$/generations = 9/' "$work/edited/experiment.toml"
+damaged_sums=$(cd "$work" && md5sum damaged_*/sigel.db)
 mkdir -p "$work/foreign" "$work/linked"
 echo "# my own notes" >"$work/foreign/experiment.toml"
 echo "# the file the link points to" >"$tmp/link_target.toml"
@@ -62,6 +81,7 @@ check "docs/bad-inputs.md is the catalogue's table (scripts/bad-input-table > do
 check "the store's runs and digests are intact" cmp -s "$tmp/store_status.json" "$tmp/after.json"
 "$sigel" export "$work/store" --population >"$tmp/after_population.txt"
 check "the store's populations are intact" cmp -s "$tmp/store_population.txt" "$tmp/after_population.txt"
+check "the damaged stores were not written" test "$damaged_sums" = "$(cd "$work" && md5sum damaged_*/sigel.db)"
 check "the user's experiment.toml is unchanged" test "$(cat "$work/foreign/experiment.toml")" = "# my own notes"
 check "the symlink is still a symlink" test -L "$work/linked/experiment.toml"
 check "the file it points to is unchanged" test "$(cat "$tmp/link_target.toml")" = "# the file the link points to"

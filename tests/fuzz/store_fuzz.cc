@@ -1,5 +1,8 @@
 // libFuzzer target: the store reader. The input is written as DIR/sigel.db and read as report,
-// export and status read it. Any input reads or gives InputError.
+// export, status and resume read it: its meta notes, experiment, runs, statistics, individuals and
+// checkpoints, each row against its checksum. Any input reads or gives InputError. Seeds: a store
+// of schema 1 (tiny.db), one of schema 2 (v2.db) and copies of it with one bit flipped in a
+// runs, generations and meta row.
 #include <unistd.h>
 
 #include <cstddef>
@@ -23,6 +26,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const sigel::store::Store store = sigel::store::Store::Open(dir.string(), false);
     store.Experiment();
+    for (const char* key : {"schema_version", "model_hash", "model_file_hash", "imports_hash"}) store.Meta(key);
     for (const sigel::store::RunRecord& run : store.Runs()) {
       store.Stats(run.run);
       store.Individuals(run.run);

@@ -16,6 +16,10 @@
 #include <stdexcept>
 #include <string>
 
+#include <fmt/format.h>
+
+#include "sigel/common/error.h"
+
 namespace sigel::eval {
 
 namespace {
@@ -54,10 +58,22 @@ struct ThreadEvaluator::Impl {
   std::size_t running = 0;  // submitted and not yet finished
 };
 
+void CheckThreads(int threads) {
+  if (threads > kMaxThreads) {
+    throw InputError(fmt::format("threads {}: at most {} worker threads (0: every core)", threads, kMaxThreads));
+  }
+}
+
 int ThreadEvaluator::DefaultThreads() { return tbb::info::default_concurrency(); }
 
+// checked before the arena exists
+int ThreadEvaluator::Workers(int threads) {
+  CheckThreads(threads);
+  return threads > 0 ? threads : DefaultThreads();
+}
+
 ThreadEvaluator::ThreadEvaluator(const EvalSetup& setup, int threads)
-    : setup_(setup), threads_(threads > 0 ? threads : DefaultThreads()), impl_(std::make_unique<Impl>(threads_)) {}
+    : setup_(setup), threads_(Workers(threads)), impl_(std::make_unique<Impl>(threads_)) {}
 
 ThreadEvaluator::~ThreadEvaluator() {
   // jobs still running refer to this object

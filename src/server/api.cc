@@ -27,6 +27,7 @@
 #include "sigel/common/text_file.h"
 #include "sigel/config/experiment.h"
 #include "sigel/config/experiment_keys.h"
+#include "sigel/eval/thread_evaluator.h"
 #include "sigel/render/offscreen_context.h"
 #include "sigel/render/video_renderer.h"
 #include "sigel/server/api_error.h"
@@ -128,6 +129,21 @@ std::string StringField(const json& j, const char* key, bool required) {
   }
   if (!j.at(key).is_string()) throw ApiError(400, fmt::format("\"{}\" must be a string", key), key);
   return j.at(key).get<std::string>();
+}
+
+// an optional integer field in [lo, hi], 0 when absent; 400 naming it otherwise (a number too
+// large for int64 or a float is refused, never truncated)
+std::int64_t IntegerField(const json& j, const char* key, std::int64_t lo, std::int64_t hi, std::string_view note) {
+  if (!j.contains(key)) return 0;
+  const json& v = j.at(key);
+  // JSON reads a positive integer as unsigned: above int64's range it is out of any range here
+  const bool integer = v.is_number_integer() &&
+                       (!v.is_number_unsigned() || v.get<std::uint64_t>() <= static_cast<std::uint64_t>(hi));
+  const std::int64_t n = integer ? v.get<std::int64_t>() : 0;
+  if (!integer || n < lo || n > hi) {
+    throw ApiError(400, fmt::format("\"{}\" must be an integer from {} to {} ({})", key, lo, hi, note), key);
+  }
+  return n;
 }
 
 json Nullable(bool present, double v) { return present ? json(v) : json(nullptr); }
@@ -874,13 +890,7 @@ ApiResponse Api::Route(const ApiRequest& r) const {
     if (n == 4 && s[3] == "start") {
       RequireMethod(r, "POST");
       const json body = ParseBody(r, true);
-      int threads = 0;
-      if (body.contains("threads")) {
-        if (!body.at("threads").is_number_integer() || body.at("threads").get<int>() < 0) {
-          throw ApiError(400, "\"threads\" must be a non-negative integer", "threads");
-        }
-        threads = body.at("threads").get<int>();
-      }
+      const int threads = static_cast<int>(IntegerField(body, "threads", 0, eval::kMaxThreads, "0: every core"));
       catalog_.Start(x->id(), threads);
       return Json({{"id", x->id()}, {"status", "running"}}, 202);
     }

@@ -9,10 +9,13 @@
 #include <thread>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "sigel/common/error.h"
 #include "sigel/config/experiment_keys.h"
+#include "sigel/eval/thread_evaluator.h"
 #include "sigel/store/store.h"
 #include "sigel/vm/program_text.h"
 #include "tests/server/server_fixture.h"
@@ -432,6 +435,26 @@ TEST_F(ApiTest, StartStopAndResumeAWritableExperiment) {
   // the same experiment gives the same digests, whoever runs it
   for (std::size_t r = 0; r < 2; ++r) EXPECT_EQ(done["runs"][r]["digest"], served["runs"][r]["digest"]);
   EXPECT_EQ(Post("/api/experiments/run-me/start", "").status, 409);  // finished
+}
+
+// {"threads": 100000} aborted the server in pthread_create, 2147483647 crashed it in TBB: the
+// API takes the evaluator's own range, which the evaluator itself also enforces
+TEST_F(ApiTest, StartTakesOnlyTheEvaluatorsThreadRange) {
+  Open();
+  ASSERT_EQ(Post("/api/experiments", json{{"name", "run-me"}, {"toml", kTinyExperiment}}.dump()).status, 201);
+  for (const char* threads : {"100000", "2147483647", "4294967297", "18446744073709551615", "1025", "-1", "1e3",
+                              "2.5", "\"4\"", "null"}) {
+    const ApiResponse r = Post("/api/experiments/run-me/start", fmt::format("{{\"threads\": {}}}", threads));
+    EXPECT_EQ(r.status, 400) << threads << ": " << r.body;
+    EXPECT_EQ(Body(r).value("field", ""), "threads") << threads << ": " << r.body;
+    EXPECT_FALSE(catalog_->Find("run-me")->running_here()) << threads;
+  }
+  EXPECT_NE(Body(Post("/api/experiments/run-me/start", "{\"threads\": 100000}")).value("error", "").find("1024"),
+            std::string::npos);
+  ASSERT_EQ(Post("/api/experiments/run-me/start", fmt::format("{{\"threads\": {}}}", 1)).status, 202);
+  WaitIdle("run-me");
+  EXPECT_THROW(eval::ThreadEvaluator(eval::EvalSetup{}, eval::kMaxThreads + 1), InputError);
+  EXPECT_THROW(eval::ThreadEvaluator(eval::EvalSetup{}, 100000), InputError);
 }
 
 TEST_F(ApiTest, ErrorsAreJsonWithTheirStatus) {

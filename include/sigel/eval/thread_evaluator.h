@@ -14,9 +14,16 @@
 
 namespace sigel::eval {
 
+// the most worker threads one evaluator starts: every front end (sigel run's --threads, the
+// dashboard's start) takes 1..kMaxThreads, or 0 for every core
+inline constexpr int kMaxThreads = 1024;
+// throws InputError naming `threads` above kMaxThreads (a count the system cannot start would
+// abort in pthread_create or TBB rather than fail)
+void CheckThreads(int threads);
+
 class ThreadEvaluator final : public Evaluator {
  public:
-  // threads <= 0: every core
+  // threads <= 0: every core; above kMaxThreads: InputError (CheckThreads)
   ThreadEvaluator(const EvalSetup& setup, int threads);
   ~ThreadEvaluator() override;
   ThreadEvaluator(const ThreadEvaluator&) = delete;
@@ -33,6 +40,7 @@ class ThreadEvaluator final : public Evaluator {
 
  private:
   struct Impl;
+  static int Workers(int threads);
   EvalSetup setup_;
   int threads_;
   std::unique_ptr<Impl> impl_;

@@ -115,7 +115,8 @@ json ParseBody(const ApiRequest& r, bool may_be_empty) {
       }
       return true;
     });
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // a syntax error, or a number beyond double's range (1e999: out_of_range, not parse_error)
     throw ApiError(400, fmt::format("malformed JSON: {}", e.what()));
   }
   if (!j.is_object()) throw ApiError(400, "the body must be a JSON object");

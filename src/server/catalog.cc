@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <string>
 #include <utility>
 #include <vector>
@@ -52,14 +51,19 @@ namespace {
 
 bool IsOutputFolder(const fs::path& dir) { return fs::is_regular_file(dir / "sigel.db"); }
 
+bool NameChar(char c) {
+  return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '.' || c == '_' || c == '-';
+}
+
+// [A-Za-z0-9._-]+ and not . or ..
+bool ValidName(std::string_view name) {
+  return !name.empty() && name != "." && name != ".." && std::all_of(name.begin(), name.end(), NameChar);
+}
+
 // an id from a folder name: [A-Za-z0-9._-]+
 std::string IdFrom(const std::string& name) {
   std::string id;
-  for (char c : name) {
-    const bool ok =
-        (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '.' || c == '_' || c == '-';
-    id += ok ? c : '_';
-  }
+  for (char c : name) id += NameChar(c) ? c : '_';
   if (id.empty() || id == "." || id == "..") id = "experiment";
   return id;
 }
@@ -221,8 +225,11 @@ std::string Catalog::Create(const std::string& name, const std::string& toml, co
   if (options_.experiments.empty()) {
     throw ApiError(403, "this server creates no experiments: start it with --experiments FOLDER");
   }
-  static const std::regex kName("[A-Za-z0-9._-]+");
-  if (!std::regex_match(name, kName) || name == "." || name == "..") {
+  if (name.size() > kMaxNameLength) {
+    // a folder name the file system refuses (NAME_MAX) must be a 400, not a filesystem_error
+    throw ApiError(400, fmt::format("name: {} characters, at most {}", name.size(), kMaxNameLength), "name");
+  }
+  if (!ValidName(name)) {
     throw ApiError(400, fmt::format("name \"{}\": use letters, digits and . _ - only", name), "name");
   }
   config::Experiment e;

@@ -457,6 +457,31 @@ TEST_F(ApiTest, StartTakesOnlyTheEvaluatorsThreadRange) {
   EXPECT_THROW(eval::ThreadEvaluator(eval::EvalSetup{}, 100000), InputError);
 }
 
+// found by the hostile pass: both were 500 (an exception the handlers did not expect); a 500
+// only ever means a bug
+TEST_F(ApiTest, AnOverflowingNumberOrATooLongNameIsABadRequest) {
+  Open();
+  for (const char* body : {R"({"toml": 1e999})", R"({"toml": -1e999})", R"({"name": "x", "toml": 1e400})"}) {
+    const ApiResponse r = Post("/api/check", body);
+    EXPECT_EQ(r.status, 400) << body << ": " << r.body;
+    EXPECT_NE(Body(r).value("error", "").find("malformed JSON"), std::string::npos) << r.body;
+  }
+  EXPECT_EQ(Post("/api/experiments", R"({"name": "x", "toml": 1e999})").status, 400);
+  EXPECT_EQ(Post("/api/experiments/tiny/start", R"({"threads": 1e999})").status, 400);
+  const ApiResponse long_name =
+      Post("/api/experiments", json{{"name", std::string(300, 'a')}, {"toml", kTinyExperiment}}.dump());
+  EXPECT_EQ(long_name.status, 400) << long_name.body;
+  EXPECT_EQ(Body(long_name).value("field", ""), "name");
+  const ApiResponse huge_name =
+      Post("/api/experiments", json{{"name", std::string(500000, 'a')}, {"toml", kTinyExperiment}}.dump());
+  EXPECT_EQ(huge_name.status, 400) << huge_name.body.substr(0, 200);
+  EXPECT_EQ(Post("/api/experiments", json{{"name", std::string(kMaxNameLength, 'a')}, {"toml", kTinyExperiment}}.dump())
+                .status,
+            201);
+  EXPECT_EQ(Post("/api/experiments", json{{"name", ".."}, {"toml", kTinyExperiment}}.dump()).status, 400);
+  EXPECT_EQ(Post("/api/experiments", json{{"name", "a/b"}, {"toml", kTinyExperiment}}.dump()).status, 400);
+}
+
 TEST_F(ApiTest, ErrorsAreJsonWithTheirStatus) {
   Open();
   const ApiResponse unknown = Get("/api/experiments/nope");

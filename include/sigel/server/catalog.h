@@ -6,6 +6,7 @@
 #pragma once
 
 #include <atomic>
+#include <cstddef>
 #include <functional>
 #include <map>
 #include <memory>
@@ -23,6 +24,9 @@
 #include "sigel/vm/program.h"
 
 namespace sigel::server {
+
+// an experiment's name (its folder and id) is at most this long: [A-Za-z0-9._-]{1,128}
+inline constexpr std::size_t kMaxNameLength = 128;
 
 struct CatalogOptions {
   std::vector<std::string> dirs;  // output folders, or folders holding output folders

@@ -2,9 +2,14 @@
 
 #include <httplib.h>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
 #include <time.h>
 
 #include <algorithm>
+#include <cctype>
+#include <optional>
+#include <string_view>
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
@@ -25,8 +30,52 @@
 
 namespace sigel::server {
 
+namespace {
+
+std::string Lower(std::string_view text) {
+  std::string out(text);
+  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+}  // namespace
+
 bool IsLoopback(const std::string& host) {
-  return host == "localhost" || host == "::1" || host == "[::1]" || host.rfind("127.", 0) == 0;
+  const std::string name = Lower(host);
+  if (name == "localhost") return true;
+  // addresses are compared parsed: "127.evil.example.com" is a name, not 127.0.0.0/8
+  in_addr v4{};
+  if (::inet_pton(AF_INET, name.c_str(), &v4) == 1) return (ntohl(v4.s_addr) >> 24) == 127;
+  std::string v6 = name;
+  if (v6.size() >= 2 && v6.front() == '[' && v6.back() == ']') v6 = v6.substr(1, v6.size() - 2);
+  in6_addr a6{};
+  return ::inet_pton(AF_INET6, v6.c_str(), &a6) == 1 && IN6_IS_ADDR_LOOPBACK(&a6);
+}
+
+std::optional<HostPort> ParseHostPort(std::string_view text) {
+  HostPort out;
+  std::string_view rest;
+  if (!text.empty() && text.front() == '[') {
+    const std::size_t end = text.find(']');
+    if (end == std::string_view::npos) return std::nullopt;
+    out.host = Lower(text.substr(0, end + 1));
+    rest = text.substr(end + 1);
+  } else {
+    const std::size_t colon = text.find(':');
+    out.host = Lower(text.substr(0, colon));
+    rest = colon == std::string_view::npos ? std::string_view() : text.substr(colon);
+  }
+  if (out.host.empty() || out.host == "[]") return std::nullopt;
+  if (rest.empty()) return out;
+  // ":PORT", digits only, 1..65535
+  rest.remove_prefix(1);
+  if (rest.empty() || rest.size() > 5 || !std::all_of(rest.begin(), rest.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+    return std::nullopt;
+  }
+  const int port = std::stoi(std::string(rest));
+  if (port < 1 || port > 65535) return std::nullopt;
+  out.port = port;
+  return out;
 }
 
 std::string RandomToken() {
@@ -82,13 +131,12 @@ std::string CookieToken(const httplib::Request& req) {
   return "";
 }
 
-// "host:port" / "[::1]:port" / "host" -> host
-std::string HostName(const std::string& host_header) {
-  if (!host_header.empty() && host_header[0] == '[') {
-    const std::size_t end = host_header.find(']');
-    return end == std::string::npos ? host_header : host_header.substr(0, end + 1);
+// "http://host:port" (an Origin header: a scheme and host, no path) -> host and port
+std::optional<HostPort> OriginHostPort(const std::string& origin) {
+  for (const std::string_view scheme : {"http://", "https://"}) {
+    if (origin.rfind(scheme, 0) == 0) return ParseHostPort(std::string_view(origin).substr(scheme.size()));
   }
-  return host_header.substr(0, host_header.find(':'));
+  return std::nullopt;  // "null", another scheme, junk
 }
 
 const char* ReasonOf(int status) {
@@ -155,21 +203,31 @@ struct DashboardServer::Impl {
             "token missing or wrong: pass the token sigel serve printed (Authorization: Bearer TOKEN or ?token=TOKEN)");
         return true;
       }
-    } else if (req.has_header("Host") && !IsLoopback(HostName(req.get_header_value("Host")))) {
+    } else if (req.has_header("Host") && !LoopbackHost(req.get_header_value("Host"))) {
       // on loopback without a token: a page of another site reaching us through its own name
       Error(res, 403, fmt::format("Host {} is not loopback", req.get_header_value("Host")));
       return true;
     }
-    if (req.has_header("Origin") && req.method != "GET" && req.method != "HEAD") {
-      const std::string origin = req.get_header_value("Origin");
-      const std::string host = req.get_header_value("Host");
-      const std::size_t scheme = origin.find("://");
-      if (scheme == std::string::npos || origin.substr(scheme + 3) != host) {
-        Error(res, 403, fmt::format("requests from {} are not allowed", origin));
-        return true;
-      }
+    if (req.has_header("Origin") && req.method != "GET" && req.method != "HEAD" &&
+        !SameOrigin(req.get_header_value("Origin"), req.get_header_value("Host"))) {
+      Error(res, 403, fmt::format("requests from {} are not allowed", req.get_header_value("Origin")));
+      return true;
     }
     return false;
+  }
+
+  // a Host header naming loopback or the bound address, with a well-formed port (not compared:
+  // an ssh tunnel may forward another local port to ours)
+  bool LoopbackHost(const std::string& header) const {
+    const std::optional<HostPort> host = ParseHostPort(header);
+    return host && (IsLoopback(host->host) || host->host == Lower(options.host));
+  }
+
+  // the Origin names the same host and port as the Host header, both parsed
+  static bool SameOrigin(const std::string& origin, const std::string& host_header) {
+    const std::optional<HostPort> from = OriginHostPort(origin);
+    const std::optional<HostPort> host = ParseHostPort(host_header);
+    return from && host && from->host == host->host && from->port == host->port;
   }
 
   static void Error(httplib::Response& res, int status, const std::string& message) {

@@ -14,6 +14,7 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -185,6 +186,58 @@ TEST_F(DashboardServerTest, RefusesWhatItMustNot) {
   EXPECT_EQ(rebinding->status, 403);
   auto cross = c.Post("/api/experiments/tiny/stop", {{"Origin", "http://evil.example"}}, "", "application/json");
   EXPECT_EQ(cross->status, 403);
+}
+
+TEST(LoopbackGuard, ComparesParsedAddressesAndNamesExactly) {
+  for (const char* yes : {"localhost", "LocalHost", "127.0.0.1", "127.1.2.3", "127.255.255.255", "::1", "[::1]",
+                          "[0:0:0:0:0:0:0:1]"}) {
+    EXPECT_TRUE(IsLoopback(yes)) << yes;
+  }
+  for (const char* no : {"127.evil.example.com", "127.0.0.1.evil.example.com", "localhost.evil.example.com",
+                         "1127.0.0.1", "127.1", "0x7f.0.0.1", "128.0.0.1", "::2", "[::1", "::1]", "", "evil"}) {
+    EXPECT_FALSE(IsLoopback(no)) << no;
+  }
+  EXPECT_EQ(ParseHostPort("127.0.0.1:8080")->host, "127.0.0.1");
+  EXPECT_EQ(ParseHostPort("127.0.0.1:8080")->port, 8080);
+  EXPECT_EQ(ParseHostPort("LOCALHOST")->host, "localhost");
+  EXPECT_EQ(ParseHostPort("LOCALHOST")->port, 0);
+  EXPECT_EQ(ParseHostPort("[::1]:80")->host, "[::1]");
+  EXPECT_EQ(ParseHostPort("[::1]:80")->port, 80);
+  for (const char* bad : {"", ":80", "127.0.0.1:", "127.0.0.1:0", "127.0.0.1:65536", "127.0.0.1:80:80",
+                          "127.0.0.1:8o", "[::1]x", "[::1", "[]:80"}) {
+    EXPECT_FALSE(ParseHostPort(bad)) << bad;
+  }
+}
+
+// the guard against DNS rebinding was a text prefix: a name starting with "127." passed it
+TEST_F(DashboardServerTest, TheLoopbackGuardRefusesNamesThatOnlyLookLikeLoopback) {
+  MakeFolder("tiny");
+  Serve();
+  httplib::Client c = Client();
+  const std::string port = std::to_string(server_->port());
+  for (const std::string& host : std::vector<std::string>{"127.evil.example.com:" + port, "127.0.0.1.evil.example.com:" + port,
+                                 "localhost.evil.example.com", "127.0.0.1:" + port + ":1", "127.0.0.1:http"}) {
+    auto r = c.Get("/api/experiments", {{"Host", host}});
+    ASSERT_TRUE(r) << host;
+    EXPECT_EQ(r->status, 403) << host;
+  }
+  for (const std::string& host : std::vector<std::string>{"127.0.0.1:" + port, "localhost:" + port, "127.0.0.2", "localhost:9000"}) {
+    auto r = c.Get("/api/experiments", {{"Host", host}});
+    ASSERT_TRUE(r) << host;
+    EXPECT_EQ(r->status, 200) << host;  // another port is an ssh tunnel's
+  }
+  // the same for the Origin of a request that changes something
+  const httplib::Headers evil = {{"Host", "127.0.0.1:" + port}, {"Origin", "http://127.evil.example.com:" + port}};
+  EXPECT_EQ(c.Post("/api/experiments/tiny/stop", evil, "", "application/json")->status, 403);
+  const httplib::Headers other_port = {{"Host", "127.0.0.1:" + port}, {"Origin", "http://127.0.0.1:1"}};
+  EXPECT_EQ(c.Post("/api/experiments/tiny/stop", other_port, "", "application/json")->status, 403);
+  const httplib::Headers null_origin = {{"Host", "127.0.0.1:" + port}, {"Origin", "null"}};
+  EXPECT_EQ(c.Post("/api/experiments/tiny/stop", null_origin, "", "application/json")->status, 403);
+  const httplib::Headers own = {{"Host", "127.0.0.1:" + port}, {"Origin", "http://127.0.0.1:" + port}};
+  EXPECT_EQ(c.Post("/api/experiments/tiny/stop", own, "", "application/json")->status, 403);  // not writable
+  EXPECT_NE(Body(c.Post("/api/experiments/tiny/stop", own, "", "application/json"))["error"].get<std::string>().find(
+                "not created by this server"),
+            std::string::npos);
 }
 
 TEST_F(DashboardServerTest, AnotherHostRequiresTheToken) {

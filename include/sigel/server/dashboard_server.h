@@ -12,7 +12,9 @@
 #include <chrono>
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include "sigel/server/catalog.h"
 #include "sigel/server/event_hub.h"
@@ -30,8 +32,15 @@ struct ServerOptions {
   std::chrono::milliseconds ping_interval{15000};
 };
 
-// 127.0.0.1 (any 127.x), ::1, localhost
+// localhost, an IPv4 address in 127.0.0.0/8, ::1 (also "[::1]"): parsed, never a text prefix
 bool IsLoopback(const std::string& host);
+// a Host header ("name", "name:port", "[v6]", "[v6]:port"): the host in lower case and the
+// port (0: none given); nothing when malformed (a port that is not 1..65535)
+struct HostPort {
+  std::string host;
+  int port = 0;
+};
+std::optional<HostPort> ParseHostPort(std::string_view text);
 // 32 hex digits from the system's random device
 std::string RandomToken();
 

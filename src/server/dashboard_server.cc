@@ -3,11 +3,15 @@
 #include <httplib.h>
 
 #include <arpa/inet.h>
+#include <netdb.h>
 #include <netinet/in.h>
+#include <sys/socket.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <optional>
 #include <string_view>
 #include <atomic>
@@ -137,6 +141,27 @@ std::optional<HostPort> OriginHostPort(const std::string& origin) {
     if (origin.rfind(scheme, 0) == 0) return ParseHostPort(std::string_view(origin).substr(scheme.size()));
   }
   return std::nullopt;  // "null", another scheme, junk
+}
+
+// does binding host:port fail with EADDRINUSE? (httplib's bind says only that it failed)
+bool PortInUse(const std::string& host, int port) {
+  addrinfo hints{};
+  hints.ai_family = AF_UNSPEC;
+  hints.ai_socktype = SOCK_STREAM;
+  hints.ai_flags = AI_PASSIVE | AI_NUMERICSERV;
+  addrinfo* found = nullptr;
+  if (::getaddrinfo(host.c_str(), std::to_string(port).c_str(), &hints, &found) != 0) return false;
+  bool in_use = false;
+  for (const addrinfo* a = found; a != nullptr && !in_use; a = a->ai_next) {
+    const int sock = ::socket(a->ai_family, a->ai_socktype | SOCK_CLOEXEC, a->ai_protocol);
+    if (sock < 0) continue;
+    const int yes = 1;
+    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+    in_use = ::bind(sock, a->ai_addr, a->ai_addrlen) != 0 && errno == EADDRINUSE;
+    ::close(sock);
+  }
+  ::freeaddrinfo(found);
+  return in_use;
 }
 
 const char* ReasonOf(int status) {
@@ -361,13 +386,24 @@ DashboardServer::DashboardServer(ServerOptions options) {
     res.status = 500;
     res.set_content(ErrorBody("internal error: " + what), "application/json");
   });
+  // httplib's default also sets SO_REUSEPORT, with which a second server on the port starts too
+  // and the kernel splits the connections between them; SO_REUSEADDR alone only lets a restart
+  // bind over connections left in TIME_WAIT
+  s.http.set_socket_options([](int sock) {
+    const int yes = 1;
+    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
   if (s.options.port == 0) {
     s.port = s.http.bind_to_any_port(s.options.host);
   } else {
     s.port = s.http.bind_to_port(s.options.host, s.options.port) ? s.options.port : -1;
   }
   if (s.port <= 0) {
-    throw InputError(fmt::format("cannot listen on {}:{} (in use, or not an address of this machine)", s.options.host,
+    if (s.options.port != 0 && PortInUse(s.options.host, s.options.port)) {
+      throw InputError(fmt::format("port {} is in use (another sigel serve?): choose another with --port",
+                                   s.options.port));
+    }
+    throw InputError(fmt::format("cannot listen on {}:{} (not an address of this machine?)", s.options.host,
                                  s.options.port));
   }
 }

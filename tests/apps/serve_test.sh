@@ -45,6 +45,15 @@ check "the experiment is listed" grep -q '"id":"served"' "$tmp/list.json"
 check "the page says the front end was not built" \
   sh -c "curl -s 'http://127.0.0.1:$port/?token=$token' | grep -q 'not built'"
 
+# a second server on the same port fails and says so (httplib's SO_REUSEPORT let both start)
+"$sigel" serve "$tmp/out" --host 0.0.0.0 --port "$port" --web "$tmp/no-web" >"$tmp/second.txt" 2>&1 &
+second=$!
+for _ in $(seq 50); do kill -0 "$second" 2>/dev/null || break; sleep 0.1; done
+if kill -0 "$second" 2>/dev/null; then kill -9 "$second"; fi
+wait "$second"
+check "a second server on the port: exit 1" test $? -eq 1
+check "it says the port is in use" grep -q "port $port is in use" "$tmp/second.txt"
+
 kill -TERM "$pid"
 wait "$pid"
 check "SIGTERM: exit 0" test $? -eq 0

@@ -20,6 +20,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "sigel/common/error.h"
 #include "tests/server/server_fixture.h"
 
 namespace sigel::server {
@@ -238,6 +239,22 @@ TEST_F(DashboardServerTest, TheLoopbackGuardRefusesNamesThatOnlyLookLikeLoopback
   EXPECT_NE(Body(c.Post("/api/experiments/tiny/stop", own, "", "application/json"))["error"].get<std::string>().find(
                 "not created by this server"),
             std::string::npos);
+}
+
+// httplib set SO_REUSEPORT: two servers on one port both started and split the requests
+TEST_F(DashboardServerTest, ASecondServerOnATakenPortFails) {
+  Serve();
+  ServerOptions o;
+  o.port = server_->port();
+  o.catalog = {{(dir_ / "served").string()}, ""};
+  try {
+    DashboardServer second(o);
+    ADD_FAILURE() << "a second server started on port " << o.port;
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(fmt::format("port {} is in use", o.port)), std::string::npos) << e.what();
+  }
+  // the first still answers
+  EXPECT_EQ(Client().Get("/api/experiments")->status, 200);
 }
 
 TEST_F(DashboardServerTest, AnotherHostRequiresTheToken) {

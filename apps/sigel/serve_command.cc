@@ -53,6 +53,8 @@ void Serve(const ServeOptions& o) {
   sigaddset(&signals, SIGINT);
   sigaddset(&signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  // a file size limit (ulimit -f) must fail a write with EFBIG, not kill the runs this server holds
+  ::signal(SIGXFSZ, SIG_IGN);
 
   server::ServerOptions options;
   options.host = o.host;

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -13,6 +12,7 @@
 
 #include "sigel/common/error.h"
 #include "sigel/common/json_text.h"
+#include "sigel/common/text_file.h"
 #include "sigel/config/experiment.h"
 #include "sigel/server/api_error.h"
 #include "sigel/vm/program_text.h"
@@ -66,6 +66,16 @@ std::string IdFrom(const std::string& name) {
   for (char c : name) id += NameChar(c) ? c : '_';
   if (id.empty() || id == "." || id == "..") id = "experiment";
   return id;
+}
+
+// the checked atomic writer; a write the disk refuses (full, a quota, a file size limit) is
+// the server's condition, not the request's: 507, and never a truncated file
+void WriteOrRefuse(const fs::path& path, const std::string& text) {
+  try {
+    WriteTextFile(path.string(), text);
+  } catch (const InputError& error) {
+    throw ApiError(507, fmt::format("cannot store the experiment: {}", error.what()));
+  }
 }
 
 std::string Canonical(const std::string& path) {
@@ -249,7 +259,7 @@ std::string Catalog::Create(const std::string& name, const std::string& toml, co
       const fs::path folder = dir / "seeds";
       fs::create_directories(folder);
       for (std::size_t i = 0; i < seeds.size(); ++i) {
-        std::ofstream(folder / fmt::format("seed-{:04}.txt", i)) << vm::FormatProgram(seeds[i]);
+        WriteOrRefuse(folder / fmt::format("seed-{:04}.txt", i), vm::FormatProgram(seeds[i]));
       }
       e.init.import = folder.string();
       if (e.init.import_fraction <= 0.0) {
@@ -260,9 +270,9 @@ std::string Catalog::Create(const std::string& name, const std::string& toml, co
     config::Validate(e, "experiment");
     experiment::CheckedImports(e);
     const std::string source = (dir / "source.toml").string();
-    std::ofstream(source) << toml;
+    WriteOrRefuse(source, toml);
     // the mark first: a scan never sees the database without it
-    std::ofstream(dir / kCreatedMarker) << "created by sigel serve\n";
+    WriteOrRefuse(dir / kCreatedMarker, "created by sigel serve\n");
     { experiment::OutputFolder::Create(dir.string(), e, source, false); }
   } catch (const InputError& error) {
     fs::remove_all(dir);

@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # sigel serve as a command: it refuses to serve nothing, prints where it listens and, off
-# loopback, the token every request needs; SIGTERM ends it cleanly. Needs curl (skipped, 77,
-# without it). Usage: serve_test.sh PATH/TO/sigel
+# loopback, the token every request needs; SIGTERM ends it cleanly; a second server on its port
+# fails; a refused write is a 507. Needs curl and python3 (skipped, 77, without them). Usage: serve_test.sh PATH/TO/sigel
 set -uo pipefail
 # shellcheck source=tests/apps/lib.sh
 source "$(dirname "$0")/lib.sh"
 sigel="$1"
 command -v curl >/dev/null || { echo "serve_test: no curl; skipped"; exit 77; }
+command -v python3 >/dev/null || { echo "serve_test: no python3; skipped"; exit 77; }
 tmp=$(mktemp -d)
 trap 'kill -9 $(jobs -p) 2>/dev/null; rm -rf "$tmp"' EXIT
 
@@ -32,7 +33,7 @@ check "it says so" grep -q "nothing to serve" "$tmp/none.txt"
 # off loopback: a token, printed at the start
 "$sigel" serve "$tmp/out" --host 0.0.0.0 --port 0 --web "$tmp/no-web" >"$tmp/serve.txt" 2>&1 &
 pid=$!
-for _ in $(seq 100); do grep -q "token:" "$tmp/serve.txt" && break; sleep 0.1; done
+for _ in $(seq 100); do grep -qs "token:" "$tmp/serve.txt" && break; sleep 0.1; done
 port=$(sed -n 's|.*http://[^:]*:\([0-9]*\)/.*|\1|p' "$tmp/serve.txt" | head -1)
 token=$(sed -n 's|^  token: \([0-9a-f]*\)$|\1|p' "$tmp/serve.txt")
 check "a port is printed" test -n "$port"
@@ -58,5 +59,27 @@ kill -TERM "$pid"
 wait "$pid"
 check "SIGTERM: exit 0" test $? -eq 0
 check "SIGTERM: it says it stopped" grep -q "sigel serve: stopped" "$tmp/serve.txt"
+
+# a disk that refuses the write (here a 4 KiB file size limit): the create answers 507 and leaves
+# nothing behind, never a truncated source.toml; the server lives on (no SIGXFSZ death)
+mkdir -p "$tmp/small"
+(ulimit -f 4 && exec "$sigel" serve --experiments "$tmp/small" --port 0 --web "$tmp/no-web") >"$tmp/small.txt" 2>&1 &
+small=$!
+for _ in $(seq 100); do grep -qs "http://" "$tmp/small.txt" && break; sleep 0.1; done
+sport=$(sed -n 's|.*http://[^:]*:\([0-9]*\)/.*|\1|p' "$tmp/small.txt" | head -1)
+python3 - "$tmp/exp.toml" >"$tmp/big-create.json" <<'PY'
+import json, sys
+toml = open(sys.argv[1]).read() + "# " + "x" * 8000 + "\n"
+print(json.dumps({"name": "big", "toml": toml}))
+PY
+code=$(curl -s -o "$tmp/big.out" -w '%{http_code}' -H 'Content-Type: application/json' \
+  --data-binary @"$tmp/big-create.json" "http://127.0.0.1:$sport/api/experiments")
+check "a write the disk refuses: 507" test "$code" = 507
+check "it says it cannot store the experiment" grep -q "cannot store the experiment" "$tmp/big.out"
+check "nothing is left of it" test ! -e "$tmp/small/big"
+code=$(curl -s -o /dev/null -w '%{http_code}' "http://127.0.0.1:$sport/api/experiments")
+check "the server still answers" test "$code" = 200
+kill -TERM "$small"
+wait "$small"
 
 finish serve_test

@@ -93,6 +93,8 @@ namespace {
 
 // handler threads: every open event stream holds one
 constexpr std::size_t kWorkers = 32;
+// a chunked body over the limit is read (and dropped) up to this many times the limit
+constexpr std::size_t kDrainFactor = 16;
 
 // CPU time of the calling thread, in nanoseconds
 std::int64_t ThreadCpuNanoseconds() {
@@ -260,7 +262,42 @@ struct DashboardServer::Impl {
     res.set_content(ErrorBody(message), "application/json");
   }
 
-  void Handle(const httplib::Request& req, httplib::Response& res) {
+  // a request with a body: read up to the limit first. httplib limits only a Content-Length;
+  // a chunked body over it failed as a 400 (or was read whole), where the contract says 413
+  void HandleWithBody(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& content) {
+    const std::string coding = req.get_header_value("Transfer-Encoding");
+    if (!coding.empty() && Lower(coding) != "chunked") {
+      Error(res, 400, fmt::format("Transfer-Encoding {}: only chunked is taken", coding));
+      return;
+    }
+    // without a length or chunks a request has no body (RFC 9112 6.3); httplib would read on
+    // until the client closes, holding a worker
+    if (coding.empty() && !req.has_header("Content-Length")) {
+      Handle(req, res, "");
+      return;
+    }
+    // past the limit the rest is read and dropped, as httplib skips a Content-Length over it, so
+    // that the connection can carry the next request (httplib closes a connection only when the
+    // request asks); past kDrainFactor times the limit the reading stops
+    std::string body;
+    std::size_t received = 0;
+    const bool read = content([&](const char* data, std::size_t size) {
+      received += size;
+      if (received <= options.max_body) body.append(data, size);
+      return received <= kDrainFactor * options.max_body;
+    });
+    if (received > options.max_body || res.status == 413) {
+      Error(res, 413, fmt::format("request body over the limit of {} bytes", options.max_body));
+      return;
+    }
+    if (!read) {
+      Error(res, 400, "the request body could not be read (a malformed chunk, or the client went away)");
+      return;
+    }
+    Handle(req, res, body);
+  }
+
+  void Handle(const httplib::Request& req, httplib::Response& res, const std::string& body) {
     const BusyScope busy(busy_ns);
     if (Refuse(req, res)) return;
     const std::string& path = req.path;
@@ -278,7 +315,7 @@ struct DashboardServer::Impl {
       request.method = req.method;
       request.path = path;
       for (const auto& [k, v] : req.params) request.query.emplace(k, v);
-      request.body = req.body;
+      request.body = body;
       const ApiResponse response = api.Handle(request);
       res.status = response.status;
       for (const auto& [k, v] : response.headers) res.set_header(k, v);
@@ -358,14 +395,18 @@ DashboardServer::DashboardServer(ServerOptions options) {
   impl_ = std::make_unique<Impl>(std::move(options));
   Impl& s = *impl_;
   s.http.new_task_queue = [] { return new httplib::ThreadPool(kWorkers); };
-  s.http.set_payload_max_length(s.options.max_body);
+  // the limit is applied by HandleWithBody, which reads and drops a body up to this much beyond it
+  s.http.set_payload_max_length(kDrainFactor * s.options.max_body);
   s.http.set_keep_alive_max_count(100);
-  const auto handler = [&s](const httplib::Request& req, httplib::Response& res) { s.Handle(req, res); };
+  const auto handler = [&s](const httplib::Request& req, httplib::Response& res) { s.Handle(req, res, req.body); };
+  const auto reader = [&s](const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& body) {
+    s.HandleWithBody(req, res, body);
+  };
   s.http.Get(".*", handler);
-  s.http.Post(".*", handler);
-  s.http.Put(".*", handler);
-  s.http.Patch(".*", handler);
-  s.http.Delete(".*", handler);
+  s.http.Post(".*", reader);
+  s.http.Put(".*", reader);
+  s.http.Patch(".*", reader);
+  s.http.Delete(".*", reader);
   s.http.Options(".*", handler);
   // httplib's own refusals (body over the limit, bad request lines) in the contract's form
   s.http.set_error_handler(

@@ -3,12 +3,17 @@
 // ending with the digest `sigel run` + `sigel status --json` leave, the token, and the limits.
 #include "sigel/server/dashboard_server.h"
 
+#include <arpa/inet.h>
 #include <httplib.h>
+#include <netinet/in.h>
 #include <spawn.h>
+#include <sys/socket.h>
+#include <unistd.h>
 #include <sys/wait.h>
 
 #include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <memory>
 #include <mutex>
@@ -120,6 +125,78 @@ std::string Output(const std::string& command) {
   while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) out.append(buffer, n);
   ::pclose(pipe);
   return out;
+}
+
+// a raw loopback connection: bytes sent as they are, answers read back by their Content-Length
+class RawConnection {
+ public:
+  explicit RawConnection(int port, int seconds = 10) : sock_(::socket(AF_INET, SOCK_STREAM, 0)) {
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(static_cast<std::uint16_t>(port));
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    connected_ = ::connect(sock_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
+    timeval timeout{seconds, 0};
+    ::setsockopt(sock_, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
+  }
+  ~RawConnection() { ::close(sock_); }
+  RawConnection(const RawConnection&) = delete;
+  RawConnection& operator=(const RawConnection&) = delete;
+
+  bool connected() const { return connected_; }
+  void Send(const std::string& bytes) {
+    std::size_t sent = 0;
+    while (sent < bytes.size()) {
+      const ssize_t n = ::send(sock_, bytes.data() + sent, bytes.size() - sent, MSG_NOSIGNAL);
+      if (n <= 0) return;  // the server may close before it has read everything
+      sent += static_cast<std::size_t>(n);
+    }
+  }
+  // one answer: its headers and a body of its Content-Length ("" on a timeout or close)
+  std::string Response() {
+    std::size_t head = 0;
+    while ((head = buffer_.find("\r\n\r\n")) == std::string::npos) {
+      if (!Fill()) return Take(buffer_.size());
+    }
+    std::size_t length = 0;
+    const std::size_t at = buffer_.find("Content-Length: ");
+    if (at != std::string::npos && at < head) length = std::stoul(buffer_.substr(at + 16));
+    while (buffer_.size() < head + 4 + length) {
+      if (!Fill()) break;
+    }
+    return Take(std::min(buffer_.size(), head + 4 + length));
+  }
+  // everything until the server closes the connection (or the time runs out)
+  std::string Rest() {
+    while (Fill()) {
+    }
+    return Take(buffer_.size());
+  }
+
+ private:
+  bool Fill() {
+    char chunk[4096];
+    const ssize_t n = ::recv(sock_, chunk, sizeof chunk, 0);
+    if (n <= 0) return false;
+    buffer_.append(chunk, static_cast<std::size_t>(n));
+    return true;
+  }
+  std::string Take(std::size_t n) {
+    std::string out = buffer_.substr(0, n);
+    buffer_.erase(0, n);
+    return out;
+  }
+
+  int sock_;
+  bool connected_ = false;
+  std::string buffer_;
+};
+
+// `request` on a connection of its own; what came back until the server closed it
+std::string RawRequest(int port, const std::string& request) {
+  RawConnection c(port);
+  c.Send(request);
+  return c.Rest();
 }
 
 TEST_F(DashboardServerTest, ServesTheApiAndTheFrontEndsFiles) {
@@ -254,6 +331,41 @@ TEST_F(DashboardServerTest, ASecondServerOnATakenPortFails) {
     EXPECT_NE(std::string(e.what()).find(fmt::format("port {} is in use", o.port)), std::string::npos) << e.what();
   }
   // the first still answers
+  EXPECT_EQ(Client().Get("/api/experiments")->status, 200);
+}
+
+// a chunked body over the limit was a 400 where the contract says 413; a POST without a length
+// held a worker until the client gave up
+TEST_F(DashboardServerTest, BodiesAreLimitedHoweverTheyAreSent) {
+  Serve();
+  std::string chunked = "POST /api/check HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
+                        "Transfer-Encoding: chunked\r\n\r\n";
+  const std::string piece(64 * 1024, 'x');
+  for (int i = 0; i < 48; ++i) chunked += fmt::format("{:x}\r\n{}\r\n", piece.size(), piece);  // 3 MiB
+  chunked += "0\r\n\r\n";
+  RawConnection connection(server_->port());
+  ASSERT_TRUE(connection.connected());
+  connection.Send(chunked);
+  const std::string over = connection.Response();
+  EXPECT_EQ(over.rfind("HTTP/1.1 413", 0), 0U) << over.substr(0, 200);
+  EXPECT_NE(over.find("\"error\":\"request body over the limit"), std::string::npos) << over.substr(0, 400);
+  // the rest of the body was read and dropped: the same connection carries the next request
+  connection.Send("GET /api/experiments HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n");
+  const std::string next = connection.Rest();
+  EXPECT_EQ(next.rfind("HTTP/1.1 200", 0), 0U) << next.substr(0, 200);
+  // a small chunked body is read as any other
+  const std::string small = RawRequest(server_->port(),
+                                       "POST /api/check HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n"
+                                       "Transfer-Encoding: chunked\r\n\r\n8\r\n{\"toml\":\r\n4\r\n\"x\"}\r\n0\r\n\r\n");
+  EXPECT_EQ(small.rfind("HTTP/1.1 400", 0), 0U) << small;
+  EXPECT_NE(small.find("TOML syntax error"), std::string::npos) << small;  // the JSON was read whole
+  // no Content-Length, no chunks: no body, answered at once
+  const auto began = std::chrono::steady_clock::now();
+  const std::string bare = RawRequest(server_->port(),
+                                      "POST /api/experiments/nope/stop HTTP/1.1\r\nHost: 127.0.0.1\r\n"
+                                      "Connection: close\r\n\r\n");
+  EXPECT_EQ(bare.rfind("HTTP/1.1 404", 0), 0U) << bare;
+  EXPECT_LT(std::chrono::steady_clock::now() - began, std::chrono::seconds(2));
   EXPECT_EQ(Client().Get("/api/experiments")->status, 200);
 }
 

@@ -30,6 +30,7 @@
 #include "sigel/common/error.h"
 #include "sigel/server/api.h"
 #include "sigel/server/api_error.h"
+#include "request_pool.h"
 #include "sigel/server/static_files.h"
 
 namespace sigel::server {
@@ -91,7 +92,7 @@ std::string RandomToken() {
 
 namespace {
 
-// handler threads: every open event stream holds one
+// request workers (an event stream's thread is not one of them: request_pool.h)
 constexpr std::size_t kWorkers = 32;
 // a chunked body over the limit is read (and dropped) up to this many times the limit
 constexpr std::size_t kDrainFactor = 16;
@@ -208,6 +209,7 @@ struct DashboardServer::Impl {
   bool stopped = false;
   std::once_flag shutdown_once;
   std::atomic<std::int64_t> busy_ns{0};
+  std::atomic<int> streams{0};  // event streams open now
 
   // --- checks before any handler ----------------------------------------------------
   // nullopt: go on; else the refusal
@@ -349,7 +351,32 @@ struct DashboardServer::Impl {
                              });
   }
 
+  // an open event stream: one of options.max_streams, on a thread of its own
+  class StreamSlot {
+   public:
+    explicit StreamSlot(std::atomic<int>& open) : open_(open) {}
+    ~StreamSlot() { --open_; }
+    StreamSlot(const StreamSlot&) = delete;
+    StreamSlot& operator=(const StreamSlot&) = delete;
+
+   private:
+    std::atomic<int>& open_;
+  };
+
   void Events(httplib::Response& res) {
+    if (++streams > options.max_streams) {
+      --streams;
+      Error(res, 503,
+            fmt::format("{} event streams are open, as many as this server keeps: close a dashboard tab or try later",
+                        options.max_streams));
+      return;
+    }
+    auto slot = std::make_shared<StreamSlot>(streams);
+    // the worker that took this request becomes the stream's own thread; a fresh one replaces it
+    if (!RequestPool::Detach()) {
+      Error(res, 503, "no thread for another event stream: try later");
+      return;
+    }
     auto subscription = hub.Subscribe();
     auto opened = std::make_shared<bool>(false);
     res.set_header("Cache-Control", "no-cache");
@@ -357,7 +384,7 @@ struct DashboardServer::Impl {
     const auto ping = options.ping_interval;
     std::atomic<std::int64_t>* busy = &busy_ns;
     // the wait for an event costs nothing; formatting and writing one is counted as busy
-    const auto provide = [subscription, opened, ping, busy](std::size_t /*offset*/, httplib::DataSink& sink) {
+    const auto provide = [subscription, opened, ping, busy, slot](std::size_t /*offset*/, httplib::DataSink& sink) {
       std::string out;
       if (!*opened) {
         *opened = true;
@@ -394,7 +421,7 @@ DashboardServer::DashboardServer(ServerOptions options) {
   if (!IsLoopback(options.host) && options.token.empty()) options.token = RandomToken();
   impl_ = std::make_unique<Impl>(std::move(options));
   Impl& s = *impl_;
-  s.http.new_task_queue = [] { return new httplib::ThreadPool(kWorkers); };
+  s.http.new_task_queue = [] { return new RequestPool(kWorkers); };
   // the limit is applied by HandleWithBody, which reads and drops a body up to this much beyond it
   s.http.set_payload_max_length(kDrainFactor * s.options.max_body);
   s.http.set_keep_alive_max_count(100);

@@ -15,6 +15,7 @@
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -39,7 +40,8 @@ using testing::kTinyExperiment;
 
 class DashboardServerTest : public testing::ServerTest {
  protected:
-  DashboardServer& Serve(const std::string& host = "127.0.0.1", const std::string& web = "") {
+  DashboardServer& Serve(const std::string& host = "127.0.0.1", const std::string& web = "",
+                         const std::function<void(ServerOptions&)>& adjust = {}) {
     ServerOptions o;
     o.host = host;
     o.port = 0;
@@ -47,6 +49,7 @@ class DashboardServerTest : public testing::ServerTest {
     o.web = web.empty() ? (dir_ / "no-web").string() : web;
     o.poll_interval = std::chrono::milliseconds(100);
     o.ping_interval = std::chrono::milliseconds(100);  // readers notice their end soon
+    if (adjust) adjust(o);
     server_ = std::make_unique<DashboardServer>(o);
     server_->Start();
     return *server_;
@@ -366,6 +369,37 @@ TEST_F(DashboardServerTest, BodiesAreLimitedHoweverTheyAreSent) {
                                       "Connection: close\r\n\r\n");
   EXPECT_EQ(bare.rfind("HTTP/1.1 404", 0), 0U) << bare;
   EXPECT_LT(std::chrono::steady_clock::now() - began, std::chrono::seconds(2));
+  EXPECT_EQ(Client().Get("/api/experiments")->status, 200);
+}
+
+// 32 open event streams used up the worker pool: no other request was answered
+TEST_F(DashboardServerTest, EventStreamsDoNotHoldTheRequestWorkers) {
+  MakeFolder("tiny");
+  constexpr int kStreams = 40;  // more than the 32 request workers
+  Serve("127.0.0.1", "", [](ServerOptions& o) { o.max_streams = kStreams; });
+  std::vector<std::unique_ptr<EventReader>> streams;
+  for (int i = 0; i < kStreams; ++i) streams.push_back(std::make_unique<EventReader>(server_->port(), "/api/events"));
+  for (const auto& stream : streams) ASSERT_TRUE(stream->WaitFor(": connected", 20));
+  httplib::Client c = Client();
+  c.set_read_timeout(5, 0);
+  for (int i = 0; i < 40; ++i) {
+    auto list = c.Get("/api/experiments");
+    ASSERT_TRUE(list) << "request " << i << " was not answered with " << kStreams << " streams open";
+    EXPECT_EQ(list->status, 200);
+  }
+  // one more stream is refused, saying the limit
+  auto refused = c.Get("/api/events");
+  ASSERT_TRUE(refused);
+  EXPECT_EQ(refused->status, 503);
+  EXPECT_NE(Body(refused).value("error", "").find("40 event streams are open"), std::string::npos) << refused->body;
+  // a closed stream gives its place back
+  streams.resize(kStreams - 5);
+  bool reopened = false;
+  for (int i = 0; i < 100 && !reopened; ++i) {
+    EventReader again(server_->port(), "/api/events");
+    reopened = again.WaitFor(": connected", 1);
+  }
+  EXPECT_TRUE(reopened);
   EXPECT_EQ(Client().Get("/api/experiments")->status, 200);
 }
 

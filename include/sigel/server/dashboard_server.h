@@ -28,6 +28,7 @@ struct ServerOptions {
   std::string web;    // the front end's built files; missing = a page saying it was not built
   std::string token;  // required on every request when not empty; generated for non-loopback hosts
   std::size_t max_body = 1 << 20;
+  int max_streams = 64;  // event streams open at once; one more is a 503
   std::chrono::milliseconds poll_interval{1000};
   std::chrono::milliseconds ping_interval{15000};
 };

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <regex>
 #include <string>
 #include <utility>
 #include <vector>
@@ -14,6 +12,7 @@
 
 #include "sigel/common/error.h"
 #include "sigel/common/json_text.h"
+#include "sigel/common/text_file.h"
 #include "sigel/config/experiment.h"
 #include "sigel/server/api_error.h"
 #include "sigel/vm/program_text.h"
@@ -52,16 +51,31 @@ namespace {
 
 bool IsOutputFolder(const fs::path& dir) { return fs::is_regular_file(dir / "sigel.db"); }
 
+bool NameChar(char c) {
+  return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '.' || c == '_' || c == '-';
+}
+
+// [A-Za-z0-9._-]+ and not . or ..
+bool ValidName(std::string_view name) {
+  return !name.empty() && name != "." && name != ".." && std::all_of(name.begin(), name.end(), NameChar);
+}
+
 // an id from a folder name: [A-Za-z0-9._-]+
 std::string IdFrom(const std::string& name) {
   std::string id;
-  for (char c : name) {
-    const bool ok =
-        (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '.' || c == '_' || c == '-';
-    id += ok ? c : '_';
-  }
+  for (char c : name) id += NameChar(c) ? c : '_';
   if (id.empty() || id == "." || id == "..") id = "experiment";
   return id;
+}
+
+// the checked atomic writer; a write the disk refuses (full, a quota, a file size limit) is
+// the server's condition, not the request's: 507, and never a truncated file
+void WriteOrRefuse(const fs::path& path, const std::string& text) {
+  try {
+    WriteTextFile(path.string(), text);
+  } catch (const InputError& error) {
+    throw ApiError(507, fmt::format("cannot store the experiment: {}", error.what()));
+  }
 }
 
 std::string Canonical(const std::string& path) {
@@ -221,8 +235,11 @@ std::string Catalog::Create(const std::string& name, const std::string& toml, co
   if (options_.experiments.empty()) {
     throw ApiError(403, "this server creates no experiments: start it with --experiments FOLDER");
   }
-  static const std::regex kName("[A-Za-z0-9._-]+");
-  if (!std::regex_match(name, kName) || name == "." || name == "..") {
+  if (name.size() > kMaxNameLength) {
+    // a folder name the file system refuses (NAME_MAX) must be a 400, not a filesystem_error
+    throw ApiError(400, fmt::format("name: {} characters, at most {}", name.size(), kMaxNameLength), "name");
+  }
+  if (!ValidName(name)) {
     throw ApiError(400, fmt::format("name \"{}\": use letters, digits and . _ - only", name), "name");
   }
   config::Experiment e;
@@ -242,7 +259,7 @@ std::string Catalog::Create(const std::string& name, const std::string& toml, co
       const fs::path folder = dir / "seeds";
       fs::create_directories(folder);
       for (std::size_t i = 0; i < seeds.size(); ++i) {
-        std::ofstream(folder / fmt::format("seed-{:04}.txt", i)) << vm::FormatProgram(seeds[i]);
+        WriteOrRefuse(folder / fmt::format("seed-{:04}.txt", i), vm::FormatProgram(seeds[i]));
       }
       e.init.import = folder.string();
       if (e.init.import_fraction <= 0.0) {
@@ -253,9 +270,9 @@ std::string Catalog::Create(const std::string& name, const std::string& toml, co
     config::Validate(e, "experiment");
     experiment::CheckedImports(e);
     const std::string source = (dir / "source.toml").string();
-    std::ofstream(source) << toml;
+    WriteOrRefuse(source, toml);
     // the mark first: a scan never sees the database without it
-    std::ofstream(dir / kCreatedMarker) << "created by sigel serve\n";
+    WriteOrRefuse(dir / kCreatedMarker, "created by sigel serve\n");
     { experiment::OutputFolder::Create(dir.string(), e, source, false); }
   } catch (const InputError& error) {
     fs::remove_all(dir);

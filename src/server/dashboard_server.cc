@@ -2,9 +2,18 @@
 
 #include <httplib.h>
 
+#include <arpa/inet.h>
+#include <netdb.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <optional>
+#include <string_view>
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
@@ -21,12 +30,57 @@
 #include "sigel/common/error.h"
 #include "sigel/server/api.h"
 #include "sigel/server/api_error.h"
+#include "request_pool.h"
 #include "sigel/server/static_files.h"
 
 namespace sigel::server {
 
+namespace {
+
+std::string Lower(std::string_view text) {
+  std::string out(text);
+  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+}  // namespace
+
 bool IsLoopback(const std::string& host) {
-  return host == "localhost" || host == "::1" || host == "[::1]" || host.rfind("127.", 0) == 0;
+  const std::string name = Lower(host);
+  if (name == "localhost") return true;
+  // addresses are compared parsed: "127.evil.example.com" is a name, not 127.0.0.0/8
+  in_addr v4{};
+  if (::inet_pton(AF_INET, name.c_str(), &v4) == 1) return (ntohl(v4.s_addr) >> 24) == 127;
+  std::string v6 = name;
+  if (v6.size() >= 2 && v6.front() == '[' && v6.back() == ']') v6 = v6.substr(1, v6.size() - 2);
+  in6_addr a6{};
+  return ::inet_pton(AF_INET6, v6.c_str(), &a6) == 1 && IN6_IS_ADDR_LOOPBACK(&a6);
+}
+
+std::optional<HostPort> ParseHostPort(std::string_view text) {
+  HostPort out;
+  std::string_view rest;
+  if (!text.empty() && text.front() == '[') {
+    const std::size_t end = text.find(']');
+    if (end == std::string_view::npos) return std::nullopt;
+    out.host = Lower(text.substr(0, end + 1));
+    rest = text.substr(end + 1);
+  } else {
+    const std::size_t colon = text.find(':');
+    out.host = Lower(text.substr(0, colon));
+    rest = colon == std::string_view::npos ? std::string_view() : text.substr(colon);
+  }
+  if (out.host.empty() || out.host == "[]") return std::nullopt;
+  if (rest.empty()) return out;
+  // ":PORT", digits only, 1..65535
+  rest.remove_prefix(1);
+  if (rest.empty() || rest.size() > 5 || !std::all_of(rest.begin(), rest.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+    return std::nullopt;
+  }
+  const int port = std::stoi(std::string(rest));
+  if (port < 1 || port > 65535) return std::nullopt;
+  out.port = port;
+  return out;
 }
 
 std::string RandomToken() {
@@ -38,8 +92,10 @@ std::string RandomToken() {
 
 namespace {
 
-// handler threads: every open event stream holds one
+// request workers (an event stream's thread is not one of them: request_pool.h)
 constexpr std::size_t kWorkers = 32;
+// a chunked body over the limit is read (and dropped) up to this many times the limit
+constexpr std::size_t kDrainFactor = 16;
 
 // CPU time of the calling thread, in nanoseconds
 std::int64_t ThreadCpuNanoseconds() {
@@ -82,13 +138,33 @@ std::string CookieToken(const httplib::Request& req) {
   return "";
 }
 
-// "host:port" / "[::1]:port" / "host" -> host
-std::string HostName(const std::string& host_header) {
-  if (!host_header.empty() && host_header[0] == '[') {
-    const std::size_t end = host_header.find(']');
-    return end == std::string::npos ? host_header : host_header.substr(0, end + 1);
+// "http://host:port" (an Origin header: a scheme and host, no path) -> host and port
+std::optional<HostPort> OriginHostPort(const std::string& origin) {
+  for (const std::string_view scheme : {"http://", "https://"}) {
+    if (origin.rfind(scheme, 0) == 0) return ParseHostPort(std::string_view(origin).substr(scheme.size()));
   }
-  return host_header.substr(0, host_header.find(':'));
+  return std::nullopt;  // "null", another scheme, junk
+}
+
+// does binding host:port fail with EADDRINUSE? (httplib's bind says only that it failed)
+bool PortInUse(const std::string& host, int port) {
+  addrinfo hints{};
+  hints.ai_family = AF_UNSPEC;
+  hints.ai_socktype = SOCK_STREAM;
+  hints.ai_flags = AI_PASSIVE | AI_NUMERICSERV;
+  addrinfo* found = nullptr;
+  if (::getaddrinfo(host.c_str(), std::to_string(port).c_str(), &hints, &found) != 0) return false;
+  bool in_use = false;
+  for (const addrinfo* a = found; a != nullptr && !in_use; a = a->ai_next) {
+    const int sock = ::socket(a->ai_family, a->ai_socktype | SOCK_CLOEXEC, a->ai_protocol);
+    if (sock < 0) continue;
+    const int yes = 1;
+    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+    in_use = ::bind(sock, a->ai_addr, a->ai_addrlen) != 0 && errno == EADDRINUSE;
+    ::close(sock);
+  }
+  ::freeaddrinfo(found);
+  return in_use;
 }
 
 const char* ReasonOf(int status) {
@@ -133,6 +209,7 @@ struct DashboardServer::Impl {
   bool stopped = false;
   std::once_flag shutdown_once;
   std::atomic<std::int64_t> busy_ns{0};
+  std::atomic<int> streams{0};  // event streams open now
 
   // --- checks before any handler ----------------------------------------------------
   // nullopt: go on; else the refusal
@@ -155,21 +232,31 @@ struct DashboardServer::Impl {
             "token missing or wrong: pass the token sigel serve printed (Authorization: Bearer TOKEN or ?token=TOKEN)");
         return true;
       }
-    } else if (req.has_header("Host") && !IsLoopback(HostName(req.get_header_value("Host")))) {
+    } else if (req.has_header("Host") && !LoopbackHost(req.get_header_value("Host"))) {
       // on loopback without a token: a page of another site reaching us through its own name
       Error(res, 403, fmt::format("Host {} is not loopback", req.get_header_value("Host")));
       return true;
     }
-    if (req.has_header("Origin") && req.method != "GET" && req.method != "HEAD") {
-      const std::string origin = req.get_header_value("Origin");
-      const std::string host = req.get_header_value("Host");
-      const std::size_t scheme = origin.find("://");
-      if (scheme == std::string::npos || origin.substr(scheme + 3) != host) {
-        Error(res, 403, fmt::format("requests from {} are not allowed", origin));
-        return true;
-      }
+    if (req.has_header("Origin") && req.method != "GET" && req.method != "HEAD" &&
+        !SameOrigin(req.get_header_value("Origin"), req.get_header_value("Host"))) {
+      Error(res, 403, fmt::format("requests from {} are not allowed", req.get_header_value("Origin")));
+      return true;
     }
     return false;
+  }
+
+  // a Host header naming loopback or the bound address, with a well-formed port (not compared:
+  // an ssh tunnel may forward another local port to ours)
+  bool LoopbackHost(const std::string& header) const {
+    const std::optional<HostPort> host = ParseHostPort(header);
+    return host && (IsLoopback(host->host) || host->host == Lower(options.host));
+  }
+
+  // the Origin names the same host and port as the Host header, both parsed
+  static bool SameOrigin(const std::string& origin, const std::string& host_header) {
+    const std::optional<HostPort> from = OriginHostPort(origin);
+    const std::optional<HostPort> host = ParseHostPort(host_header);
+    return from && host && from->host == host->host && from->port == host->port;
   }
 
   static void Error(httplib::Response& res, int status, const std::string& message) {
@@ -177,7 +264,42 @@ struct DashboardServer::Impl {
     res.set_content(ErrorBody(message), "application/json");
   }
 
-  void Handle(const httplib::Request& req, httplib::Response& res) {
+  // a request with a body: read up to the limit first. httplib limits only a Content-Length;
+  // a chunked body over it failed as a 400 (or was read whole), where the contract says 413
+  void HandleWithBody(const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& content) {
+    const std::string coding = req.get_header_value("Transfer-Encoding");
+    if (!coding.empty() && Lower(coding) != "chunked") {
+      Error(res, 400, fmt::format("Transfer-Encoding {}: only chunked is taken", coding));
+      return;
+    }
+    // without a length or chunks a request has no body (RFC 9112 6.3); httplib would read on
+    // until the client closes, holding a worker
+    if (coding.empty() && !req.has_header("Content-Length")) {
+      Handle(req, res, "");
+      return;
+    }
+    // past the limit the rest is read and dropped, as httplib skips a Content-Length over it, so
+    // that the connection can carry the next request (httplib closes a connection only when the
+    // request asks); past kDrainFactor times the limit the reading stops
+    std::string body;
+    std::size_t received = 0;
+    const bool read = content([&](const char* data, std::size_t size) {
+      received += size;
+      if (received <= options.max_body) body.append(data, size);
+      return received <= kDrainFactor * options.max_body;
+    });
+    if (received > options.max_body || res.status == 413) {
+      Error(res, 413, fmt::format("request body over the limit of {} bytes", options.max_body));
+      return;
+    }
+    if (!read) {
+      Error(res, 400, "the request body could not be read (a malformed chunk, or the client went away)");
+      return;
+    }
+    Handle(req, res, body);
+  }
+
+  void Handle(const httplib::Request& req, httplib::Response& res, const std::string& body) {
     const BusyScope busy(busy_ns);
     if (Refuse(req, res)) return;
     const std::string& path = req.path;
@@ -195,7 +317,7 @@ struct DashboardServer::Impl {
       request.method = req.method;
       request.path = path;
       for (const auto& [k, v] : req.params) request.query.emplace(k, v);
-      request.body = req.body;
+      request.body = body;
       const ApiResponse response = api.Handle(request);
       res.status = response.status;
       for (const auto& [k, v] : response.headers) res.set_header(k, v);
@@ -229,7 +351,32 @@ struct DashboardServer::Impl {
                              });
   }
 
+  // an open event stream: one of options.max_streams, on a thread of its own
+  class StreamSlot {
+   public:
+    explicit StreamSlot(std::atomic<int>& open) : open_(open) {}
+    ~StreamSlot() { --open_; }
+    StreamSlot(const StreamSlot&) = delete;
+    StreamSlot& operator=(const StreamSlot&) = delete;
+
+   private:
+    std::atomic<int>& open_;
+  };
+
   void Events(httplib::Response& res) {
+    if (++streams > options.max_streams) {
+      --streams;
+      Error(res, 503,
+            fmt::format("{} event streams are open, as many as this server keeps: close a dashboard tab or try later",
+                        options.max_streams));
+      return;
+    }
+    auto slot = std::make_shared<StreamSlot>(streams);
+    // the worker that took this request becomes the stream's own thread; a fresh one replaces it
+    if (!RequestPool::Detach()) {
+      Error(res, 503, "no thread for another event stream: try later");
+      return;
+    }
     auto subscription = hub.Subscribe();
     auto opened = std::make_shared<bool>(false);
     res.set_header("Cache-Control", "no-cache");
@@ -237,7 +384,7 @@ struct DashboardServer::Impl {
     const auto ping = options.ping_interval;
     std::atomic<std::int64_t>* busy = &busy_ns;
     // the wait for an event costs nothing; formatting and writing one is counted as busy
-    const auto provide = [subscription, opened, ping, busy](std::size_t /*offset*/, httplib::DataSink& sink) {
+    const auto provide = [subscription, opened, ping, busy, slot](std::size_t /*offset*/, httplib::DataSink& sink) {
       std::string out;
       if (!*opened) {
         *opened = true;
@@ -274,15 +421,19 @@ DashboardServer::DashboardServer(ServerOptions options) {
   if (!IsLoopback(options.host) && options.token.empty()) options.token = RandomToken();
   impl_ = std::make_unique<Impl>(std::move(options));
   Impl& s = *impl_;
-  s.http.new_task_queue = [] { return new httplib::ThreadPool(kWorkers); };
-  s.http.set_payload_max_length(s.options.max_body);
+  s.http.new_task_queue = [] { return new RequestPool(kWorkers); };
+  // the limit is applied by HandleWithBody, which reads and drops a body up to this much beyond it
+  s.http.set_payload_max_length(kDrainFactor * s.options.max_body);
   s.http.set_keep_alive_max_count(100);
-  const auto handler = [&s](const httplib::Request& req, httplib::Response& res) { s.Handle(req, res); };
+  const auto handler = [&s](const httplib::Request& req, httplib::Response& res) { s.Handle(req, res, req.body); };
+  const auto reader = [&s](const httplib::Request& req, httplib::Response& res, const httplib::ContentReader& body) {
+    s.HandleWithBody(req, res, body);
+  };
   s.http.Get(".*", handler);
-  s.http.Post(".*", handler);
-  s.http.Put(".*", handler);
-  s.http.Patch(".*", handler);
-  s.http.Delete(".*", handler);
+  s.http.Post(".*", reader);
+  s.http.Put(".*", reader);
+  s.http.Patch(".*", reader);
+  s.http.Delete(".*", reader);
   s.http.Options(".*", handler);
   // httplib's own refusals (body over the limit, bad request lines) in the contract's form
   s.http.set_error_handler(
@@ -303,13 +454,24 @@ DashboardServer::DashboardServer(ServerOptions options) {
     res.status = 500;
     res.set_content(ErrorBody("internal error: " + what), "application/json");
   });
+  // httplib's default also sets SO_REUSEPORT, with which a second server on the port starts too
+  // and the kernel splits the connections between them; SO_REUSEADDR alone only lets a restart
+  // bind over connections left in TIME_WAIT
+  s.http.set_socket_options([](int sock) {
+    const int yes = 1;
+    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
   if (s.options.port == 0) {
     s.port = s.http.bind_to_any_port(s.options.host);
   } else {
     s.port = s.http.bind_to_port(s.options.host, s.options.port) ? s.options.port : -1;
   }
   if (s.port <= 0) {
-    throw InputError(fmt::format("cannot listen on {}:{} (in use, or not an address of this machine)", s.options.host,
+    if (s.options.port != 0 && PortInUse(s.options.host, s.options.port)) {
+      throw InputError(fmt::format("port {} is in use (another sigel serve?): choose another with --port",
+                                   s.options.port));
+    }
+    throw InputError(fmt::format("cannot listen on {}:{} (not an address of this machine?)", s.options.host,
                                  s.options.port));
   }
 }

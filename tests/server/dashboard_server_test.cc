@@ -3,22 +3,30 @@
 // ending with the digest `sigel run` + `sigel status --json` leave, the token, and the limits.
 #include "sigel/server/dashboard_server.h"
 
+#include <arpa/inet.h>
 #include <httplib.h>
+#include <netinet/in.h>
 #include <spawn.h>
+#include <sys/socket.h>
+#include <unistd.h>
 #include <sys/wait.h>
 
 #include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "sigel/common/error.h"
 #include "tests/server/server_fixture.h"
 
 namespace sigel::server {
@@ -32,7 +40,8 @@ using testing::kTinyExperiment;
 
 class DashboardServerTest : public testing::ServerTest {
  protected:
-  DashboardServer& Serve(const std::string& host = "127.0.0.1", const std::string& web = "") {
+  DashboardServer& Serve(const std::string& host = "127.0.0.1", const std::string& web = "",
+                         const std::function<void(ServerOptions&)>& adjust = {}) {
     ServerOptions o;
     o.host = host;
     o.port = 0;
@@ -40,6 +49,7 @@ class DashboardServerTest : public testing::ServerTest {
     o.web = web.empty() ? (dir_ / "no-web").string() : web;
     o.poll_interval = std::chrono::milliseconds(100);
     o.ping_interval = std::chrono::milliseconds(100);  // readers notice their end soon
+    if (adjust) adjust(o);
     server_ = std::make_unique<DashboardServer>(o);
     server_->Start();
     return *server_;
@@ -120,6 +130,78 @@ std::string Output(const std::string& command) {
   return out;
 }
 
+// a raw loopback connection: bytes sent as they are, answers read back by their Content-Length
+class RawConnection {
+ public:
+  explicit RawConnection(int port, int seconds = 10) : sock_(::socket(AF_INET, SOCK_STREAM, 0)) {
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_port = htons(static_cast<std::uint16_t>(port));
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    connected_ = ::connect(sock_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0;
+    timeval timeout{seconds, 0};
+    ::setsockopt(sock_, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
+  }
+  ~RawConnection() { ::close(sock_); }
+  RawConnection(const RawConnection&) = delete;
+  RawConnection& operator=(const RawConnection&) = delete;
+
+  bool connected() const { return connected_; }
+  void Send(const std::string& bytes) {
+    std::size_t sent = 0;
+    while (sent < bytes.size()) {
+      const ssize_t n = ::send(sock_, bytes.data() + sent, bytes.size() - sent, MSG_NOSIGNAL);
+      if (n <= 0) return;  // the server may close before it has read everything
+      sent += static_cast<std::size_t>(n);
+    }
+  }
+  // one answer: its headers and a body of its Content-Length ("" on a timeout or close)
+  std::string Response() {
+    std::size_t head = 0;
+    while ((head = buffer_.find("\r\n\r\n")) == std::string::npos) {
+      if (!Fill()) return Take(buffer_.size());
+    }
+    std::size_t length = 0;
+    const std::size_t at = buffer_.find("Content-Length: ");
+    if (at != std::string::npos && at < head) length = std::stoul(buffer_.substr(at + 16));
+    while (buffer_.size() < head + 4 + length) {
+      if (!Fill()) break;
+    }
+    return Take(std::min(buffer_.size(), head + 4 + length));
+  }
+  // everything until the server closes the connection (or the time runs out)
+  std::string Rest() {
+    while (Fill()) {
+    }
+    return Take(buffer_.size());
+  }
+
+ private:
+  bool Fill() {
+    char chunk[4096];
+    const ssize_t n = ::recv(sock_, chunk, sizeof chunk, 0);
+    if (n <= 0) return false;
+    buffer_.append(chunk, static_cast<std::size_t>(n));
+    return true;
+  }
+  std::string Take(std::size_t n) {
+    std::string out = buffer_.substr(0, n);
+    buffer_.erase(0, n);
+    return out;
+  }
+
+  int sock_;
+  bool connected_ = false;
+  std::string buffer_;
+};
+
+// `request` on a connection of its own; what came back until the server closed it
+std::string RawRequest(int port, const std::string& request) {
+  RawConnection c(port);
+  c.Send(request);
+  return c.Rest();
+}
+
 TEST_F(DashboardServerTest, ServesTheApiAndTheFrontEndsFiles) {
   MakeFolder("tiny");
   fs::create_directories(dir_ / "web" / "assets");
@@ -185,6 +267,140 @@ TEST_F(DashboardServerTest, RefusesWhatItMustNot) {
   EXPECT_EQ(rebinding->status, 403);
   auto cross = c.Post("/api/experiments/tiny/stop", {{"Origin", "http://evil.example"}}, "", "application/json");
   EXPECT_EQ(cross->status, 403);
+}
+
+TEST(LoopbackGuard, ComparesParsedAddressesAndNamesExactly) {
+  for (const char* yes : {"localhost", "LocalHost", "127.0.0.1", "127.1.2.3", "127.255.255.255", "::1", "[::1]",
+                          "[0:0:0:0:0:0:0:1]"}) {
+    EXPECT_TRUE(IsLoopback(yes)) << yes;
+  }
+  for (const char* no : {"127.evil.example.com", "127.0.0.1.evil.example.com", "localhost.evil.example.com",
+                         "1127.0.0.1", "127.1", "0x7f.0.0.1", "128.0.0.1", "::2", "[::1", "::1]", "", "evil"}) {
+    EXPECT_FALSE(IsLoopback(no)) << no;
+  }
+  EXPECT_EQ(ParseHostPort("127.0.0.1:8080")->host, "127.0.0.1");
+  EXPECT_EQ(ParseHostPort("127.0.0.1:8080")->port, 8080);
+  EXPECT_EQ(ParseHostPort("LOCALHOST")->host, "localhost");
+  EXPECT_EQ(ParseHostPort("LOCALHOST")->port, 0);
+  EXPECT_EQ(ParseHostPort("[::1]:80")->host, "[::1]");
+  EXPECT_EQ(ParseHostPort("[::1]:80")->port, 80);
+  for (const char* bad : {"", ":80", "127.0.0.1:", "127.0.0.1:0", "127.0.0.1:65536", "127.0.0.1:80:80",
+                          "127.0.0.1:8o", "[::1]x", "[::1", "[]:80"}) {
+    EXPECT_FALSE(ParseHostPort(bad)) << bad;
+  }
+}
+
+// the guard against DNS rebinding was a text prefix: a name starting with "127." passed it
+TEST_F(DashboardServerTest, TheLoopbackGuardRefusesNamesThatOnlyLookLikeLoopback) {
+  MakeFolder("tiny");
+  Serve();
+  httplib::Client c = Client();
+  const std::string port = std::to_string(server_->port());
+  for (const std::string& host : std::vector<std::string>{"127.evil.example.com:" + port, "127.0.0.1.evil.example.com:" + port,
+                                 "localhost.evil.example.com", "127.0.0.1:" + port + ":1", "127.0.0.1:http"}) {
+    auto r = c.Get("/api/experiments", {{"Host", host}});
+    ASSERT_TRUE(r) << host;
+    EXPECT_EQ(r->status, 403) << host;
+  }
+  for (const std::string& host : std::vector<std::string>{"127.0.0.1:" + port, "localhost:" + port, "127.0.0.2", "localhost:9000"}) {
+    auto r = c.Get("/api/experiments", {{"Host", host}});
+    ASSERT_TRUE(r) << host;
+    EXPECT_EQ(r->status, 200) << host;  // another port is an ssh tunnel's
+  }
+  // the same for the Origin of a request that changes something
+  const httplib::Headers evil = {{"Host", "127.0.0.1:" + port}, {"Origin", "http://127.evil.example.com:" + port}};
+  EXPECT_EQ(c.Post("/api/experiments/tiny/stop", evil, "", "application/json")->status, 403);
+  const httplib::Headers other_port = {{"Host", "127.0.0.1:" + port}, {"Origin", "http://127.0.0.1:1"}};
+  EXPECT_EQ(c.Post("/api/experiments/tiny/stop", other_port, "", "application/json")->status, 403);
+  const httplib::Headers null_origin = {{"Host", "127.0.0.1:" + port}, {"Origin", "null"}};
+  EXPECT_EQ(c.Post("/api/experiments/tiny/stop", null_origin, "", "application/json")->status, 403);
+  const httplib::Headers own = {{"Host", "127.0.0.1:" + port}, {"Origin", "http://127.0.0.1:" + port}};
+  EXPECT_EQ(c.Post("/api/experiments/tiny/stop", own, "", "application/json")->status, 403);  // not writable
+  EXPECT_NE(Body(c.Post("/api/experiments/tiny/stop", own, "", "application/json"))["error"].get<std::string>().find(
+                "not created by this server"),
+            std::string::npos);
+}
+
+// httplib set SO_REUSEPORT: two servers on one port both started and split the requests
+TEST_F(DashboardServerTest, ASecondServerOnATakenPortFails) {
+  Serve();
+  ServerOptions o;
+  o.port = server_->port();
+  o.catalog = {{(dir_ / "served").string()}, ""};
+  try {
+    DashboardServer second(o);
+    ADD_FAILURE() << "a second server started on port " << o.port;
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(fmt::format("port {} is in use", o.port)), std::string::npos) << e.what();
+  }
+  // the first still answers
+  EXPECT_EQ(Client().Get("/api/experiments")->status, 200);
+}
+
+// a chunked body over the limit was a 400 where the contract says 413; a POST without a length
+// held a worker until the client gave up
+TEST_F(DashboardServerTest, BodiesAreLimitedHoweverTheyAreSent) {
+  Serve();
+  std::string chunked = "POST /api/check HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
+                        "Transfer-Encoding: chunked\r\n\r\n";
+  const std::string piece(64 * 1024, 'x');
+  for (int i = 0; i < 48; ++i) chunked += fmt::format("{:x}\r\n{}\r\n", piece.size(), piece);  // 3 MiB
+  chunked += "0\r\n\r\n";
+  RawConnection connection(server_->port());
+  ASSERT_TRUE(connection.connected());
+  connection.Send(chunked);
+  const std::string over = connection.Response();
+  EXPECT_EQ(over.rfind("HTTP/1.1 413", 0), 0U) << over.substr(0, 200);
+  EXPECT_NE(over.find("\"error\":\"request body over the limit"), std::string::npos) << over.substr(0, 400);
+  // the rest of the body was read and dropped: the same connection carries the next request
+  connection.Send("GET /api/experiments HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n");
+  const std::string next = connection.Rest();
+  EXPECT_EQ(next.rfind("HTTP/1.1 200", 0), 0U) << next.substr(0, 200);
+  // a small chunked body is read as any other
+  const std::string small = RawRequest(server_->port(),
+                                       "POST /api/check HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n"
+                                       "Transfer-Encoding: chunked\r\n\r\n8\r\n{\"toml\":\r\n4\r\n\"x\"}\r\n0\r\n\r\n");
+  EXPECT_EQ(small.rfind("HTTP/1.1 400", 0), 0U) << small;
+  EXPECT_NE(small.find("TOML syntax error"), std::string::npos) << small;  // the JSON was read whole
+  // no Content-Length, no chunks: no body, answered at once
+  const auto began = std::chrono::steady_clock::now();
+  const std::string bare = RawRequest(server_->port(),
+                                      "POST /api/experiments/nope/stop HTTP/1.1\r\nHost: 127.0.0.1\r\n"
+                                      "Connection: close\r\n\r\n");
+  EXPECT_EQ(bare.rfind("HTTP/1.1 404", 0), 0U) << bare;
+  EXPECT_LT(std::chrono::steady_clock::now() - began, std::chrono::seconds(2));
+  EXPECT_EQ(Client().Get("/api/experiments")->status, 200);
+}
+
+// 32 open event streams used up the worker pool: no other request was answered
+TEST_F(DashboardServerTest, EventStreamsDoNotHoldTheRequestWorkers) {
+  MakeFolder("tiny");
+  constexpr int kStreams = 40;  // more than the 32 request workers
+  Serve("127.0.0.1", "", [](ServerOptions& o) { o.max_streams = kStreams; });
+  std::vector<std::unique_ptr<EventReader>> streams;
+  for (int i = 0; i < kStreams; ++i) streams.push_back(std::make_unique<EventReader>(server_->port(), "/api/events"));
+  for (const auto& stream : streams) ASSERT_TRUE(stream->WaitFor(": connected", 20));
+  httplib::Client c = Client();
+  c.set_read_timeout(5, 0);
+  for (int i = 0; i < 40; ++i) {
+    auto list = c.Get("/api/experiments");
+    ASSERT_TRUE(list) << "request " << i << " was not answered with " << kStreams << " streams open";
+    EXPECT_EQ(list->status, 200);
+  }
+  // one more stream is refused, saying the limit
+  auto refused = c.Get("/api/events");
+  ASSERT_TRUE(refused);
+  EXPECT_EQ(refused->status, 503);
+  EXPECT_NE(Body(refused).value("error", "").find("40 event streams are open"), std::string::npos) << refused->body;
+  // a closed stream gives its place back
+  streams.resize(kStreams - 5);
+  bool reopened = false;
+  for (int i = 0; i < 100 && !reopened; ++i) {
+    EventReader again(server_->port(), "/api/events");
+    reopened = again.WaitFor(": connected", 1);
+  }
+  EXPECT_TRUE(reopened);
+  EXPECT_EQ(Client().Get("/api/experiments")->status, 200);
 }
 
 TEST_F(DashboardServerTest, AnotherHostRequiresTheToken) {

@@ -12,7 +12,9 @@
 #include <chrono>
 #include <cstddef>
 #include <memory>
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include "sigel/server/catalog.h"
 #include "sigel/server/event_hub.h"
@@ -26,12 +28,20 @@ struct ServerOptions {
   std::string web;    // the front end's built files; missing = a page saying it was not built
   std::string token;  // required on every request when not empty; generated for non-loopback hosts
   std::size_t max_body = 1 << 20;
+  int max_streams = 64;  // event streams open at once; one more is a 503
   std::chrono::milliseconds poll_interval{1000};
   std::chrono::milliseconds ping_interval{15000};
 };
 
-// 127.0.0.1 (any 127.x), ::1, localhost
+// localhost, an IPv4 address in 127.0.0.0/8, ::1 (also "[::1]"): parsed, never a text prefix
 bool IsLoopback(const std::string& host);
+// a Host header ("name", "name:port", "[v6]", "[v6]:port"): the host in lower case and the
+// port (0: none given); nothing when malformed (a port that is not 1..65535)
+struct HostPort {
+  std::string host;
+  int port = 0;
+};
+std::optional<HostPort> ParseHostPort(std::string_view text);
 // 32 hex digits from the system's random device
 std::string RandomToken();
 

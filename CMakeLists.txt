@@ -172,6 +172,7 @@ add_executable(sigel
   apps/sigel/vm_commands.cc
   apps/sigel/sim_commands.cc
   apps/sigel/run_commands.cc
+  apps/sigel/experiment_overrides.cc
   apps/sigel/progress_observer.cc
   apps/sigel/report_command.cc
   apps/sigel/bench_commands.cc

@@ -81,6 +81,8 @@ gtest_discover_tests(sigel_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 
 
 add_test(NAME sigel_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/sigel_cli_test.sh $<TARGET_FILE:sigel>
                                      ${PROJECT_SOURCE_DIR})
+# the command line's overrides at the key table's limits
+add_test(NAME sigel_key_limits COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/key_limits_test.sh $<TARGET_FILE:sigel>)
 
 # real models from ../shared/models; skipped (77) where that folder is absent
 add_test(NAME sigel_shared_models COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/shared_models_test.sh

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/sigel/commands.h"
+#include "apps/sigel/experiment_overrides.h"
 #include "apps/sigel/progress_observer.h"
 #include "sigel/common/error.h"
 #include "sigel/common/json_text.h"
@@ -58,11 +59,7 @@ struct RunOptions {
   std::string experiment;
   std::string out;
   RunnerOptions runner;
-  std::optional<int> runs;
-  std::optional<int> generations;
-  std::optional<int> population;
-  std::optional<double> duration;
-  std::optional<std::uint64_t> seed;
+  ExperimentOverrides overrides;
   bool force = false;
 };
 
@@ -131,13 +128,7 @@ bool IsRankZero() {
 }
 
 void Run(const RunOptions& o) {
-  config::Experiment e = config::LoadExperiment(o.experiment);
-  if (o.runs) e.runs = *o.runs;
-  if (o.generations) e.evolution.generations = *o.generations;
-  if (o.population) e.evolution.population = *o.population;
-  if (o.duration) e.simulation.duration = *o.duration;
-  if (o.seed) e.seed = *o.seed;
-  config::Validate(e, o.experiment + " with the command-line overrides");
+  const config::Experiment e = o.overrides.Load(o.experiment);
   const std::string out = o.out.empty() ? (fs::path("out") / e.name).string() : o.out;
   if (IsRankZero()) experiment::CheckedImports(e);  // before anything is written
   bool served = false;
@@ -293,14 +284,7 @@ void AddRunCommands(CLI::App& app) {
   run_cmd->add_option("experiment", run->experiment, "experiment file (TOML)")->required();
   run_cmd->add_option("--out", run->out, "output folder (default out/NAME)");
   run_cmd->add_option("--threads", run->runner.threads, kThreadsHelp)->check(CLI::Range(0, kMaxThreads));
-  // the overrides: their help is the key table's (range, unit, meaning); Validate checks them
-  const auto help = [](std::string_view key) { return "override " + config::FindKey(key).full() + ": " + config::FindKey(key).Help(); };
-  run_cmd->add_option("--runs", run->runs, help("runs"));
-  run_cmd->add_option("--generations", run->generations, help("evolution.generations"));
-  run_cmd->add_option("--population", run->population,
-                      help("evolution.population") + " (population x max_length at most 1e8 lines)");
-  run_cmd->add_option("--duration", run->duration, help("simulation.duration") + " (at most 5e7 steps)");
-  run_cmd->add_option("--seed", run->seed, help("seed"));
+  run->overrides.AddTo(*run_cmd);
   run_cmd->add_flag("--force", run->force, "replace the results already in the output folder");
   run_cmd->add_flag("--quiet", run->runner.quiet, "no progress output");
   run_cmd->callback([run] { Run(*run); });

@@ -20,13 +20,16 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <CLI/CLI.hpp>
 
 #include "apps/sigel/commands.h"
 #include "sigel/common/error.h"
 #include "sigel/config/experiment.h"
 #include "sigel/experiment/output_folder.h"
+#include "sigel/server/catalog.h"
 #include "sigel/server/dashboard_server.h"
+#include "sigel/server/served_experiment.h"
 #include "sigel/store/store.h"
 
 #ifndef SIGEL_WEB_DIR
@@ -36,6 +39,9 @@
 namespace sigel::app {
 
 namespace {
+
+// from SIGINT or SIGTERM to the end of the process, at most
+constexpr std::chrono::milliseconds kStopTime{900};
 
 struct ServeOptions {
   std::vector<std::string> dirs;
@@ -76,19 +82,35 @@ void Serve(const ServeOptions& o) {
     fmt::print("  the front end is not built ({} has no index.html): the API works, / says so\n",
                o.web.empty() ? "no --web folder" : o.web);
   }
-  fmt::print("  Ctrl-C stops: runs of this server stop at their generation boundary, nothing is lost\n");
+  fmt::print("  Ctrl-C stops within a second: runs stop at their generation boundary, or lose the generation in progress\n");
   std::fflush(stdout);
 
   int received = 0;
   sigwait(&signals, &received);
-  fmt::print("sigel serve: stopping (runs finish their generation; Ctrl-C again to quit at once)\n");
+  fmt::print("sigel serve: stopping (runs finish their generation if they can within a second)\n");
   std::fflush(stdout);
-  // a second signal: quit now; the stores lose at most the generation in progress
-  std::thread([signals] {
-    int again = 0;
-    sigwait(&signals, &again);
-    std::fputs("sigel serve: quit\n", stderr);
-    std::_Exit(130);
+  // the server ends within a second whatever its workers do: past kStopTime, or at a second
+  // signal, the process ends and a generation in progress is lost (resume does it again)
+  std::thread([signals, &dashboard] {
+    timespec wait{};
+    wait.tv_nsec = std::chrono::nanoseconds(kStopTime).count();
+    if (sigtimedwait(&signals, nullptr, &wait) >= 0) {
+      std::fputs("sigel serve: quit\n", stderr);
+      std::_Exit(130);
+    }
+    std::vector<std::string> cut;
+    for (const auto& x : dashboard.catalog().All()) {
+      if (x->running_here()) cut.push_back(x->dir());
+    }
+    if (cut.empty()) {
+      fmt::print("sigel serve: stopped\n");
+    } else {
+      fmt::print("sigel serve: stopped; {} run(s) were in the middle of a generation, which is lost: start them "
+                 "again in the dashboard, or `sigel resume DIR`, for {}\n",
+                 cut.size(), fmt::join(cut, ", "));
+    }
+    std::fflush(stdout);
+    std::_Exit(0);
   }).detach();
   dashboard.Shutdown();
   fmt::print("sigel serve: stopped\n");

@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/sigel/commands.h"
+#include "apps/sigel/experiment_overrides.h"
 #include "apps/sigel/subject.h"
 #include "sigel/common/error.h"
 #include "sigel/common/json_text.h"
@@ -226,8 +227,8 @@ void ListRobots() {
   }
 }
 
-void CheckExperiment(const std::string& path) {
-  const config::Experiment e = config::LoadExperiment(path);
+void CheckExperiment(const std::string& path, const ExperimentOverrides& overrides) {
+  const config::Experiment e = overrides.Load(path);
   const sim::Robot robot = sim::Robot::Load(e.robot, e.simulation.timestep);
   // the programs a run would seed its population with, read and decoded as the run reads them
   const std::vector<vm::Program> imports = experiment::CheckedImports(e);
@@ -288,9 +289,12 @@ void AddSimCommands(CLI::App& app) {
   eval_cmd->callback([eval] { Eval(*eval); });
 
   auto check_path = std::make_shared<std::string>();
-  CLI::App* check_cmd = app.add_subcommand("check", "validate an experiment file (and load its robot)");
+  auto check_overrides = std::make_shared<ExperimentOverrides>();
+  CLI::App* check_cmd = app.add_subcommand(
+      "check", "validate an experiment file, with the overrides sigel run would take (and load its robot)");
   check_cmd->add_option("experiment", *check_path, "experiment file")->required();
-  check_cmd->callback([check_path] { CheckExperiment(*check_path); });
+  check_overrides->AddTo(*check_cmd);
+  check_cmd->callback([check_path, check_overrides] { CheckExperiment(*check_path, *check_overrides); });
 }
 
 }  // namespace sigel::app

@@ -13,6 +13,7 @@
 #include <CLI/CLI.hpp>
 
 #include "apps/sigel/commands.h"
+#include "apps/sigel/experiment_overrides.h"
 #include "sigel/common/error.h"
 #include "sigel/common/rng.h"
 #include "sigel/common/text_file.h"
@@ -134,18 +135,6 @@ struct GenerateOptions {
   std::string language = "all";
   std::string binary_out;
 };
-
-// a seed is a whole number in 0..2^64 - 1, written in decimal digits only
-std::uint64_t ParseSeed(const std::string& text) {
-  std::uint64_t seed = 0;
-  const char* end = text.data() + text.size();
-  const auto [stop, error] = std::from_chars(text.data(), end, seed);
-  if (text.empty() || error != std::errc() || stop != end) {
-    throw InputError(
-        fmt::format("--seed {}: must be an integer in 0..{}", text, std::numeric_limits<std::uint64_t>::max()));
-  }
-  return seed;
-}
 
 void GenerateProgram(const GenerateOptions& o) {
   if (o.min_length > o.max_length) throw InputError("--min-length must not exceed --max-length");

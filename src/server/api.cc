@@ -3,10 +3,12 @@
 #include <stdlib.h>
 
 #include <algorithm>
+#include <atomic>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <future>
 #include <limits>
 #include <map>
 #include <memory>
@@ -15,6 +17,8 @@
 #include <set>
 #include <string>
 #include <string_view>
+#include <system_error>
+#include <thread>
 #include <unordered_set>
 #include <vector>
 
@@ -656,8 +660,9 @@ std::string RobotSummary(const config::Experiment& e) {
   std::error_code ec;
   const auto changed = std::filesystem::last_write_time(sim::ResolveRobotPath(e.robot.model), ec);
   if (!ec) key += fmt::format("|{}", changed.time_since_epoch().count());
-  static std::mutex mutex;
-  static std::map<std::string, std::string> known;
+  // never destroyed: a check left running on its own thread may outlive the statics at exit
+  static std::mutex& mutex = *new std::mutex;
+  static std::map<std::string, std::string>& known = *new std::map<std::string, std::string>;
   {
     const std::lock_guard lock(mutex);
     if (auto it = known.find(key); it != known.end()) return it->second;
@@ -672,7 +677,41 @@ std::string RobotSummary(const config::Experiment& e) {
   return summary;
 }
 
-json Check(const Catalog& catalog, const ApiRequest& r) {
+// RobotSummary within `limit`: past it the request is answered (503) and the check finishes on
+// its own thread, one of kModelChecksAtOnce
+std::string BoundedRobotSummary(const config::Experiment& e, std::chrono::milliseconds limit) {
+  static std::atomic<int> running{0};
+  if (++running > kModelChecksAtOnce) {
+    --running;
+    throw ApiError(503, fmt::format("{} model checks are running already: try again later", kModelChecksAtOnce),
+                   "robot.model");
+  }
+  auto result = std::make_shared<std::promise<std::string>>();
+  std::future<std::string> summary = result->get_future();
+  try {
+    std::thread([e, result] {
+      try {
+        result->set_value(RobotSummary(e));
+      } catch (...) {
+        result->set_exception(std::current_exception());
+      }
+      --running;
+    }).detach();
+  } catch (const std::system_error&) {
+    --running;
+    throw ApiError(503, "no thread for a model check: try again later", "robot.model");
+  }
+  if (summary.wait_for(limit) != std::future_status::ready) {
+    throw ApiError(503,
+                   fmt::format("robot.model: checking {} took longer than {:g} s, the limit of a check here; `sigel "
+                               "check` on the command line has none",
+                               e.robot.model, std::chrono::duration<double>(limit).count()),
+                   "robot.model");
+  }
+  return summary.get();
+}
+
+json Check(const Catalog& catalog, const ApiRequest& r, std::chrono::milliseconds model_check_time) {
   const json body = ParseBody(r, false);
   const std::string text = StringField(body, "toml", true);
   const config::Experiment e = ParseChecked(text);
@@ -684,7 +723,9 @@ json Check(const Catalog& catalog, const ApiRequest& r) {
   try {
     return {{"ok", true},
             {"summary", fmt::format("experiment \"{}\", {} run(s), robot {}, fitness {}", e.name, e.runs,
-                                    RobotSummary(e), sim::FitnessName(e.fitness.function))}};
+                                    BoundedRobotSummary(e, model_check_time), sim::FitnessName(e.fitness.function))}};
+  } catch (const ApiError& error) {
+    throw ApiError(error.status(), error.what(), error.field(), config::KeyLine(text, "robot.model"));
   } catch (const InputError& error) {
     throw ApiError(400, error.what(), "robot.model", config::KeyLine(text, "robot.model"));
   }
@@ -757,7 +798,8 @@ ApiResponse CreateExperiment(Catalog& catalog, const ApiRequest& r) {
 
 // --- routing -----------------------------------------------------------------------
 
-Api::Api(Catalog& catalog) : catalog_(catalog) {}
+Api::Api(Catalog& catalog, std::chrono::milliseconds model_check_time)
+    : catalog_(catalog), model_check_time_(model_check_time) {}
 
 ApiResponse Api::Handle(const ApiRequest& request) const {
   try {
@@ -786,7 +828,7 @@ ApiResponse Api::Route(const ApiRequest& r) const {
   }
   if (n == 2 && s[1] == "check") {
     RequireMethod(r, "POST");
-    return Json(Check(catalog_, r));
+    return Json(Check(catalog_, r, model_check_time_));
   }
   if (n == 3 && s[1] == "programs" && s[2] == "check") {
     RequireMethod(r, "POST");

@@ -191,6 +191,18 @@ void Catalog::Refresh(ServedExperiment& x, bool progress) {
 }
 
 void Catalog::Poll() {
+  // a folder removed (or its database) leaves the catalogue; one replaced stays, read afresh
+  std::vector<std::shared_ptr<ServedExperiment>> gone;
+  {
+    const std::lock_guard lock(mutex_);
+    const auto removed = std::stable_partition(experiments_.begin(), experiments_.end(),
+                                               [](const auto& x) { return x->running_here() || !x->Gone(); });
+    gone.assign(removed, experiments_.end());
+    experiments_.erase(removed, experiments_.end());
+  }
+  for (const auto& x : gone) {
+    hub_.Publish({"status", JsonText(nlohmann::json{{"experiment", x->id()}, {"status", "gone"}})});
+  }
   Scan();
   for (const auto& x : All()) {
     try {

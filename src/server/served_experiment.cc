@@ -17,6 +17,7 @@
 #include <fmt/format.h>
 
 #include "sigel/config/experiment.h"
+#include "sigel/server/api_error.h"
 #include "sigel/sim/robot.h"
 
 namespace sigel::server {
@@ -84,8 +85,42 @@ std::string ServedExperiment::last_error() const {
   return last_error_;
 }
 
+std::optional<ServedExperiment::FileIdentity> ServedExperiment::IdentityOf(const std::string& path) {
+  struct statx sx {};
+  if (::statx(AT_FDCWD, path.c_str(), 0, STATX_TYPE | STATX_INO | STATX_BTIME, &sx) != 0) return std::nullopt;
+  if (!S_ISREG(sx.stx_mode)) return std::nullopt;
+  FileIdentity id;
+  id.device = (static_cast<std::uint64_t>(sx.stx_dev_major) << 32) | sx.stx_dev_minor;
+  id.inode = sx.stx_ino;
+  if ((sx.stx_mask & STATX_BTIME) != 0) {
+    id.born_ns = static_cast<std::int64_t>(sx.stx_btime.tv_sec) * 1000000000 + sx.stx_btime.tv_nsec;
+  }
+  return id;
+}
+
+bool ServedExperiment::Gone() const { return !IdentityOf((fs::path(dir_) / "sigel.db").string()); }
+
 const experiment::OutputFolder& ServedExperiment::Folder() const {
-  if (!reader_) reader_.emplace(experiment::OutputFolder::Open(dir_, false));
+  const std::optional<FileIdentity> now = IdentityOf((fs::path(dir_) / "sigel.db").string());
+  if (!now) {
+    reader_.reset();
+    throw ApiError(404, fmt::format("experiment \"{}\": its folder {} holds no database any more", id_, dir_));
+  }
+  if (reader_ && reader_file_ != *now) {
+    // replaced: what was read from the old file (its robot, the generations seen) goes with it
+    reader_.reset();
+    {
+      const std::lock_guard lock(robot_mutex_);
+      robot_.reset();
+    }
+    const std::lock_guard lock(seen_mutex_);
+    seen_generation_.clear();
+    seen_status_.reset();
+  }
+  if (!reader_) {
+    reader_.emplace(experiment::OutputFolder::Open(dir_, false));
+    reader_file_ = *now;
+  }
   return *reader_;
 }
 

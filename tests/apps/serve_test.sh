@@ -82,4 +82,35 @@ check "the server still answers" test "$code" = 200
 kill -TERM "$small"
 wait "$small"
 
+# SIGTERM ends the server within a second (here: well inside 5 s) while a run is in the middle of
+# a generation that takes minutes and an event stream is open; the store stays readable and the
+# server names the folder whose generation was lost
+mkdir -p "$tmp/long"
+"$sigel" serve --experiments "$tmp/long" --port 0 --web "$tmp/no-web" >"$tmp/long.txt" 2>&1 &
+long=$!
+for _ in $(seq 100); do grep -qs "http://" "$tmp/long.txt" && break; sleep 0.1; done
+lport=$(sed -n 's|.*http://[^:]*:\([0-9]*\)/.*|\1|p' "$tmp/long.txt" | head -1)
+python3 - >"$tmp/long-create.json" <<'PY'
+import json
+toml = 'name = "long"\n[robot]\nmodel = "quadruped"\n[simulation]\nduration = 60.0\n' \
+       '[evolution]\npopulation = 400\ngenerations = 5\n'
+print(json.dumps({"name": "long", "toml": toml}))
+PY
+curl -s -o /dev/null -H 'Content-Type: application/json' --data-binary @"$tmp/long-create.json" \
+  "http://127.0.0.1:$lport/api/experiments"
+code=$(curl -s -o /dev/null -w '%{http_code}' -H 'Content-Type: application/json' -d '{"threads": 1}' \
+  "http://127.0.0.1:$lport/api/experiments/long/start")
+check "the long run starts: 202" test "$code" = 202
+curl -s -N "http://127.0.0.1:$lport/api/events" >/dev/null 2>&1 &
+sleep 1
+start=$(date +%s%N)
+kill -TERM "$long"
+wait "$long"
+status=$?
+elapsed_ms=$(( ($(date +%s%N) - start) / 1000000 ))
+check "SIGTERM mid-generation: exit 0" test "$status" -eq 0
+check "SIGTERM mid-generation: the process ended within 5 s (took $elapsed_ms ms)" test "$elapsed_ms" -lt 5000
+check "it names the folder whose generation was lost" grep -q "in the middle of a generation.*long/long" "$tmp/long.txt"
+check "the store reads after it" "$sigel" status "$tmp/long/long"
+
 finish serve_test

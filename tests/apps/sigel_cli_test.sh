@@ -211,9 +211,12 @@ gen0_best=$(awk -F, '$1 == "tiny" && $3 == 0 { s += $4; n++ } END { printf "%.4f
 check "the cut report's best is the mean of the runs' best in generation 0" grep -q "^tiny: 2 run(s), best $gen0_best ± " "$tmp/rep/eight.txt"
 "$sigel" report "$tmp/t1" "$tmp/seeded" --evaluations 9 --out "$tmp/rep/x.html" 2>"$tmp/err.txt"
 check "a budget a run has not reached is refused, naming the run and the largest budget" grep -q "^sigel: error: --evaluations 9: $tmp/seeded: run 0 has made only 8 evaluations, .*(at most 8; " "$tmp/err.txt"
-"$sigel" report "$tmp/t1" "$tmp/t1" --out "$tmp/rep/same.html" >"$tmp/rep/same.txt"
-check "two folders of one experiment are told apart in the comparison chart" grep -q ">tiny (2 runs), $tmp/t1</text>" "$tmp/rep/same-comparison.svg"
-check "an experiment against itself: U is half the pairs and p is 1" grep -Eq "^tiny vs tiny: .*, U = [0-9.]+, p = 1.0000 \(exact\); higher: neither$" "$tmp/rep/same.txt"
+"$sigel" report "$tmp/t1" "$tmp/t1" --out "$tmp/rep/self.html" >"$tmp/rep/self.txt" 2>&1
+check "a folder given twice is refused" grep -q "is the output folder .* again; give each folder once" "$tmp/rep/self.txt"
+cp -r "$tmp/t1" "$tmp/t1-copy"
+"$sigel" report "$tmp/t1" "$tmp/t1-copy" --out "$tmp/rep/same.html" >"$tmp/rep/same.txt"
+check "two folders of one experiment are told apart in the comparison chart" grep -q ">tiny (2 runs), $tmp/t1-copy</text>" "$tmp/rep/same-comparison.svg"
+check "an experiment against a copy of itself: U is half the pairs and p is 1" grep -Eq "^tiny vs tiny: .*, U = [0-9.]+, p = 1.0000 \(exact\); higher: neither$" "$tmp/rep/same.txt"
 
 # the paper's experiment 5 end to end, seeded with half its population from a small experiment 1 run
 sed 's|^import = .*|import = "'"$tmp"'/exp1"|' "$src/experiments/paper/exp5.toml" >"$tmp/exp5.toml"

@@ -18,6 +18,7 @@
 #include "sigel/config/experiment.h"
 #include "sigel/vm/controller_def.h"
 #include "sigel/vm/opcode.h"
+#include "tests/config/key_limits.h"
 
 namespace sigel::config {
 namespace {
@@ -93,33 +94,10 @@ TEST(ExperimentKeys, ChoicesAreTheParsersNames) {
   }
 }
 
-// the rows a limit needs beside it to be valid at all (the rules that tie keys together)
-std::string ContextFor(const std::string& key) {
-  if (key == "evolution.population") return "[evolution]\ncrossover = 0\nmax_length = 100\nmin_length = 1\n";
-  if (key == "evolution.min_length") return "[evolution]\nmax_length = 100000\npopulation = 2\ncrossover = 0\n";
-  if (key == "evolution.max_length") return "[evolution]\nmin_length = 1\npopulation = 1000\n";
-  if (key == "evolution.tournaments_per_generation") return "[evolution]\npopulation = 1000000\nmax_length = 100\nmin_length = 1\n";
-  if (key == "simulation.timestep") return "[simulation]\nduration = 10\n";
-  if (key == "init.import_fraction") return "[init]\nimport = \"programs.txt\"\n";
-  return "";
-}
-
-// one key set to `value` (as TOML text) in a file with its context; the file's error or ""
-std::string FileWith(const KeyDoc& k, const std::string& value, std::string& error_key) {
-  std::string text;
-  if (k.type == KeyType::kWeights || k.type == KeyType::kDurations) {
-    text = fmt::format("[{}]\nADD = {}\nMOVE = 1\n", k.full(), value);
-  } else {
-    std::string context = ContextFor(k.full());
-    const std::string row = fmt::format("{} = {}\n", k.key, value);
-    const std::string header = k.section.empty() ? "" : fmt::format("[{}]\n", k.section);
-    // the key goes into its own section, after the context's rows of that section
-    if (!header.empty() && context.rfind(header, 0) == 0) {
-      text = context + row;
-    } else {
-      text = (k.section.empty() ? row + context : context + header + row);
-    }
-  }
+// one key set to `value` in a file with its context; the file's error or "", the key it names
+std::string ParseWith(const KeyDoc& k, const std::string& value, std::string& error_key) {
+  int line = 0;
+  const std::string text = testing::FileWith(k, value, line);
   error_key.clear();
   try {
     ParseExperiment(text, "limits.toml");
@@ -130,42 +108,20 @@ std::string FileWith(const KeyDoc& k, const std::string& value, std::string& err
   return "";
 }
 
-std::string Number(const KeyDoc& k, double v) {
-  const bool integer = k.type == KeyType::kInteger || k.type == KeyType::kWeights;
-  return integer ? fmt::format("{}", static_cast<long long>(v)) : fmt::format("{}", v);
-}
-
 // every range of the table holds at both ends in a file: the limit is accepted, one beyond is
-// refused naming the key and its line (an open end: the end itself is refused, just inside it
-// accepted)
+// refused naming the key and its line
 TEST(ExperimentKeys, EveryLimitHoldsThroughTheFile) {
   int checked = 0;
   for (const KeyDoc& k : ExperimentKeys()) {
-    if (!k.range) continue;
-    const bool integer = k.type == KeyType::kInteger || k.type == KeyType::kWeights;
-    const double step = 1.0;
-    const KeyRange& r = *k.range;
-    std::vector<std::pair<double, bool>> probes;  // value, accepted
-    // just inside an open end; an episode is at least one time step (0.002 s by default)
-    const double inside = integer ? 1.0 : k.full() == "simulation.duration" ? 0.002 : std::min(1e-3, (r.hi - r.lo) / 4);
-    probes.emplace_back(r.lo_open ? r.lo + inside : r.lo, true);
-    probes.emplace_back(r.lo_open ? r.lo : r.lo - step, false);
-    if (!std::isinf(r.hi) && k.full() != "seed") {
-      probes.emplace_back(r.hi_open ? r.hi - inside : r.hi, true);
-      probes.emplace_back(r.hi_open ? r.hi : r.hi + step, false);
-    }
-    for (const auto& [value, accepted] : probes) {
+    for (const testing::LimitProbe& p : testing::LimitProbes(k)) {
       std::string key;
-      const std::string error = FileWith(k, Number(k, value), key);
-      if (accepted) {
-        EXPECT_EQ(error, "") << k.full() << " = " << Number(k, value);
+      const std::string error = ParseWith(k, p.value, key);
+      if (p.accepted) {
+        EXPECT_EQ(error, "") << k.full() << " = " << p.value;
       } else {
-        const std::string expected = k.type == KeyType::kWeights || k.type == KeyType::kDurations
-                                         ? k.full() + ".ADD"
-                                         : k.full();
-        EXPECT_EQ(key, expected) << k.full() << " = " << Number(k, value) << ": " << error;
-        EXPECT_NE(error.find(fmt::format("{}: = {}", expected, Number(k, value))), std::string::npos)
-            << k.full() << ": " << error;
+        const std::string expected = testing::ErrorKey(k);
+        EXPECT_EQ(key, expected) << k.full() << " = " << p.value << ": " << error;
+        EXPECT_NE(error.find(fmt::format("{}: = {}", expected, p.value)), std::string::npos) << k.full() << ": " << error;
         EXPECT_EQ(error.rfind("limits.toml:", 0), 0u) << error;
       }
       ++checked;
@@ -174,8 +130,8 @@ TEST(ExperimentKeys, EveryLimitHoldsThroughTheFile) {
   EXPECT_GT(checked, 80);
   // the seed's top: 2^63 - 1 is a seed, one more is not a TOML integer
   std::string key;
-  EXPECT_EQ(FileWith(FindKey("seed"), "9223372036854775807", key), "");
-  EXPECT_NE(FileWith(FindKey("seed"), "9223372036854775808", key).find("out of the range of a 64-bit integer"),
+  EXPECT_EQ(ParseWith(FindKey("seed"), "9223372036854775807", key), "");
+  EXPECT_NE(ParseWith(FindKey("seed"), "9223372036854775808", key).find("out of the range of a 64-bit integer"),
             std::string::npos);
 }
 

@@ -18,6 +18,7 @@
 #include "sigel/eval/thread_evaluator.h"
 #include "sigel/store/store.h"
 #include "sigel/vm/program_text.h"
+#include "tests/config/key_limits.h"
 #include "tests/server/server_fixture.h"
 
 namespace sigel::server {
@@ -504,6 +505,78 @@ TEST_F(ApiTest, ErrorsAreJsonWithTheirStatus) {
   const ApiResponse bytes = Get("/api/experiments/ti\x89y/runs/0");
   EXPECT_EQ(bytes.status, 404);
   EXPECT_TRUE(Body(bytes).contains("error"));
+}
+
+// every limit of the key table through the dashboard's check: the limit is a 200, one beyond a
+// 400 naming the key and its line, as the file's parser does (tests/config/key_limits.h)
+TEST_F(ApiTest, EveryLimitHoldsThroughTheCheck) {
+  Open();
+  const std::string import = (dir_ / "served" / "programs.txt").string();
+  int checked = 0;
+  for (const config::KeyDoc& k : config::ExperimentKeys()) {
+    for (const config::testing::LimitProbe& p : config::testing::LimitProbes(k)) {
+      int line = 0;
+      // on the hopper, as fast to load as any robot
+      std::string text = config::testing::FileWith(k, p.value, line, import);
+      if (k.section != "robot") text += "[robot]\nmodel = \"hopper\"\n";
+      const ApiResponse r = Post("/api/check", json{{"toml", text}}.dump());
+      if (p.accepted) {
+        EXPECT_EQ(r.status, 200) << k.full() << " = " << p.value << ": " << r.body;
+      } else {
+        EXPECT_EQ(r.status, 400) << k.full() << " = " << p.value << ": " << r.body;
+        EXPECT_EQ(Body(r).value("field", ""), config::testing::ErrorKey(k)) << r.body;
+        EXPECT_EQ(Body(r).value("line", 0), line) << k.full() << ": " << r.body << "\n" << text;
+      }
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 80);
+}
+
+// a model check cannot be interrupted: past the server's bound the request is answered anyway
+TEST_F(ApiTest, AModelCheckIsAnsweredWithinItsTimeBound) {
+  catalog_ = std::make_unique<Catalog>(CatalogOptions{{(dir_ / "served").string()}, ""}, hub_);
+  // settings no other test checks, so that no remembered summary answers at once
+  const std::string toml = "[robot]\nmodel = \"quadruped\"\nsettle_time = 0.77\n";
+  api_ = std::make_unique<Api>(*catalog_, std::chrono::milliseconds(0));
+  const ApiResponse late = Post("/api/check", json{{"toml", toml}}.dump());
+  EXPECT_EQ(late.status, 503) << late.body;
+  EXPECT_EQ(Body(late)["field"], "robot.model");
+  EXPECT_EQ(Body(late)["line"], 2);
+  EXPECT_NE(Body(late).value("error", "").find("took longer than 0 s"), std::string::npos) << late.body;
+  // the default bound leaves time for a real check
+  api_ = std::make_unique<Api>(*catalog_);
+  const ApiResponse ok = Post("/api/check", json{{"toml", toml}}.dump());
+  EXPECT_EQ(ok.status, 200) << ok.body;
+  EXPECT_NE(Body(ok).value("summary", "").find("quadruped"), std::string::npos) << ok.body;
+}
+
+// a served folder rewritten (as by sigel run --force) is read afresh; one removed is a 404 and
+// leaves the list at the next poll, with a "gone" status event
+TEST_F(ApiTest, AServedFolderReplacedIsReloadedAndOneRemovedIsGone) {
+  Open(false);
+  ASSERT_EQ(Body(Get("/api/experiments/tiny"))["runs"].size(), 2U);
+  const auto events = hub_.Subscribe();
+  fs::remove_all(dir_ / "served" / "tiny");
+  std::string one_run = kTinyExperiment;
+  one_run.replace(one_run.find("runs = 2"), 8, "runs = 1");
+  MakeFolder("tiny", one_run.c_str());
+  const ApiResponse replaced = Get("/api/experiments/tiny");
+  ASSERT_EQ(replaced.status, 200) << replaced.body;
+  EXPECT_EQ(Body(replaced)["runs"].size(), 1U);
+  EXPECT_EQ(Body(Get("/api/experiments/tiny/stats"))["runs"].size(), 1U);
+
+  fs::remove_all(dir_ / "served" / "tiny");
+  const ApiResponse removed = Get("/api/experiments/tiny");
+  EXPECT_EQ(removed.status, 404) << removed.body;
+  EXPECT_NE(Body(removed).value("error", "").find("no database any more"), std::string::npos) << removed.body;
+  catalog_->Poll();
+  EXPECT_TRUE(Body(Get("/api/experiments")).empty());
+  bool gone = false;
+  while (auto e = events->Next(std::chrono::milliseconds(0))) {
+    if (e->name == "status" && json::parse(e->data) == json{{"experiment", "tiny"}, {"status", "gone"}}) gone = true;
+  }
+  EXPECT_TRUE(gone);
 }
 
 }  // namespace

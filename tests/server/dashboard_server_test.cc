@@ -444,14 +444,16 @@ TEST_F(DashboardServerTest, SeesARunOfAnotherProcessAsRunning) {
   const std::string out = (dir_ / "served" / "other").string();
   const std::string cli = SIGEL_CLI;
   std::vector<std::string> args = {cli,       "run",       source, "--out",         out,
-                                   "--quiet", "--threads", "1",    "--generations", "400"};
+                                   "--quiet", "--threads", "1",    "--generations", "4000"};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   pid_t pid = 0;
   ASSERT_EQ(::posix_spawn(&pid, cli.c_str(), nullptr, nullptr, argv.data(), environ), 0);
   // polled: its generations arrive as progress, its lock makes it running, with an ETA
-  ASSERT_TRUE(events.WaitFor("\"experiment\":\"other\",\"generation\":1,")) << events.text();
+  // (from the generation stored when the poller first sees the folder on: what was stored before
+  // is no news)
+  ASSERT_TRUE(events.WaitFor("\"experiment\":\"other\",\"generation\":")) << events.text();
   const json running = Body(c.Get("/api/experiments/other"));
   EXPECT_EQ(running["status"], "running");
   EXPECT_TRUE(running["eta_s"].is_number()) << running.dump();

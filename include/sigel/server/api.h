@@ -3,6 +3,7 @@
 // token check, the event stream and the static files around it.
 #pragma once
 
+#include <chrono>
 #include <map>
 #include <string>
 #include <vector>
@@ -34,10 +35,14 @@ inline constexpr double kDefaultReplayFps = 30.0;
 // videos (video.mp4) take a few seconds to draw per simulated second
 inline constexpr double kDefaultVideoSeconds = 20.0;
 inline constexpr double kMaxVideoSeconds = 60.0;
+// a model check (parse, compile, settle) cannot be interrupted: a request waits this long for it
+// (it finishes on its own thread), and this many run at once
+inline constexpr std::chrono::milliseconds kModelCheckTime{10000};
+inline constexpr int kModelChecksAtOnce = 4;
 
 class Api {
  public:
-  explicit Api(Catalog& catalog);
+  explicit Api(Catalog& catalog, std::chrono::milliseconds model_check_time = kModelCheckTime);
 
   // every failure answers with the contract's JSON error and a 4xx/5xx status; never throws
   ApiResponse Handle(const ApiRequest& request) const;
@@ -46,6 +51,7 @@ class Api {
   ApiResponse Route(const ApiRequest& request) const;
 
   Catalog& catalog_;
+  std::chrono::milliseconds model_check_time_;
 };
 
 }  // namespace sigel::server

@@ -1,10 +1,12 @@
 // One output folder a dashboard serves: read through one read-only store connection kept open
-// (one caller at a time), its robot loaded once for replays, and, when this server created it,
+// (one caller at a time) while the folder's database is the same file, its robot loaded once for
+// replays, and, when this server created it,
 // the thread of the run it started. Its status combines the runs of this server, the folder's
 // lock (a sigel run of another process) and the stored runs.
 #pragma once
 
 #include <atomic>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -45,7 +47,9 @@ class ServedExperiment {
   // the message of the last run of this server that failed, or empty
   std::string last_error() const;
 
-  // calls f(folder) with the folder opened read-only (once, then kept), one caller at a time
+  // calls f(folder) with the folder opened read-only, one caller at a time; the connection is
+  // kept while the database is the same file: one replaced (sigel run --force) is opened afresh,
+  // one removed is a 404
   template <class F>
   auto Read(F&& f) const {
     const std::lock_guard lock(mutex_);
@@ -56,17 +60,28 @@ class ServedExperiment {
 
   // the status as of now: runs of this server, the folder's lock, the stored runs
   Status CurrentStatus() const;
+  // has the folder's database gone (removed, or not a regular file any more)?
+  bool Gone() const;
 
  private:
   friend class Catalog;
   friend class LiveObserver;
   const experiment::OutputFolder& Folder() const;
+  // which file a path names: device, inode and birth time (an inode number is soon reused)
+  struct FileIdentity {
+    std::uint64_t device = 0;
+    std::uint64_t inode = 0;
+    std::int64_t born_ns = 0;
+    bool operator==(const FileIdentity&) const = default;
+  };
+  static std::optional<FileIdentity> IdentityOf(const std::string& path);
 
   std::string id_;
   std::string dir_;
   bool writable_;
   mutable std::mutex mutex_;
   mutable std::optional<experiment::OutputFolder> reader_;
+  mutable FileIdentity reader_file_;  // the database reader_ has open
   mutable std::mutex robot_mutex_;
   mutable std::shared_ptr<const sim::Robot> robot_;
   // a run of this server; run_mutex_ orders starting, stopping and joining it
@@ -76,8 +91,8 @@ class ServedExperiment {
   std::atomic<bool> running_{false};
   // what the poller and the observer last published
   mutable std::mutex seen_mutex_;
-  std::map<int, int> seen_generation_;
-  std::optional<Status> seen_status_;
+  mutable std::map<int, int> seen_generation_;
+  mutable std::optional<Status> seen_status_;  // both forgotten when the database is replaced
   std::string last_error_;
 };
 

@@ -100,6 +100,11 @@ add_test(NAME sigel_render COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/render_
                                    ${PROJECT_SOURCE_DIR})
 set_tests_properties(sigel_render PROPERTIES TIMEOUT 600)
 add_test(NAME sigel_serve COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/serve_test.sh $<TARGET_FILE:sigel>)
+# the dashboard under load (loopback): 64 event streams and 1,000 mixed valid and hostile requests
+# during a run, every one answered as its kind expects, the run's digest that of an unloaded run
+add_test(NAME sigel_dashboard_load COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/load-dashboard
+                                           --sigel $<TARGET_FILE:sigel> --requests 1000)
+set_tests_properties(sigel_dashboard_load PROPERTIES TIMEOUT 600)
 set_tests_properties(sigel_serve PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 
 add_test(NAME sigel_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/resume_test.sh $<TARGET_FILE:sigel>)

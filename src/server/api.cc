@@ -650,57 +650,88 @@ json Schema() {
           {"instructions", instructions}};
 }
 
-// "NAME (A actuators, S sensor channels); start: ..." of the experiment's robot, loaded as sigel
-// check loads it; remembered for the same robot settings and model file, since a form checks often
-std::string RobotSummary(const config::Experiment& e) {
-  std::string key = fmt::format("{}", e.simulation.timestep);
-  for (const auto& [k, v] : config::ExperimentParameters(e)) {
-    if (k.rfind("robot.", 0) == 0) key += fmt::format("|{}={}", k, v);
+// "NAME (A actuators, S sensor channels); start: ..." of experiments' robots, loaded as sigel
+// check loads them, on threads of their own (a load cannot be interrupted), at most
+// kModelChecksAtOnce at once; a check of a model being loaded waits for that load. Remembered
+// for the same robot settings and model file, since a form checks often. Never destroyed: a load
+// left running may outlive the statics at exit.
+class RobotSummaries {
+ public:
+  static RobotSummaries& Shared() {
+    static RobotSummaries& shared = *new RobotSummaries;
+    return shared;
   }
-  std::error_code ec;
-  const auto changed = std::filesystem::last_write_time(sim::ResolveRobotPath(e.robot.model), ec);
-  if (!ec) key += fmt::format("|{}", changed.time_since_epoch().count());
-  // never destroyed: a check left running on its own thread may outlive the statics at exit
-  static std::mutex& mutex = *new std::mutex;
-  static std::map<std::string, std::string>& known = *new std::map<std::string, std::string>;
-  {
-    const std::lock_guard lock(mutex);
-    if (auto it = known.find(key); it != known.end()) return it->second;
-  }
-  const sim::Robot robot = sim::Robot::Load(e.robot, e.simulation.timestep);
-  std::string summary =
-      fmt::format("{} ({} actuators, {} sensor channels); start: {}", robot.name(), robot.actuators().size(),
-                  robot.channels().size(), sim::DescribeSettle(robot.settle()));
-  const std::lock_guard lock(mutex);
-  if (known.size() >= 64) known.clear();
-  known[key] = summary;
-  return summary;
-}
 
-// RobotSummary within `limit`: past it the request is answered (503) and the check finishes on
-// its own thread, one of kModelChecksAtOnce
-std::string BoundedRobotSummary(const config::Experiment& e, std::chrono::milliseconds limit) {
-  static std::atomic<int> running{0};
-  if (++running > kModelChecksAtOnce) {
-    --running;
-    throw ApiError(503, fmt::format("{} model checks are running already: try again later", kModelChecksAtOnce),
-                   "robot.model");
+  // the summary, when it comes; a 503 when kModelChecksAtOnce loads are running already
+  std::shared_future<std::string> Summary(const config::Experiment& e) {
+    const std::string key = KeyOf(e);
+    const std::lock_guard lock(mutex_);
+    if (auto it = known_.find(key); it != known_.end()) {
+      std::promise<std::string> ready;
+      ready.set_value(it->second);
+      return ready.get_future().share();
+    }
+    if (auto it = loading_.find(key); it != loading_.end()) return it->second;
+    if (loading_.size() >= static_cast<std::size_t>(kModelChecksAtOnce)) {
+      throw ApiError(503, fmt::format("{} model checks are running already: try again later", kModelChecksAtOnce),
+                     "robot.model");
+    }
+    auto result = std::make_shared<std::promise<std::string>>();
+    std::shared_future<std::string> summary = result->get_future().share();
+    try {
+      std::thread([this, e, key, result] { Load(e, key, *result); }).detach();
+    } catch (const std::system_error&) {
+      throw ApiError(503, "no thread for a model check: try again later", "robot.model");
+    }
+    loading_[key] = summary;
+    return summary;
   }
-  auto result = std::make_shared<std::promise<std::string>>();
-  std::future<std::string> summary = result->get_future();
-  try {
-    std::thread([e, result] {
-      try {
-        result->set_value(RobotSummary(e));
-      } catch (...) {
-        result->set_exception(std::current_exception());
+
+ private:
+  static std::string KeyOf(const config::Experiment& e) {
+    std::string key = fmt::format("{}", e.simulation.timestep);
+    for (const auto& [k, v] : config::ExperimentParameters(e)) {
+      if (k.rfind("robot.", 0) == 0) key += fmt::format("|{}={}", k, v);
+    }
+    std::error_code ec;
+    const auto changed = std::filesystem::last_write_time(sim::ResolveRobotPath(e.robot.model), ec);
+    if (!ec) key += fmt::format("|{}", changed.time_since_epoch().count());
+    return key;
+  }
+
+  void Load(const config::Experiment& e, const std::string& key, std::promise<std::string>& result) {
+    std::string summary;
+    std::exception_ptr error;
+    try {
+      const sim::Robot robot = sim::Robot::Load(e.robot, e.simulation.timestep);
+      summary = fmt::format("{} ({} actuators, {} sensor channels); start: {}", robot.name(), robot.actuators().size(),
+                            robot.channels().size(), sim::DescribeSettle(robot.settle()));
+    } catch (...) {
+      error = std::current_exception();
+    }
+    {
+      const std::lock_guard lock(mutex_);
+      loading_.erase(key);
+      if (!error) {
+        if (known_.size() >= 64) known_.clear();
+        known_[key] = summary;
       }
-      --running;
-    }).detach();
-  } catch (const std::system_error&) {
-    --running;
-    throw ApiError(503, "no thread for a model check: try again later", "robot.model");
+    }
+    if (error) {
+      result.set_exception(error);
+    } else {
+      result.set_value(std::move(summary));
+    }
   }
+
+  std::mutex mutex_;
+  std::map<std::string, std::string> known_;
+  std::map<std::string, std::shared_future<std::string>> loading_;
+};
+
+// the robot's summary within `limit`: past it the request is answered (503) and the load goes on
+std::string BoundedRobotSummary(const config::Experiment& e, std::chrono::milliseconds limit) {
+  const std::shared_future<std::string> summary = RobotSummaries::Shared().Summary(e);
   if (summary.wait_for(limit) != std::future_status::ready) {
     throw ApiError(503,
                    fmt::format("robot.model: checking {} took longer than {:g} s, the limit of a check here; `sigel "

@@ -61,7 +61,9 @@ std::string Differences(const config::Experiment& there, const config::Experimen
   const auto b = config::ExperimentParameters(stored);
   std::vector<std::string> out;
   for (const auto& [key, value] : a) {
-    const auto it = std::find_if(b.begin(), b.end(), [&](const auto& kv) { return kv.first == key; });
+    // by name: clang 14 cannot capture a structured binding
+    const std::string& name = key;
+    const auto it = std::find_if(b.begin(), b.end(), [&name](const auto& kv) { return kv.first == name; });
     const std::string other = it != b.end() ? it->second : "(none)";
     if (value != other) out.push_back(fmt::format("{} = {} there, {} stored", key, value, other));
   }

@@ -127,7 +127,7 @@ target_include_directories(sigel_config PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(sigel_config PUBLIC sigel_sim sigel_evo PRIVATE sigel_options fmt::fmt)
 
 # --- experiment: the engine that runs, resumes, stops and queries experiments --------
-add_library(sigel_experiment src/experiment/output_folder.cc src/experiment/run_set.cc)
+add_library(sigel_experiment src/experiment/output_folder.cc src/experiment/run_set.cc src/experiment/experiment_check.cc)
 target_include_directories(sigel_experiment PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(sigel_experiment PUBLIC sigel_config sigel_store sigel_evo sigel_eval PRIVATE sigel_options fmt::fmt)
 
@@ -135,6 +135,11 @@ target_link_libraries(sigel_experiment PUBLIC sigel_config sigel_store sigel_evo
 add_library(sigel_stats src/stats/mann_whitney.cc)
 target_include_directories(sigel_stats PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(sigel_stats PRIVATE sigel_options)
+
+# --- report: what runs reached, summarised (the /stats route, sigel report's page) -----
+add_library(sigel_report src/report/fitness_summary.cc src/report/html_report.cc)
+target_include_directories(sigel_report PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(sigel_report PUBLIC sigel_store sigel_config PRIVATE sigel_stats sigel_options fmt::fmt)
 
 # --- export: evolved programs as standalone C for real robots --------------------------
 add_library(sigel_export src/export/c_controller.cc)
@@ -152,7 +157,7 @@ add_library(sigel_server
   src/server/dashboard_server.cc)
 target_include_directories(sigel_server PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(sigel_server PUBLIC sigel_experiment nlohmann_json::nlohmann_json
-                                   PRIVATE sigel_render sigel_options fmt::fmt PkgConfig::HTTPLIB)
+                                   PRIVATE sigel_report sigel_render sigel_options fmt::fmt PkgConfig::HTTPLIB)
 # GCC 12 reports a false "may be used uninitialized" inside libstdc++'s <regex> at -O1 with the
 # sanitizers (the asan preset); the server's own code is still checked by every other warning
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
@@ -180,7 +185,7 @@ add_executable(sigel
   apps/sigel/subject.cc
   apps/sigel/serve_command.cc)
 target_include_directories(sigel PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(sigel PRIVATE sigel_vm sigel_sim sigel_eval sigel_evo sigel_store sigel_config sigel_experiment sigel_export sigel_stats sigel_render nlohmann_json::nlohmann_json sigel_bench_workload sigel_options fmt::fmt CLI11::CLI11
+target_link_libraries(sigel PRIVATE sigel_vm sigel_sim sigel_eval sigel_evo sigel_store sigel_config sigel_experiment sigel_export sigel_stats sigel_report sigel_render nlohmann_json::nlohmann_json sigel_bench_workload sigel_options fmt::fmt CLI11::CLI11
                             sigel_server PkgConfig::HTTPLIB)
 set_source_files_properties(apps/sigel/serve_command.cc PROPERTIES COMPILE_DEFINITIONS SIGEL_WEB_DIR="${SIGEL_WEB_DIR}")
 

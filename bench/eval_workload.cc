@@ -20,7 +20,7 @@ EvalWorkload EvalWorkload::Make(const std::string& robot_name, std::uint64_t see
   controller.language = vm::Language::SigelWalking();
   sim::SimulationDef simulation;
   simulation.duration = duration;
-  EvalWorkload w{sim::Robot::Load(def, simulation.timestep), {}, {}, simulation, {}, {}, 0};
+  EvalWorkload w{sim::Robot::Load(def), {}, {}, simulation, {}, {}, 0};
   Rng rng(seed);
   w.program = vm::RandomProgram(controller.language, lines, lines, rng);
   w.decoded = vm::Decode(w.program, controller);

@@ -38,9 +38,10 @@ add_executable(sigel_tests
   experiment/output_folder_test.cc
   experiment/run_set_test.cc
   export/c_controller_test.cc
-  stats/mann_whitney_test.cc)
+  stats/mann_whitney_test.cc
+  report/fitness_summary_test.cc)
 target_include_directories(sigel_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(sigel_tests PRIVATE sigel_vm sigel_sim sigel_eval sigel_evo sigel_store sigel_config sigel_experiment sigel_export sigel_stats sigel_options fmt::fmt GTest::gtest
+target_link_libraries(sigel_tests PRIVATE sigel_vm sigel_sim sigel_eval sigel_evo sigel_store sigel_config sigel_experiment sigel_export sigel_stats sigel_report sigel_options fmt::fmt GTest::gtest
                                           GTest::gtest_main)
 target_compile_definitions(sigel_tests PRIVATE SIGEL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                                SIGEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -156,17 +156,16 @@ void MakeWorkload(const EvolveBenchOptions& o, EvolveWorkload& w) {
   if (o.experiment.empty()) {
     sim::RobotDef robot_def;
     robot_def.model = o.robot;
-    w.robot.emplace(sim::Robot::Load(robot_def, 0.002));
+    w.robot.emplace(sim::Robot::Load(robot_def));
     w.setup.controller.language = vm::Language::SigelWalking();
   } else {
     const config::Experiment e = config::LoadExperiment(o.experiment);
-    w.robot.emplace(sim::Robot::Load(e.robot, e.simulation.timestep));
+    w.robot.emplace(sim::Robot::Load(e.robot));
     w.setup.controller = e.controller;
     w.setup.fitness = e.fitness;
     w.evolution = e.evolution;
   }
   w.setup.robot = &*w.robot;
-  w.setup.simulation.timestep = w.robot->model().opt.timestep;
   w.setup.simulation.duration = o.duration;
   w.evolution.population = o.population;
   w.evolution.generations = o.generations;
@@ -509,7 +508,7 @@ void BenchSchedule(const ScheduleBenchOptions& o) {
   std::vector<double> samples{1.0};
   std::optional<sim::Robot> robot;
   if (e) {
-    robot.emplace(sim::Robot::Load(e->robot, e->simulation.timestep));
+    robot.emplace(sim::Robot::Load(e->robot));
     samples = MeasureEpisodes(*e, *robot, o.sample);
     const double mean = std::accumulate(samples.begin(), samples.end(), 0.0) / static_cast<double>(samples.size());
     fmt::print("episodes: {} of {} s measured, wall mean {:.4f} s, min {:.4f} s, max {:.4f} s\n", samples.size(),

@@ -3,9 +3,9 @@
 
 #include <CLI/CLI.hpp>
 
-namespace sigel::sim {
-class Robot;
-}  // namespace sigel::sim
+namespace sigel::experiment {
+struct RobotCheck;
+}  // namespace sigel::experiment
 
 namespace sigel::app {
 
@@ -17,7 +17,7 @@ void AddSimCommands(CLI::App& app);
 
 // "  start: ..." (how the robot came to rest, sim::DescribeSettle); a robot that did not come to
 // rest is also a warning on stderr
-void PrintStart(const sim::Robot& robot);
+void PrintStart(const experiment::RobotCheck& robot);
 
 // sigel run, resume, status, export
 void AddRunCommands(CLI::App& app);

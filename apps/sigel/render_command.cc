@@ -16,6 +16,7 @@
 #include "sigel/common/error.h"
 #include "sigel/common/text_file.h"
 #include "sigel/config/experiment.h"
+#include "sigel/experiment/experiment_check.h"
 #include "sigel/render/video_renderer.h"
 #include "sigel/render/video_writer.h"
 #include "sigel/sim/episode.h"
@@ -78,10 +79,10 @@ void Render(const RenderOptions& o) {
     };
   }
 
-  const sim::Robot robot = sim::Robot::Load(e.robot, e.simulation.timestep);
+  const sim::Robot robot = sim::Robot::Load(e.robot);
   const vm::DecodedProgram decoded = vm::Decode(subject.program, e.controller);
   fmt::print("robot {}: {}, {} s simulated\n", robot.name(), subject.what, e.simulation.duration);
-  PrintStart(robot);
+  PrintStart(experiment::RobotCheck::Of(robot));
   const render::VideoReport r = render::RenderVideo(robot, decoded, e.simulation, e.fitness, options, out);
   fmt::print("fitness ({}): {:.6f}{}\n", sim::FitnessName(e.fitness.function), r.episode.fitness,
              subject.stored_fitness ? fmt::format(" (stored: {:.6f})", *subject.stored_fitness) : "");

@@ -105,7 +105,7 @@ std::unique_ptr<eval::Evaluator> Distribute(const config::Experiment& e, int thr
   if (mpi == nullptr || !mpi->active() || mpi->size() < 2) return nullptr;
   eval::CheckSameExperiment(*mpi, config::FormatExperiment(e));
   if (mpi->rank() > 0) {
-    const sim::Robot robot = sim::Robot::Load(e.robot, e.simulation.timestep);
+    const sim::Robot robot = sim::Robot::Load(e.robot);
     eval::ServeEvaluations(*mpi, {&robot, e.controller, e.simulation, e.fitness}, threads);
     served = true;
     return nullptr;
@@ -205,8 +205,8 @@ std::string CNameOf(const std::filesystem::path& out) {
 // one program as a C controller for the experiment's robot: NAME.c and NAME.h
 void ExportAsC(const vm::Program& program, const config::Experiment& e, std::vector<std::string> provenance,
                const std::string& out) {
-  const sim::Robot robot = sim::Robot::Load(e.robot, e.simulation.timestep);
-  exporter::CExportDef def = exporter::DescribeRobot(robot, e.controller, e.simulation.timestep);
+  const sim::Robot robot = sim::Robot::Load(e.robot);
+  exporter::CExportDef def = exporter::DescribeRobot(robot, e.controller);
   const std::filesystem::path source = out.empty() ? "controller.c" : out;
   if (source.extension() != ".c") throw InputError(fmt::format("--out {}: the C source must end in .c", out));
   def.name = CNameOf(source);
@@ -218,7 +218,7 @@ void ExportAsC(const vm::Program& program, const config::Experiment& e, std::vec
   WriteTextFile(header.string(), c.header);
   WriteTextFile(source.string(), c.source);
   fmt::print("wrote {} and {}: {}_init, {}_step every {} s ({} sensors, {} actuators; docs/export.md)\n",
-             source.string(), header.string(), def.name, def.name, e.simulation.timestep, def.sensors.size(),
+             source.string(), header.string(), def.name, def.name, def.timestep, def.sensors.size(),
              def.actuators.size());
 }
 

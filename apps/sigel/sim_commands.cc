@@ -24,6 +24,7 @@
 #include "sigel/common/json_text.h"
 #include "sigel/common/text_file.h"
 #include "sigel/config/experiment.h"
+#include "sigel/experiment/experiment_check.h"
 #include "sigel/experiment/output_folder.h"
 #include "sigel/sim/episode.h"
 #include "sigel/sim/fitness.h"
@@ -89,14 +90,14 @@ void Eval(const EvalOptions& o) {
   config::Validate(e, subject.source);
   if (!o.trajectory.empty()) CheckOutputPath(o.trajectory, "the trajectory");
 
-  const sim::Robot robot = sim::Robot::Load(e.robot, e.simulation.timestep);
+  const sim::Robot robot = sim::Robot::Load(e.robot);
   const vm::DecodedProgram decoded = vm::Decode(subject.program, e.controller);
   sim::Episode episode(robot);
   std::unique_ptr<sim::Trajectory> trajectory;
   if (!o.trajectory.empty() || o.gait) {
     // frames are recorded at most once per step; a bound on the file and the memory it takes
     constexpr double kMaxFrames = 1e6;
-    const double frames = std::min(o.frame_rate, 1.0 / e.simulation.timestep) * e.simulation.duration;
+    const double frames = std::min(o.frame_rate, 1.0 / e.robot.timestep) * e.simulation.duration;
     if (frames > kMaxFrames) {
       throw InputError(fmt::format("--frame-rate {} over {} s is {:.3g} trajectory frames; at most {:.0e}",
                                    o.frame_rate, e.simulation.duration, frames, kMaxFrames));
@@ -105,7 +106,7 @@ void Eval(const EvalOptions& o) {
     constexpr double kMaxValues = 5e7;  // 400 MB of doubles
     const mjModel& m = robot.model();
     const double per_frame = 8.0 * (m.nbody - 1) + m.nq + 7.0 * m.nmocap;
-    const double steps = e.simulation.duration / e.simulation.timestep;
+    const double steps = e.simulation.duration / e.robot.timestep;
     const double values =
         frames * per_frame +
         (o.trace ? steps * static_cast<double>(robot.channels().size() + robot.actuators().size() + 1) : 0.0);
@@ -145,8 +146,8 @@ void Eval(const EvalOptions& o) {
     return;
   }
   fmt::print("robot {}: {}, {} s simulated in steps of {} s\n", robot.name(), subject.what, e.simulation.duration,
-             e.simulation.timestep);
-  PrintStart(robot);
+             e.robot.timestep);
+  PrintStart(experiment::RobotCheck::Of(robot));
   fmt::print("fitness ({}): {:.6f}{}\n", sim::FitnessName(e.fitness.function), r.fitness,
              subject.stored_fitness ? fmt::format(" (stored: {:.6f})", *subject.stored_fitness) : "");
   fmt::print("distance: {:.4f} m\n", r.distance);
@@ -161,7 +162,8 @@ void Eval(const EvalOptions& o) {
 void DescribeRobot(const std::string& model, double timestep) {
   sim::RobotDef def;
   def.model = model;
-  const sim::Robot robot = sim::Robot::Load(def, timestep);
+  def.timestep = timestep;
+  const sim::Robot robot = sim::Robot::Load(def);
   const mjModel& m = robot.model();
   fmt::print("{} ({})\n", robot.name(), robot.path());
   fmt::print("  bodies: {} (torso: {}), mass {:.4g} kg\n", m.nbody - 1, mj_id2name(&m, mjOBJ_BODY, robot.torso()),
@@ -174,7 +176,7 @@ void DescribeRobot(const std::string& model, double timestep) {
   }
   fmt::print("  sensor channels (SENSE): {}\n", robot.channels().size());
   for (std::size_t i = 0; i < robot.channels().size(); ++i) fmt::print("    {:3}  {}\n", i, robot.channels()[i].name);
-  PrintStart(robot);
+  PrintStart(experiment::RobotCheck::Of(robot));
 }
 
 struct ConvertOptions {
@@ -200,7 +202,7 @@ void Convert(const ConvertOptions& o) {
   sim::RobotDef def;
   def.model = o.rrb;
   def.settle_time = 0.0;
-  const sim::Robot robot = sim::Robot::Load(def, 0.002);
+  const sim::Robot robot = sim::Robot::Load(def);
   WriteTextFile(o.out, converted.xml);
   fmt::print("{}: {} bodies, {} actuators, {} sensor channels, mass {:.4g} kg -> {}\n", o.rrb, robot.model().nbody - 1,
              robot.actuators().size(), robot.channels().size(), robot.mass(), o.out);
@@ -211,10 +213,10 @@ void ListRobots() {
   for (const std::string& name : sim::BuiltinRobotNames()) {
     sim::RobotDef def;
     def.model = name;
-    const sim::Robot plain = sim::Robot::Load(def, 0.002);
+    const sim::Robot plain = sim::Robot::Load(def);
     def.sense_orientation = true;
     def.sense_contacts = true;
-    const sim::Robot full = sim::Robot::Load(def, 0.002);
+    const sim::Robot full = sim::Robot::Load(def);
     const mjModel& m = plain.model();
     fmt::print("{}\n", name);
     fmt::print("  bodies: {} (torso: {})\n", m.nbody - 1, mj_id2name(&m, mjOBJ_BODY, plain.torso()));
@@ -223,37 +225,31 @@ void ListRobots() {
     fmt::print("  sensor channels: {} joint angles, {} with orientation and foot contacts\n", plain.channels().size(),
                full.channels().size());
     fmt::print("  mass: {:.3f} kg\n", plain.mass());
-    PrintStart(plain);
+    PrintStart(experiment::RobotCheck::Of(plain));
   }
 }
 
 void CheckExperiment(const std::string& path, const ExperimentOverrides& overrides) {
-  const config::Experiment e = overrides.Load(path);
-  const sim::Robot robot = sim::Robot::Load(e.robot, e.simulation.timestep);
-  // the programs a run would seed its population with, read and decoded as the run reads them
-  const std::vector<vm::Program> imports = experiment::CheckedImports(e);
-  fmt::print("{}: ok: experiment \"{}\", {} run(s), robot {} ({} actuators, {} sensor channels), fitness {}\n", path,
-             e.name, e.runs, robot.name(), robot.actuators().size(), robot.channels().size(),
-             sim::FitnessName(e.fitness.function));
-  PrintStart(robot);
-  if (!imports.empty()) {
-    fmt::print("  init.import: {} program(s) from {}, {} of the population\n", imports.size(), e.init.import,
-               std::lround(e.init.import_fraction * e.evolution.population));
+  const experiment::ExperimentCheck c = experiment::Check(overrides.Load(path));
+  fmt::print("{}: ok: {}\n", path, c.Summary());
+  PrintStart(c.robot);
+  if (c.imports > 0) {
+    fmt::print("  init.import: {} program(s) from {}, {} of the population\n", c.imports, c.import_from,
+               c.imported_population);
   }
 }
 
 }  // namespace
 
-void PrintStart(const sim::Robot& robot) {
-  for (const std::string& n : robot.not_reproduced()) fmt::print("  not reproduced: {}\n", n);
-  const std::string start = sim::DescribeSettle(robot.settle());
-  fmt::print("  start: {}\n", start);
+void PrintStart(const experiment::RobotCheck& robot) {
+  for (const std::string& n : robot.not_reproduced) fmt::print("  not reproduced: {}\n", n);
+  fmt::print("  start: {}\n", robot.start);
   std::fflush(stdout);
-  if (robot.settle().warning()) fmt::print(stderr, "sigel: warning: robot {}: {}\n", robot.name(), start);
+  if (robot.settle_warning) fmt::print(stderr, "sigel: warning: robot {}: {}\n", robot.name, robot.start);
 }
 
 void AddSimCommands(CLI::App& app) {
-  auto robots = std::make_shared<std::pair<std::string, double>>("", 0.002);
+  auto robots = std::make_shared<std::pair<std::string, double>>("", sim::kDefaultTimestep);
   CLI::App* robots_cmd =
       app.add_subcommand("robots", "list the built-in robots, or describe one model (--model) with its numbering");
   robots_cmd->add_option("--model", robots->first, "a built-in name or an MJCF, URDF or SIGEL .rrb file");

@@ -17,6 +17,7 @@
 #include "sigel/common/error.h"
 #include "sigel/common/rng.h"
 #include "sigel/common/text_file.h"
+#include "sigel/sim/robot.h"
 #include "sigel/vm/controller_def.h"
 #include "sigel/vm/decoded_program.h"
 #include "sigel/vm/effective_code.h"
@@ -60,7 +61,7 @@ struct RunOptions {
   std::string program;
   vm::ControllerDef def;
   double duration = 2.0;
-  double timestep = 0.002;
+  double timestep = sim::kDefaultTimestep;
   int sensors = 4;
   int actuators = 4;
   bool strip = false;

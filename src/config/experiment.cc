@@ -256,14 +256,15 @@ void CheckFields(const Experiment& e) {
   }
   if (e.robot.model.empty()) Fail("robot.model", "must name a built-in robot or a model file");
   const sim::SimulationDef& s = e.simulation;
-  if (s.duration < s.timestep) {
+  const double step = e.robot.timestep;
+  if (s.duration < step) {
     Fail("simulation.duration",
-         fmt::format("= {} s is shorter than one time step (simulation.timestep = {} s)", s.duration, s.timestep));
+         fmt::format("= {} s is shorter than one time step (simulation.timestep = {} s)", s.duration, step));
   }
-  if (s.duration / s.timestep > kMaxStepsPerEpisode) {
+  if (s.duration / step > kMaxStepsPerEpisode) {
     Fail("simulation.duration", fmt::format("= {} s at simulation.timestep = {} s is {:.4g} steps an evaluation; at "
                                             "most {:.0f}",
-                                            s.duration, s.timestep, s.duration / s.timestep, kMaxStepsPerEpisode));
+                                            s.duration, step, s.duration / step, kMaxStepsPerEpisode));
   }
   try {
     vm::Validate(e.controller);
@@ -445,6 +446,14 @@ std::vector<std::pair<std::string, std::string>> ExperimentParameters(const Expe
   };
   walk(walk, doc.root(), "");
   return out;
+}
+
+int ImportCount(const Experiment& e) {
+  return static_cast<int>(std::lround(e.init.import_fraction * e.evolution.population));
+}
+
+double ImportFractionFor(std::size_t programs, int population) {
+  return std::min(1.0, static_cast<double>(programs) / static_cast<double>(population));
 }
 
 }  // namespace sigel::config

@@ -56,7 +56,7 @@ inline constexpr double kMaxWeight = 1'000'000;
     "what a model without actuators gets on every hinge and slide joint")                                            \
   X("robot", motor_torque, e.robot.motor_torque, "N·m", AtLeast(0), "0 = automatic",                                 \
     "force limit of the added actuators (N for slides)")                                                             \
-  X("simulation", timestep, e.simulation.timestep, "s", Closed(kMinTimestep, 0.1), "",                               \
+  X("simulation", timestep, e.robot.timestep,       "s", Closed(kMinTimestep, 0.1), "",                               \
     "physics step; also the controller's budget per step")                                                           \
   X("simulation", duration, e.simulation.duration, "s", OpenClosed(0, 100'000), "", "simulated time per evaluation") \
   X("simulation", max_wall_seconds, e.simulation.max_wall_seconds, "s", Closed(0, 86'400), "0 = no limit",           \

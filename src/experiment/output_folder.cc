@@ -157,7 +157,7 @@ ExperimentSummary OutputFolder::Run(const RunOptions& options, Observer& observe
   std::unique_ptr<eval::ThreadEvaluator> threads;
   std::string robot_name = e.robot.model;
   if (options.evaluator == nullptr) {
-    robot.emplace(sim::Robot::Load(e.robot, e.simulation.timestep));
+    robot.emplace(sim::Robot::Load(e.robot));
     robot_name = robot->name();
     threads = std::make_unique<eval::ThreadEvaluator>(eval::EvalSetup{&*robot, e.controller, e.simulation, e.fitness},
                                                       options.threads);
@@ -165,7 +165,7 @@ ExperimentSummary OutputFolder::Run(const RunOptions& options, Observer& observe
   {
     // the model the runs evolve on: the workers' (MPI) are the same file, loaded the same way
     std::optional<sim::Robot> loaded;
-    const sim::Robot& r = robot ? *robot : loaded.emplace(sim::Robot::Load(e.robot, e.simulation.timestep));
+    const sim::Robot& r = robot ? *robot : loaded.emplace(sim::Robot::Load(e.robot));
     const std::string file = Hex(Fnv1a64(ReadTextFile(r.path())));
     const std::optional<std::string> stored_file = store_.Meta("model_file_hash");
     CheckUnchanged(store_, dir_, "model_hash", Hex(r.ContentHash()), options.accept_changed_model, [&] {
@@ -209,7 +209,7 @@ ExperimentSummary OutputFolder::Run(const RunOptions& options, Observer& observe
               e.init.import, dir_);
         });
       }
-      const int import_count = static_cast<int>(std::lround(e.init.import_fraction * e.evolution.population));
+      const int import_count = config::ImportCount(e);
       evolutions.push_back(
           std::make_unique<evo::Evolution>(e.evolution, e.controller.language, record.seed, imported, import_count));
     }

@@ -67,10 +67,10 @@ std::string CaseBody(const vm::DecodedInstruction& ins, std::uint32_t next) {
 
 }  // namespace
 
-CExportDef DescribeRobot(const sim::Robot& robot, const vm::ControllerDef& controller, double timestep) {
+CExportDef DescribeRobot(const sim::Robot& robot, const vm::ControllerDef& controller) {
   CExportDef def;
   def.controller = controller;
-  def.timestep = timestep;
+  def.timestep = robot.timestep();
   for (const sim::SensorChannel& c : robot.channels()) {
     std::string reading;
     switch (c.kind) {

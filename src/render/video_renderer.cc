@@ -4,6 +4,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstddef>
+#include <cstdlib>
+#include <filesystem>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -11,6 +13,7 @@
 #include <fmt/format.h>
 
 #include "sigel/common/error.h"
+#include "sigel/common/text_file.h"
 #include "sigel/render/frame_renderer.h"
 #include "sigel/render/offscreen_context.h"
 #include "sigel/sim/trajectory.h"
@@ -118,6 +121,25 @@ VideoReport RenderVideo(const sim::Robot& robot, const vm::DecodedProgram& progr
   report.first_time = times[first];
   report.last_time = times[first + count - 1];
   return report;
+}
+
+std::string RenderMp4(const sim::Robot& robot, const vm::DecodedProgram& program, const sim::SimulationDef& sim,
+                      const sim::FitnessDef& fitness, const VideoOptions& options) {
+  namespace fs = std::filesystem;
+  std::string pattern = (fs::temp_directory_path() / "sigel-video-XXXXXX").string();
+  if (::mkdtemp(pattern.data()) == nullptr) throw RenderError("cannot make a scratch folder for the video");
+  const fs::path dir = pattern;
+  // removed however the rendering ends
+  struct Scratch {
+    fs::path dir;
+    ~Scratch() {
+      std::error_code ignored;
+      fs::remove_all(dir, ignored);
+    }
+  } scratch{dir};
+  const std::string file = (dir / "video.mp4").string();
+  RenderVideo(robot, program, sim, fitness, options, file);
+  return ReadTextFile(file, "video");
 }
 
 }  // namespace sigel::render

@@ -31,8 +31,10 @@
 #include "sigel/config/experiment.h"
 #include "sigel/config/experiment_keys.h"
 #include "sigel/eval/thread_evaluator.h"
+#include "sigel/experiment/experiment_check.h"
 #include "sigel/render/offscreen_context.h"
 #include "sigel/render/video_renderer.h"
+#include "sigel/report/fitness_summary.h"
 #include "sigel/server/api_error.h"
 #include "sigel/server/scene_export.h"
 #include "sigel/sim/episode.h"
@@ -319,39 +321,24 @@ json Detail(const ServedExperiment& x) {
 json Stats(const ServedExperiment& x) {
   const ExperimentView v = View(x, false);
   json runs = json::array();
-  // per generation: the best and mean of every run that reached it
-  std::map<int, std::pair<std::vector<double>, std::vector<double>>> by_generation;
+  std::vector<std::vector<evo::GenerationStats>> per_run;
   for (const RunView& r : v.runs) {
     json points = json::array();
     for (const evo::GenerationStats& s : r.stats) {
       points.push_back(
           {{"generation", s.generation}, {"best", s.best}, {"mean", s.mean}, {"evaluations", s.evaluations}});
-      by_generation[s.generation].first.push_back(s.best);
-      by_generation[s.generation].second.push_back(s.mean);
     }
     runs.push_back({{"run", r.record.run}, {"points", points}});
+    per_run.push_back(r.stats);
   }
-  // mean and standard error (sample standard deviation / sqrt n; 0 for one run)
-  auto mean_se = [](const std::vector<double>& xs) {
-    const auto n = static_cast<double>(xs.size());
-    double mean = 0.0;
-    for (double value : xs) mean += value;
-    mean /= n;
-    if (xs.size() < 2) return std::pair{mean, 0.0};
-    double ss = 0.0;
-    for (double value : xs) ss += (value - mean) * (value - mean);
-    return std::pair{mean, std::sqrt(ss / (n - 1.0)) / std::sqrt(n)};
-  };
   json summary = json::array();
-  for (const auto& [g, values] : by_generation) {
-    const auto [best_mean, best_se] = mean_se(values.first);
-    const auto [mean_mean, mean_se_] = mean_se(values.second);
-    summary.push_back({{"generation", g},
-                       {"n", values.first.size()},
-                       {"best_mean", best_mean},
-                       {"best_se", best_se},
-                       {"mean_mean", mean_mean},
-                       {"mean_se", mean_se_}});
+  for (const report::GenerationBand& b : report::Summarise(per_run).bands) {
+    summary.push_back({{"generation", b.generation},
+                       {"n", b.runs},
+                       {"best_mean", b.best.mean},
+                       {"best_se", b.best.se},
+                       {"mean_mean", b.mean.mean},
+                       {"mean_se", b.mean.se}});
   }
   return {{"runs", runs}, {"summary", summary}};
 }
@@ -534,12 +521,10 @@ json Replay(const ServedExperiment& x, int run, std::uint64_t id, const ApiReque
   }
   sim::SimulationDef simulation = e.simulation;
   simulation.duration = duration;
-  sim::Trajectory trajectory(*robot, fps, true);
-  sim::Episode episode(*robot);
-  const sim::EpisodeResult result =
-      episode.Run(*robot, vm::Decode(ind.program, e.controller), simulation, e.fitness, &trajectory);
+  const auto [result, trajectory] =
+      sim::RecordEpisode(*robot, vm::Decode(ind.program, e.controller), simulation, e.fitness, fps, true);
   return {{"robot", robot->name()},
-          {"timestep", e.simulation.timestep},
+          {"timestep", robot->timestep()},
           {"torso", robot->torso() - 1},
           {"result",
            {{"fitness", result.fitness},
@@ -563,22 +548,12 @@ ApiResponse Video(const ServedExperiment& x, int run, std::uint64_t id, const Ap
   } catch (const InputError& error) {
     throw ApiError(400, fmt::format("cannot load the experiment's robot: {}", error.what()), "robot.model");
   }
-  namespace fs = std::filesystem;
-  std::string pattern = (fs::temp_directory_path() / "sigel-video-XXXXXX").string();
-  if (::mkdtemp(pattern.data()) == nullptr) throw ApiError(500, "cannot make a scratch folder for the video");
-  const fs::path dir = pattern;
-  const std::string file = (dir / "video.mp4").string();
   ApiResponse response;
   try {
-    render::RenderVideo(*robot, vm::Decode(ind.program, e.controller), simulation, e.fitness, {}, file);
-    response.body = ReadTextFile(file, "video");
+    response.body = render::RenderMp4(*robot, vm::Decode(ind.program, e.controller), simulation, e.fitness);
   } catch (const render::RenderError& error) {
-    std::error_code ignored;
-    fs::remove_all(dir, ignored);
     throw ApiError(503, fmt::format("cannot render the video here: {}", error.what()));
   }
-  std::error_code ignored;
-  fs::remove_all(dir, ignored);
   response.content_type = "video/mp4";
   response.headers["Content-Disposition"] = fmt::format("attachment; filename=\"{}-run-{}-{}.mp4\"", x.id(), run, id);
   return response;
@@ -663,11 +638,11 @@ class RobotSummaries {
   }
 
   // the summary, when it comes; a 503 when kModelChecksAtOnce loads are running already
-  std::shared_future<std::string> Summary(const config::Experiment& e) {
+  std::shared_future<experiment::RobotCheck> Summary(const config::Experiment& e) {
     const std::string key = KeyOf(e);
     const std::lock_guard lock(mutex_);
     if (auto it = known_.find(key); it != known_.end()) {
-      std::promise<std::string> ready;
+      std::promise<experiment::RobotCheck> ready;
       ready.set_value(it->second);
       return ready.get_future().share();
     }
@@ -676,8 +651,8 @@ class RobotSummaries {
       throw ApiError(503, fmt::format("{} model checks are running already: try again later", kModelChecksAtOnce),
                      "robot.model");
     }
-    auto result = std::make_shared<std::promise<std::string>>();
-    std::shared_future<std::string> summary = result->get_future().share();
+    auto result = std::make_shared<std::promise<experiment::RobotCheck>>();
+    std::shared_future<experiment::RobotCheck> summary = result->get_future().share();
     try {
       std::thread([this, e, key, result] { Load(e, key, *result); }).detach();
     } catch (const std::system_error&) {
@@ -689,7 +664,7 @@ class RobotSummaries {
 
  private:
   static std::string KeyOf(const config::Experiment& e) {
-    std::string key = fmt::format("{}", e.simulation.timestep);
+    std::string key = fmt::format("{}", e.robot.timestep);
     for (const auto& [k, v] : config::ExperimentParameters(e)) {
       if (k.rfind("robot.", 0) == 0) key += fmt::format("|{}={}", k, v);
     }
@@ -699,13 +674,11 @@ class RobotSummaries {
     return key;
   }
 
-  void Load(const config::Experiment& e, const std::string& key, std::promise<std::string>& result) {
-    std::string summary;
+  void Load(const config::Experiment& e, const std::string& key, std::promise<experiment::RobotCheck>& result) {
+    experiment::RobotCheck summary;
     std::exception_ptr error;
     try {
-      const sim::Robot robot = sim::Robot::Load(e.robot, e.simulation.timestep);
-      summary = fmt::format("{} ({} actuators, {} sensor channels); start: {}", robot.name(), robot.actuators().size(),
-                            robot.channels().size(), sim::DescribeSettle(robot.settle()));
+      summary = experiment::CheckRobot(e);
     } catch (...) {
       error = std::current_exception();
     }
@@ -725,13 +698,13 @@ class RobotSummaries {
   }
 
   std::mutex mutex_;
-  std::map<std::string, std::string> known_;
-  std::map<std::string, std::shared_future<std::string>> loading_;
+  std::map<std::string, experiment::RobotCheck> known_;
+  std::map<std::string, std::shared_future<experiment::RobotCheck>> loading_;
 };
 
 // the robot's summary within `limit`: past it the request is answered (503) and the load goes on
-std::string BoundedRobotSummary(const config::Experiment& e, std::chrono::milliseconds limit) {
-  const std::shared_future<std::string> summary = RobotSummaries::Shared().Summary(e);
+experiment::RobotCheck BoundedRobotCheck(const config::Experiment& e, std::chrono::milliseconds limit) {
+  const std::shared_future<experiment::RobotCheck> summary = RobotSummaries::Shared().Summary(e);
   if (summary.wait_for(limit) != std::future_status::ready) {
     throw ApiError(503,
                    fmt::format("robot.model: checking {} took longer than {:g} s, the limit of a check here; `sigel "
@@ -751,14 +724,27 @@ json Check(const Catalog& catalog, const ApiRequest& r, std::chrono::millisecond
   } catch (const ApiError& error) {
     throw ApiError(error.status(), error.what(), error.field(), config::KeyLine(text, error.field()));
   }
+  experiment::RobotCheck robot;
   try {
-    return {{"ok", true},
-            {"summary", fmt::format("experiment \"{}\", {} run(s), robot {}, fitness {}", e.name, e.runs,
-                                    BoundedRobotSummary(e, model_check_time), sim::FitnessName(e.fitness.function))}};
+    robot = BoundedRobotCheck(e, model_check_time);
   } catch (const ApiError& error) {
     throw ApiError(error.status(), error.what(), error.field(), config::KeyLine(text, "robot.model"));
   } catch (const InputError& error) {
     throw ApiError(400, error.what(), "robot.model", config::KeyLine(text, "robot.model"));
+  }
+  try {
+    const experiment::ExperimentCheck c = experiment::Check(e, robot);
+    return {{"ok", true},
+            {"summary", fmt::format("{}; start: {}", c.Summary(), c.robot.start)},
+            {"robot",
+             {{"name", c.robot.name},
+              {"actuators", c.robot.actuators},
+              {"sensor_channels", c.robot.channels},
+              {"start", c.robot.start},
+              {"settle_warning", c.robot.settle_warning}}},
+            {"imports", c.imports}};
+  } catch (const InputError& error) {
+    throw ApiError(400, error.what(), "init.import", config::KeyLine(text, "init.import"));
   }
 }
 

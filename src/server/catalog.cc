@@ -275,8 +275,7 @@ std::string Catalog::Create(const std::string& name, const std::string& toml, co
       }
       e.init.import = folder.string();
       if (e.init.import_fraction <= 0.0) {
-        e.init.import_fraction =
-            std::min(1.0, static_cast<double>(seeds.size()) / static_cast<double>(e.evolution.population));
+        e.init.import_fraction = config::ImportFractionFor(seeds.size(), e.evolution.population);
       }
     }
     config::Validate(e, "experiment");

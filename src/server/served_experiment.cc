@@ -127,7 +127,7 @@ const experiment::OutputFolder& ServedExperiment::Folder() const {
 std::shared_ptr<const sim::Robot> ServedExperiment::Robot() const {
   const config::Experiment e = Read([](const experiment::OutputFolder& f) { return f.experiment(); });
   const std::lock_guard lock(robot_mutex_);
-  if (!robot_) robot_ = std::make_shared<const sim::Robot>(sim::Robot::Load(e.robot, e.simulation.timestep));
+  if (!robot_) robot_ = std::make_shared<const sim::Robot>(sim::Robot::Load(e.robot));
   return robot_;
 }
 

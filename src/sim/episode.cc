@@ -24,12 +24,6 @@ EpisodeResult Episode::Run(const Robot& robot, const vm::DecodedProgram& program
                            const FitnessDef& fitness, Trajectory* record) {
   const mjModel& m = robot.model();
   mjData& d = *data_;
-  // the timestep lives in the robot's model, set when it was loaded; a different one here would
-  // otherwise be ignored silently
-  if (sim.timestep != m.opt.timestep) {
-    throw InputError(fmt::format("simulation.timestep = {} s, but robot {} was loaded for {} s", sim.timestep,
-                                 robot.name(), m.opt.timestep));
-  }
   const vm::Ticks step = vm::SecondsToTicks(m.opt.timestep);
   const auto steps = static_cast<std::int64_t>(std::llround(sim.duration / m.opt.timestep));
   commands_.resize(program.MaxCommandsPerRun(step));  // allocates only when a longer MOVE table is needed
@@ -105,6 +99,14 @@ EpisodeResult Episode::Run(const Robot& robot, const vm::DecodedProgram& program
   result.fitness = meter_.Finish(d, sim.duration, valid);
   result.distance = valid ? meter_.Distance(d) : 0.0;
   return result;
+}
+
+RecordedEpisode RecordEpisode(const Robot& robot, const vm::DecodedProgram& program, const SimulationDef& sim,
+                              const FitnessDef& fitness, double frame_rate, bool trace) {
+  RecordedEpisode recorded{{}, Trajectory(robot, frame_rate, trace)};
+  Episode episode(robot);
+  recorded.result = episode.Run(robot, program, sim, fitness, &recorded.trajectory);
+  return recorded;
 }
 
 }  // namespace sigel::sim

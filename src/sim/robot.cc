@@ -157,7 +157,10 @@ std::vector<SensorChannel> ListedChannels(const mjModel& m, const std::string& l
 
 }  // namespace
 
-Robot Robot::Load(const RobotDef& def, double timestep) {
+double Robot::timestep() const { return model_->opt.timestep; }
+
+Robot Robot::Load(const RobotDef& def) {
+  const double timestep = def.timestep;
   InstallMujocoHandlers();
   Robot robot;
   robot.path_ = ResolveRobotPath(def.model);

@@ -76,7 +76,7 @@ TEST(Experiment, FormattingRoundTripsEveryParameter) {
   e.robot.keyframe = "standing";
   e.robot.settle_time = 0.75;
   e.robot.add_actuators = sim::AddedActuators::kPosition;
-  e.simulation.timestep = 0.01 + 0.02;  // not a short decimal
+  e.robot.timestep = 0.01 + 0.02;  // not a short decimal
   e.simulation.max_wall_seconds = 2.5;
   e.evolution.segment_swap = 0.25;
   e.fitness.function = sim::FitnessFunction::kAdaptive;
@@ -89,7 +89,7 @@ TEST(Experiment, FormattingRoundTripsEveryParameter) {
   EXPECT_EQ(back.robot.keyframe, "standing");
   EXPECT_EQ(back.robot.settle_time, 0.75);
   EXPECT_EQ(back.robot.add_actuators, sim::AddedActuators::kPosition);
-  EXPECT_EQ(back.simulation.timestep, e.simulation.timestep);
+  EXPECT_EQ(back.robot.timestep, e.robot.timestep);
   EXPECT_EQ(back.simulation.max_wall_seconds, 2.5);
   EXPECT_EQ(back.controller.language, e.controller.language);
   EXPECT_EQ(back.fitness.function, sim::FitnessFunction::kAdaptive);

@@ -25,7 +25,7 @@ class ThreadEvaluatorTest : public ::testing::Test {
   static sim::Robot Load() {
     sim::RobotDef def;
     def.model = "hopper";
-    return sim::Robot::Load(def, 0.002);
+    return sim::Robot::Load(def);
   }
   sim::Robot robot_;
   EvalSetup setup_;

@@ -48,7 +48,7 @@ class EvolutionTest : public ::testing::Test {
   static sim::Robot LoadRobot() {
     sim::RobotDef def;
     def.model = "quadruped";
-    return sim::Robot::Load(def, 0.002);
+    return sim::Robot::Load(def);
   }
 
   Outcome Run(eval::Evaluator& evaluator) {

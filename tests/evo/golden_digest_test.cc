@@ -42,7 +42,7 @@ TEST_P(GoldenDigest, FinalPopulationIsPinned) {
   const Golden& g = GetParam();
   sim::RobotDef robot_def;
   robot_def.model = "quadruped";
-  const sim::Robot robot = sim::Robot::Load(robot_def, 0.002);
+  const sim::Robot robot = sim::Robot::Load(robot_def);
   eval::EvalSetup setup;
   setup.robot = &robot;
   setup.controller.language = vm::Language::AllInstructions();

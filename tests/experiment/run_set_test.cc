@@ -37,7 +37,7 @@ class RunSetTest : public ::testing::Test {
   static sim::Robot Load() {
     sim::RobotDef def;
     def.model = "quadruped";
-    return sim::Robot::Load(def, 0.002);
+    return sim::Robot::Load(def);
   }
 
   // per run: the digest after each of its steps

@@ -37,7 +37,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr double kTimestep = 0.002;
+constexpr double kTimestep = sim::kDefaultTimestep;  // the robots are loaded at it
 constexpr double kDuration = 0.4;  // s per episode: 200 control periods
 
 struct Command {
@@ -72,7 +72,7 @@ void WriteFile(const fs::path& path, const std::string& text) { std::ofstream(pa
 Case Record(const sim::Robot& robot, const vm::ControllerDef& controller, const vm::Program& program) {
   Case c;
   c.program = program;
-  sim::SimulationDef sim{kTimestep, kDuration};
+  sim::SimulationDef sim{.duration = kDuration};
   sim::FitnessDef fitness;
   fitness.function = sim::FitnessFunction::kDistance;  // no early stop: every period is compared
   sim::Trajectory trace(robot, 10.0, true);
@@ -177,7 +177,7 @@ vm::ControllerDef Controller(int registers, int bits) {
 
 // the best few programs of a short evolution on `robot`
 std::vector<vm::Program> Evolved(const sim::Robot& robot, const vm::ControllerDef& controller) {
-  eval::EvalSetup setup{&robot, controller, {kTimestep, kDuration}, {}};
+  eval::EvalSetup setup{&robot, controller, {.duration = kDuration}, {}};
   evo::EvolutionDef def;
   def.population = 12;
   def.min_length = 10;
@@ -210,7 +210,7 @@ TEST_P(ExportedController, IssuesTheVirtualMachinesCommandsOnItsSensorTrace) {
   const RobotCase& rc = GetParam();
   sim::RobotDef robot_def;
   robot_def.model = rc.robot;
-  const sim::Robot robot = sim::Robot::Load(robot_def, kTimestep);
+  const sim::Robot robot = sim::Robot::Load(robot_def);
   const vm::ControllerDef controller = Controller(rc.registers, rc.bits);
   std::vector<vm::Program> programs = Evolved(robot, controller);
   programs.push_back(vm::LoadProgramFile(SIGEL_SOURCE_DIR "/experiments/programs/oscillator.txt"));
@@ -233,7 +233,7 @@ TEST_P(ExportedController, IssuesTheVirtualMachinesCommandsOnItsSensorTrace) {
   const auto split = cases.begin() + static_cast<std::ptrdiff_t>(evolved_count);
   const std::vector<Case> evolved(cases.begin(), split);
   const std::vector<Case> random(split, cases.end());
-  const CExportDef def = DescribeRobot(robot, controller, kTimestep);
+  const CExportDef def = DescribeRobot(robot, controller);
   for (const auto& [batch, flags] : {std::pair{&evolved, "-O2"}, std::pair{&random, "-O0"}}) {
     const std::vector<std::vector<Command>> issued = RunExported(*batch, def, flags);
     ASSERT_EQ(issued.size(), batch->size());
@@ -259,10 +259,10 @@ TEST(ExportedControllerFile, BuildsForA32BitArmMicrocontroller) {
   if (Shell("command -v clang >/dev/null 2>&1") != 0) GTEST_SKIP() << "no clang: the ARM build is not checked";
   sim::RobotDef robot_def;
   robot_def.model = "quadruped";
-  const sim::Robot robot = sim::Robot::Load(robot_def, kTimestep);
+  const sim::Robot robot = sim::Robot::Load(robot_def);
   const vm::ControllerDef controller = Controller(8, 8);
   Rng rng(12);
-  CExportDef def = DescribeRobot(robot, controller, kTimestep);
+  CExportDef def = DescribeRobot(robot, controller);
   def.name = "walker";
   const CController c = ExportC(vm::RandomProgram(controller.language, 300, 300, rng), def);
   TempDir dir;
@@ -281,8 +281,8 @@ TEST(ExportedControllerFile, BuildsForA32BitArmMicrocontroller) {
 TEST(ExportedControllerFile, NamesTheRobotsJointsAndTheProgramsOrigin) {
   sim::RobotDef robot_def;
   robot_def.model = "quadruped";
-  const sim::Robot robot = sim::Robot::Load(robot_def, kTimestep);
-  CExportDef def = DescribeRobot(robot, Controller(8, 8), kTimestep);
+  const sim::Robot robot = sim::Robot::Load(robot_def);
+  CExportDef def = DescribeRobot(robot, Controller(8, 8));
   def.name = "quad";
   def.provenance = {"experiment quickstart, run 0, generation 12, individual 345, fitness 0.25 */ not a comment end"};
   const CController c = ExportC(vm::ParseProgram("SENSE 1\nNOP\nADD 1,1\nMOVE 1\n"), def);
@@ -304,6 +304,7 @@ TEST(ExportedControllerFile, NamesTheRobotsJointsAndTheProgramsOrigin) {
 
 TEST(ExportedControllerFile, RefusesBadNamesAndDisallowedInstructions) {
   CExportDef def;
+  def.timestep = kTimestep;
   def.name = "2walk";
   EXPECT_THROW(ExportC(vm::ParseProgram("NOP\n"), def), InputError);
   def.name = "walk-er";

@@ -29,7 +29,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     sigel::sim::RobotDef def;
     def.model = file.string();
     def.settle_time = 0.2;
-    const sigel::sim::Robot robot = sigel::sim::Robot::Load(def, 0.002);
+    const sigel::sim::Robot robot = sigel::sim::Robot::Load(def);
     sigel::sim::Episode episode(robot);
     sigel::sim::SimulationDef sim;
     sim.duration = 0.05;

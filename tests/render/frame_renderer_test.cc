@@ -149,7 +149,7 @@ sim::Robot CollisionTorso(bool visual) {
   sim::RobotDef def;
   def.model = path;
   def.settle_time = 0.0;
-  return sim::Robot::Load(def, 0.002);
+  return sim::Robot::Load(def);
 }
 
 TEST_F(RenderTest, ABodyWithoutVisualGeomsIsDrawnByItsCollisionShapes) {

@@ -28,7 +28,7 @@ class RenderTest : public ::testing::Test {
 inline sim::Robot LoadBuiltin(const std::string& name) {
   sim::RobotDef def;
   def.model = name;
-  return sim::Robot::Load(def, 0.002);
+  return sim::Robot::Load(def);
 }
 
 inline vm::DecodedProgram Oscillator() {

@@ -32,7 +32,7 @@ class VideoRendererTest : public RenderTest {
  protected:
   const sim::Robot robot_ = testing::LoadBuiltin("quadruped");
   const vm::DecodedProgram program_ = testing::Oscillator();
-  sim::SimulationDef sim_{0.002, 2.0};
+  sim::SimulationDef sim_{.duration = 2.0};
   VideoOptions small_;
 
   VideoRendererTest() {

@@ -16,6 +16,7 @@
 #include "sigel/common/error.h"
 #include "sigel/config/experiment_keys.h"
 #include "sigel/eval/thread_evaluator.h"
+#include "sigel/sim/robot.h"
 #include "sigel/store/store.h"
 #include "sigel/vm/program_text.h"
 #include "tests/config/key_limits.h"
@@ -283,6 +284,26 @@ TEST_F(ApiTest, CheckValidatesAsSigelCheck) {
   ASSERT_EQ(ok.status, 200) << ok.body;
   EXPECT_EQ(Body(ok)["ok"], true);
   EXPECT_NE(Body(ok)["summary"].get<std::string>().find("hopper"), std::string::npos);
+  // the robot as sigel check describes it (experiment::CheckRobot), typed
+  const json checked = Body(ok)["robot"];
+  const sim::Robot hopper = sim::Robot::Load(config::ParseExperiment(kTinyExperiment, "tiny.toml").robot);
+  EXPECT_EQ(checked["name"], hopper.name());
+  EXPECT_EQ(checked["actuators"].get<std::size_t>(), hopper.actuators().size());
+  EXPECT_EQ(checked["sensor_channels"].get<std::size_t>(), hopper.channels().size());
+  EXPECT_FALSE(checked["start"].get<std::string>().empty());
+  EXPECT_NE(Body(ok)["summary"].get<std::string>().find("; start: " + checked["start"].get<std::string>()),
+            std::string::npos);
+  EXPECT_EQ(Body(ok)["imports"], 0);
+  // the programs to import are read as sigel check reads them: one missing names init.import
+  const auto with_import = [](const std::string& path) {
+    return json{{"toml", fmt::format("{}[init]\nimport = \"{}\"\nimport_fraction = 0.5\n", kTinyExperiment, path)}}
+        .dump();
+  };
+  const ApiResponse no_import = Post("/api/check", with_import((dir_ / "served" / "nope.txt").string()));
+  EXPECT_EQ(no_import.status, 400) << no_import.body;
+  EXPECT_EQ(Body(no_import)["field"], "init.import");
+  const json imported = Body(Post("/api/check", with_import(Write("served/two.txt", "LOAD 0,127\nMOVE 1\n"))));
+  EXPECT_EQ(imported["imports"], 1) << imported.dump();
 
   const json range = Body(Post("/api/check", json{{"toml", "name = \"x\"\n[evolution]\npopulation = 1\n"}}.dump()));
   EXPECT_EQ(range["field"], "evolution.population");
@@ -511,7 +532,8 @@ TEST_F(ApiTest, ErrorsAreJsonWithTheirStatus) {
 // 400 naming the key and its line, as the file's parser does (tests/config/key_limits.h)
 TEST_F(ApiTest, EveryLimitHoldsThroughTheCheck) {
   Open();
-  const std::string import = (dir_ / "served" / "programs.txt").string();
+  // the check reads the programs to import, as sigel check does
+  const std::string import = Write("served/programs.txt", "LOAD 0,127\nMOVE 1\n");
   int checked = 0;
   for (const config::KeyDoc& k : config::ExperimentKeys()) {
     for (const config::testing::LimitProbe& p : config::testing::LimitProbes(k)) {

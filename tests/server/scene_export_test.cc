@@ -44,7 +44,7 @@ TEST_F(SceneExportTest, GeometryOfTheCompiledModel) {
   sim::RobotDef def;
   def.model = Write("scene.xml", kModel);
   def.settle_time = 0.0;
-  const sim::Robot robot = sim::Robot::Load(def, 0.002);
+  const sim::Robot robot = sim::Robot::Load(def);
   const nlohmann::json g = SceneGeometry(robot);
   ASSERT_EQ(g["bodies"].size(), 2U);
   EXPECT_EQ(g["bodies"][0]["name"], "torso");
@@ -80,7 +80,7 @@ TEST_F(SceneExportTest, ABodyWithoutVisualGeomsIsExportedWithItsCollisionGeoms) 
   sim::RobotDef def;
   def.model = Write("scene.xml", xml);
   def.settle_time = 0.0;
-  const nlohmann::json g = SceneGeometry(sim::Robot::Load(def, 0.002));
+  const nlohmann::json g = SceneGeometry(sim::Robot::Load(def));
   // floor, box, sphere and the leg's cylinder; the torso's group-3 capsule stays hidden
   ASSERT_EQ(g["geoms"].size(), 4U);
   EXPECT_EQ(g["geoms"][3]["type"], "cylinder");
@@ -91,7 +91,7 @@ TEST_F(SceneExportTest, NamesTheTracesColumns) {
   sim::RobotDef def;
   def.model = Write("scene.xml", kModel);
   def.settle_time = 0.0;
-  const sim::Robot robot = sim::Robot::Load(def, 0.002);
+  const sim::Robot robot = sim::Robot::Load(def);
   // nothing recorded yet (a recorded episode is tested through the replay endpoint, api_test.cc)
   const sim::Trajectory trajectory(robot, 10.0, true);
   const nlohmann::json empty = SceneFrames(robot, trajectory);

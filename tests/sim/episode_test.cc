@@ -121,16 +121,16 @@ TEST(Episode, BlowUpsEndWithAFlagNeverACrash) {
   sim.duration = 2.0;
   RobotDef def;
   def.model = DataPath("unstable.xml");
-  const Robot unstable = Robot::Load(def, 0.01);
-  sim.timestep = 0.01;
+  def.timestep = 0.01;
+  const Robot unstable = Robot::Load(def);
   Episode e1(unstable);
   const EpisodeResult r1 = e1.Run(unstable, DecodeText("LOAD 0,127\nMOVE 1\n"), sim, FitnessDef{});
   EXPECT_EQ(r1.end_reason, EndReason::kMujocoWarning);
   EXPECT_EQ(r1.fitness, 0.0);
   EXPECT_LT(r1.steps, 200);
   def.model = DataPath("tiny_stack.xml");
-  const Robot tiny = Robot::Load(def, 0.002);
-  sim.timestep = 0.002;
+  def.timestep = kDefaultTimestep;
+  const Robot tiny = Robot::Load(def);
   // MuJoCo gave up while settling, so the unsettled pose is the start
   EXPECT_NE(tiny.settle().failure.find("MuJoCo"), std::string::npos) << tiny.settle().failure;
   EXPECT_TRUE(tiny.settle().warning());
@@ -146,11 +146,11 @@ TEST(Episode, BlowUpsEndWithAFlagNeverACrash) {
   EXPECT_EQ(again.steps, r2.steps);
   EXPECT_EQ(first.steps, r2.steps);
   // and this thread's next episode of a sound robot runs to its end
-  sim.timestep = 0.01;
   sim.duration = 0.5;
   RobotDef sound;
   sound.model = "hopper";
-  const Robot hopper = Robot::Load(sound, 0.01);
+  sound.timestep = 0.01;
+  const Robot hopper = Robot::Load(sound);
   Episode e3(hopper);
   const EpisodeResult sound_result = e3.Run(hopper, DecodeText("LOAD 0,127\nMOVE 1\n"), sim, FitnessDef{});
   EXPECT_NE(sound_result.end_reason, EndReason::kMujocoError);
@@ -177,23 +177,19 @@ TEST_F(SimTest, AnEvaluationPastItsWallTimeEndsAsWallTime) {
   EXPECT_EQ(episode.Run(robot, program, sim, FitnessDef{}).steps, 500);
 }
 
-TEST(Episode, ATimestepOtherThanTheRobotsIsAnError) {
+// the step is the one the robot's model was loaded with: 0.1 s at 0.004 s is 25 steps
+TEST(Episode, StepsAtTheTimestepTheRobotWasLoadedWith) {
   RobotDef def;
   def.model = "hopper";
-  const Robot robot = Robot::Load(def, 0.004);
+  def.timestep = 0.004;
+  const Robot robot = Robot::Load(def);
+  EXPECT_DOUBLE_EQ(robot.model().opt.timestep, 0.004);
   Episode episode(robot);
-  SimulationDef sim;  // 0.002 s
+  SimulationDef sim;
   sim.duration = 0.1;
-  try {
-    episode.Run(robot, DecodeText("MOVE 0\n"), sim, FitnessDef{});
-    FAIL() << "a different timestep was ignored";
-  } catch (const sigel::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("simulation.timestep = 0.002 s, but robot hopper was loaded for 0.004 s"),
-              std::string::npos)
-        << e.what();
-  }
-  sim.timestep = 0.004;
-  EXPECT_EQ(episode.Run(robot, DecodeText("MOVE 0\n"), sim, FitnessDef{}).steps, 25);
+  const EpisodeResult r = episode.Run(robot, DecodeText("MOVE 0\n"), sim, FitnessDef{});
+  EXPECT_EQ(r.steps, 25);
+  EXPECT_DOUBLE_EQ(r.simulated_seconds, 0.1);
 }
 
 TEST_F(SimTest, TrajectoryRecordsPosesAtItsFrameRate) {

@@ -109,7 +109,7 @@ TEST_F(SimTest, GaitNamesTheStiffLegsJointsLockedAndStill) {
   RobotDef def;
   def.model = "quadruped";
   def.lock_joints = {"leg1_shoulder", "leg1_knee", "leg1_ankle"};
-  const Robot robot = Robot::Load(def, 0.002);
+  const Robot robot = Robot::Load(def);
   // drive every actuator in turn: the locked ones stay where they are
   const Gait g = Walk(robot, testing::kCycleActuators, 4.0);
   const LimbGait& stiff = Limb(g, "leg1_hip");
@@ -162,7 +162,7 @@ constexpr const char* kDrivePistonAndTendon =
 TEST_F(SimTest, GaitCutsLimbsWhereTheyBranchAndSkipsJointlessBodies) {
   RobotDef def;
   def.model = testing::DataPath("gait_limbs.xml");
-  const Robot robot = Robot::Load(def, 0.002);
+  const Robot robot = Robot::Load(def);
   const Gait g = Walk(robot, kDrivePistonAndTendon, 4.0);
   std::vector<std::string> names;
   for (const LimbGait& l : g.limbs) names.push_back(l.name);
@@ -176,7 +176,7 @@ TEST_F(SimTest, GaitCutsLimbsWhereTheyBranchAndSkipsJointlessBodies) {
 TEST_F(SimTest, GaitSeesSlidesInMetresAndActuatorsOnTendons) {
   RobotDef def;
   def.model = testing::DataPath("gait_limbs.xml");
-  const Robot robot = Robot::Load(def, 0.002);
+  const Robot robot = Robot::Load(def);
   const Gait g = Walk(robot, kDrivePistonAndTendon, 4.0);
   const JointSwing& piston = Limb(g, "slider").joints.at(0);
   EXPECT_FALSE(piston.angular);

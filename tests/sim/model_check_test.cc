@@ -32,7 +32,7 @@ std::string LoadError(const std::string& path) {
   def.model = path;
   def.settle_time = 0.0;
   try {
-    Robot::Load(def, 0.002);
+    Robot::Load(def);
   } catch (const InputError& e) {
     return e.what();
   }

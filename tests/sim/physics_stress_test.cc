@@ -34,7 +34,6 @@ std::string Label(const std::string& what, double timestep) {
 struct Setting {
   std::string label;
   RobotDef def;
-  double timestep;
 };
 
 std::vector<Setting> Settings() {
@@ -44,17 +43,19 @@ std::vector<Setting> Settings() {
       RobotDef def;
       def.model = builtin;
       def.settle_time = 0.05;
-      out.push_back({Label(builtin, timestep), def, timestep});
+      def.timestep = timestep;
+      out.push_back({Label(builtin, timestep), def});
     }
     // sigel's own motors on a model without actuators, a million N·m each
     RobotDef huge;
     huge.model = DataPath("no_actuators.xml");
     huge.motor_torque = 1e6;
     huge.settle_time = 0.05;
-    out.push_back({Label("no_actuators, 1e6 N·m motors", timestep), huge, timestep});
+    huge.timestep = timestep;
+    out.push_back({Label("no_actuators, 1e6 N·m motors", timestep), huge});
     RobotDef servo = huge;
     servo.add_actuators = AddedActuators::kPosition;
-    out.push_back({Label("no_actuators, 1e6 N·m servos", timestep), servo, timestep});
+    out.push_back({Label("no_actuators, 1e6 N·m servos", timestep), servo});
   }
   return out;
 }
@@ -68,7 +69,7 @@ TEST(PhysicsStress, RandomProgramsWithExtremeSettingsEndWithAReasonAndAFiniteRes
   InstallMujocoHandlers();
   const std::vector<Setting> settings = Settings();
   std::vector<Robot> robots;
-  for (const Setting& s : settings) robots.push_back(Robot::Load(s.def, s.timestep));
+  for (const Setting& s : settings) robots.push_back(Robot::Load(s.def));
   std::vector<Episode> episodes;
   for (const Robot& r : robots) episodes.emplace_back(r);
   vm::ControllerDef controller;
@@ -83,8 +84,7 @@ TEST(PhysicsStress, RandomProgramsWithExtremeSettingsEndWithAReasonAndAFiniteRes
   for (int i = 0; i < n; ++i) {
     const std::size_t k = static_cast<std::size_t>(i) % settings.size();
     SimulationDef sim;
-    sim.timestep = settings[k].timestep;
-    sim.duration = 100 * sim.timestep;  // 100 steps: tiny timesteps stay affordable
+    sim.duration = 100 * settings[k].def.timestep;  // 100 steps: tiny timesteps stay affordable
     FitnessDef fitness;
     fitness.function = kFunctions[static_cast<std::size_t>(i / static_cast<int>(settings.size())) % kFunctions.size()];
     const vm::DecodedProgram program = vm::Decode(vm::RandomProgram(controller.language, 1, 200, rng), controller);

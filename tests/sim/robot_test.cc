@@ -142,7 +142,7 @@ TEST_F(SimTest, LockJointsFreezesTheStiffLeg) {
   RobotDef def;
   def.model = "quadruped";
   def.lock_joints = {"leg1_shoulder", "leg1_knee", "leg1_ankle"};
-  const Robot stiff = Robot::Load(def, 0.002);
+  const Robot stiff = Robot::Load(def);
   const std::vector<double> free_moves = JointExcursions(LoadBuiltin("quadruped"));
   const std::vector<double> stiff_moves = JointExcursions(stiff);
   ASSERT_EQ(stiff.locked_joints().size(), 3u);
@@ -158,7 +158,7 @@ TEST_F(SimTest, LockJointsFreezesTheStiffLeg) {
 TEST_F(SimTest, UrdfGetsAFreeBaseAFloorAndMotors) {
   RobotDef def;
   def.model = DataPath("arm.urdf");
-  const Robot robot = Robot::Load(def, 0.002);
+  const Robot robot = Robot::Load(def);
   ASSERT_EQ(robot.actuators().size(), 2u);
   EXPECT_EQ(robot.actuators()[0].name, "sigel_motor_shoulder");
   EXPECT_EQ(robot.actuators()[1].name, "sigel_motor_elbow");
@@ -193,7 +193,7 @@ double MeshRadius(const mjModel& m, const char* mesh) {
 TEST_F(SimTest, UrdfMeshesAreFoundThroughPackagesSubFoldersAndFileNames) {
   RobotDef def;
   def.model = DataPath("mesh_robot/urdf/mesh_robot.urdf");
-  const Robot robot = Robot::Load(def, 0.002);
+  const Robot robot = Robot::Load(def);
   const mjModel& m = robot.model();
   EXPECT_EQ(robot.name(), "mesh_robot");
   EXPECT_EQ(std::string(mj_id2name(&m, mjOBJ_BODY, robot.torso())), "base");
@@ -213,7 +213,7 @@ TEST_F(SimTest, AddedPositionServosHoldTheStartPoseAndFollowMove) {
   RobotDef def;
   def.model = DataPath("mesh_robot/urdf/mesh_robot.urdf");
   def.add_actuators = AddedActuators::kPosition;
-  const Robot robot = Robot::Load(def, 0.002);
+  const Robot robot = Robot::Load(def);
   ASSERT_EQ(robot.actuators().size(), 4u);
   for (const ActuatorInfo& a : robot.actuators()) {
     EXPECT_EQ(a.kind, ActuatorKind::kPosition) << a.name;
@@ -241,7 +241,7 @@ TEST_F(SimTest, MjcfWithoutActuatorsGetsAMotorPerHinge) {
   RobotDef def;
   def.model = DataPath("no_actuators.xml");
   def.motor_torque = 0.7;
-  const Robot robot = Robot::Load(def, 0.002);
+  const Robot robot = Robot::Load(def);
   ASSERT_EQ(robot.actuators().size(), 2u);
   EXPECT_EQ(robot.model().actuator_gear[0], 0.7);
   const std::vector<double> moves = JointExcursions(robot);
@@ -252,7 +252,7 @@ TEST_F(SimTest, MjcfWithoutActuatorsGetsAMotorPerHinge) {
 TEST_F(SimTest, PositionAndMotorActuatorsBothFollowMove) {
   RobotDef def;
   def.model = DataPath("position_servo.xml");
-  const Robot robot = Robot::Load(def, 0.002);
+  const Robot robot = Robot::Load(def);
   ASSERT_EQ(robot.actuators().size(), 2u);
   EXPECT_EQ(robot.actuators()[0].kind, ActuatorKind::kPosition);
   EXPECT_EQ(robot.actuators()[1].kind, ActuatorKind::kForce);
@@ -291,7 +291,7 @@ TEST_F(SimTest, StartPoseIsTheKeyframeNamedElseHomeElseQpos0) {
   RobotDef def;
   def.model = DataPath("keyframe_home.xml");
   def.settle_time = 0.0;  // the pose itself
-  const Robot home = Robot::Load(def, 0.002);
+  const Robot home = Robot::Load(def);
   EXPECT_EQ(home.settle().pose, "keyframe \"home\"");
   EXPECT_FALSE(home.settle().ran);
   EXPECT_DOUBLE_EQ(StartOf(home).torso_z, 0.3);
@@ -302,12 +302,12 @@ TEST_F(SimTest, StartPoseIsTheKeyframeNamedElseHomeElseQpos0) {
   home.ReadSensors(*d, s);
   EXPECT_DOUBLE_EQ(s[0], 0.75);  // (0.5 + 1) / 2
   def.keyframe = "crouch";
-  const Robot crouch = Robot::Load(def, 0.002);
+  const Robot crouch = Robot::Load(def);
   EXPECT_EQ(crouch.settle().pose, "keyframe \"crouch\"");
   EXPECT_DOUBLE_EQ(StartOf(crouch).qpos[7], -0.5);
   def.keyframe = "jump";
   try {
-    Robot::Load(def, 0.002);
+    Robot::Load(def);
     FAIL() << "loaded";
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()),
@@ -316,13 +316,13 @@ TEST_F(SimTest, StartPoseIsTheKeyframeNamedElseHomeElseQpos0) {
   // without a keyframe, qpos0
   def.model = DataPath("no_actuators.xml");
   def.keyframe = "";
-  const Robot plain = Robot::Load(def, 0.002);
+  const Robot plain = Robot::Load(def);
   EXPECT_EQ(plain.settle().pose, "qpos0");
   EXPECT_DOUBLE_EQ(StartOf(plain).torso_z, 0.1);
   EXPECT_EQ(DescribeSettle(plain.settle()).find("keyframes"), std::string::npos);
   // keyframes, none "home": qpos0, and the description names them
   def.model = DataPath("named_keyframes.xml");
-  const Robot unnamed = Robot::Load(def, 0.002);
+  const Robot unnamed = Robot::Load(def);
   EXPECT_EQ(unnamed.settle().pose, "qpos0");
   EXPECT_NE(DescribeSettle(unnamed.settle()).find("(the model's keyframes: lying, up; robot.keyframe starts from one)"),
             std::string::npos)
@@ -332,7 +332,7 @@ TEST_F(SimTest, StartPoseIsTheKeyframeNamedElseHomeElseQpos0) {
 TEST_F(SimTest, ARobotInTheAirSettlesOnTheFloorBeforeItsFirstEpisode) {
   RobotDef def;
   def.model = DataPath("keyframe_home.xml");
-  const Robot robot = Robot::Load(def, 0.002);
+  const Robot robot = Robot::Load(def);
   const SettleReport& r = robot.settle();
   EXPECT_TRUE(r.ran);
   EXPECT_TRUE(r.at_rest);
@@ -359,18 +359,18 @@ TEST_F(SimTest, ARobotInTheAirSettlesOnTheFloorBeforeItsFirstEpisode) {
 TEST_F(SimTest, TheSettledStartIsThePureResultOfModelAndSettings) {
   RobotDef def;
   def.model = DataPath("keyframe_home.xml");
-  const Start a = StartOf(Robot::Load(def, 0.002));
-  const Start b = StartOf(Robot::Load(def, 0.002));
+  const Start a = StartOf(Robot::Load(def));
+  const Start b = StartOf(Robot::Load(def));
   EXPECT_EQ(a.qpos, b.qpos);  // bit for bit
   EXPECT_EQ(a.qvel, b.qvel);
   def.settle_time = 0.1;  // a shorter settle ends elsewhere
-  EXPECT_NE(StartOf(Robot::Load(def, 0.002)).qpos, a.qpos);
+  EXPECT_NE(StartOf(Robot::Load(def)).qpos, a.qpos);
 }
 
 TEST_F(SimTest, PositionActuatorsIdleAtTheStartPoseOrTheKeyframesCtrl) {
   RobotDef def;
   def.model = DataPath("servo_pose.xml");
-  const Robot home = Robot::Load(def, 0.002);
+  const Robot home = Robot::Load(def);
   ASSERT_EQ(home.actuators().size(), 2u);
   EXPECT_DOUBLE_EQ(home.actuators()[0].rest, 0.4);
   EXPECT_DOUBLE_EQ(home.actuators()[1].rest, -0.3);
@@ -378,21 +378,21 @@ TEST_F(SimTest, PositionActuatorsIdleAtTheStartPoseOrTheKeyframesCtrl) {
   EXPECT_NEAR(StartOf(home).qpos[7], 0.4, 0.01);  // held, not pulled back to qpos0
   EXPECT_NEAR(StartOf(home).qpos[8], -0.3, 0.01);
   def.keyframe = "reach";
-  const Robot reach = Robot::Load(def, 0.002);
+  const Robot reach = Robot::Load(def);
   EXPECT_DOUBLE_EQ(reach.actuators()[0].rest, 0.2);
   EXPECT_DOUBLE_EQ(reach.actuators()[1].rest, 0.7);
   EXPECT_NEAR(StartOf(reach).qpos[8], 0.7, 0.01);  // settled at the keyframe's ctrl
   // a force actuator idles at 0
   def.model = DataPath("position_servo.xml");
   def.keyframe = "";
-  EXPECT_DOUBLE_EQ(Robot::Load(def, 0.002).actuators()[1].rest, 0.0);
+  EXPECT_DOUBLE_EQ(Robot::Load(def).actuators()[1].rest, 0.0);
 }
 
 TEST_F(SimTest, ARobotThatDoesNotComeToRestIsAWarningNotAnError) {
   RobotDef def;
   def.model = DataPath("swinging.xml");
   def.settle_time = 0.5;
-  const Robot robot = Robot::Load(def, 0.002);
+  const Robot robot = Robot::Load(def);
   EXPECT_FALSE(robot.settle().at_rest);
   EXPECT_TRUE(robot.settle().warning());
   EXPECT_DOUBLE_EQ(robot.settle().seconds, 0.5);
@@ -405,7 +405,7 @@ TEST_F(SimTest, ARobotThatDoesNotComeToRestIsAWarningNotAnError) {
 TEST_F(SimTest, APlanarRootKeepsItsOwnJointsAndIsTheTorso) {
   RobotDef def;
   def.model = DataPath("planar_walker.xml");
-  const Robot robot = Robot::Load(def, 0.002);
+  const Robot robot = Robot::Load(def);
   const mjModel& m = robot.model();
   EXPECT_EQ(m.nbody, 4);  // world, torso, two legs: no body added
   EXPECT_EQ(m.njnt, 5);   // slide x, slide z, hinge y, two hips: no free joint added
@@ -421,7 +421,7 @@ TEST_F(SimTest, APlanarRootKeepsItsOwnJointsAndIsTheTorso) {
 TEST_F(SimTest, ARootWithoutJointsIsFreedAndSettlesOnTheFloor) {
   RobotDef def;
   def.model = DataPath("fixed_base.xml");
-  const Robot robot = Robot::Load(def, 0.002);
+  const Robot robot = Robot::Load(def);
   const mjModel& m = robot.model();
   EXPECT_EQ(std::string(mj_id2name(&m, mjOBJ_JOINT, m.body_jntadr[robot.torso()])), "sigel_base");
   EXPECT_EQ(m.jnt_type[m.body_jntadr[robot.torso()]], mjJNT_FREE);
@@ -432,14 +432,14 @@ TEST_F(SimTest, ARootWithoutJointsIsFreedAndSettlesOnTheFloor) {
 TEST_F(SimTest, OfTwoFreeBodiesTheTorsoIsTheOneWithTheActuatedJoints) {
   RobotDef def;
   def.model = DataPath("robot_and_ball.xml");
-  const Robot robot = Robot::Load(def, 0.002);
+  const Robot robot = Robot::Load(def);
   EXPECT_EQ(std::string(mj_id2name(&robot.model(), mjOBJ_BODY, robot.torso())), "robot");
   EXPECT_EQ(robot.name(), "robot and ball");  // the model's own name
   EXPECT_NEAR(robot.mass(), 1.1, 1e-9);       // the robot's, not the ball's
   // of two robots, the one named
   def.model = DataPath("broken/two_robots.xml");
   def.torso = "right";
-  const Robot right = Robot::Load(def, 0.002);
+  const Robot right = Robot::Load(def);
   EXPECT_EQ(std::string(mj_id2name(&right.model(), mjOBJ_BODY, right.torso())), "right");
 }
 
@@ -448,7 +448,7 @@ TEST_F(SimTest, OptionalChannelsReadOrientationAndContacts) {
   def.model = "quadruped";
   def.sense_orientation = true;
   def.sense_contacts = true;
-  const Robot robot = Robot::Load(def, 0.002);
+  const Robot robot = Robot::Load(def);
   ASSERT_EQ(robot.channels().size(), 12u + 2u + 4u);
   DataPtr d(mj_makeData(&robot.model()));
   robot.Reset(*d);
@@ -474,7 +474,7 @@ TEST_P(BrokenModels, GiveAClearErrorNamingTheFile) {
   RobotDef def;
   def.model = DataPath(std::string("broken/") + GetParam().file);
   try {
-    Robot::Load(def, 0.002);
+    Robot::Load(def);
     FAIL() << "loaded";
   } catch (const InputError& e) {
     const std::string what = e.what();
@@ -515,7 +515,7 @@ TEST_F(SimTest, BadRobotSettingsNameTheirKey) {
   EXPECT_THROW(
       {
         try {
-          Robot::Load(def, 0.002);
+          Robot::Load(def);
         } catch (const InputError& e) {
           EXPECT_NE(std::string(e.what()).find("no such built-in robot (built-in: biped, caterpillar"),
                     std::string::npos)
@@ -526,10 +526,10 @@ TEST_F(SimTest, BadRobotSettingsNameTheirKey) {
       InputError);
   def.model = "quadruped";
   def.lock_joints = {"leg9_knee"};
-  EXPECT_THROW(Robot::Load(def, 0.002), InputError);
+  EXPECT_THROW(Robot::Load(def), InputError);
   def.lock_joints = {};
   def.torso = "head";
-  EXPECT_THROW(Robot::Load(def, 0.002), InputError);
+  EXPECT_THROW(Robot::Load(def), InputError);
 }
 
 TEST_F(SimTest, BodiesWithoutVisualGeomsAreDrawnByTheirCollisionGeoms) {

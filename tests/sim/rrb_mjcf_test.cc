@@ -225,7 +225,7 @@ class RrbMjcfTest : public testing::SimTest {
     RobotDef def;
     def.model = rrb;
     def.settle_time = settle_time;
-    return Robot::Load(def, 0.002);
+    return Robot::Load(def);
   }
 
   // the InputError of converting `text` as bad.rrb, or "" if it converts

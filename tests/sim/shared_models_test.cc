@@ -37,7 +37,7 @@ class SharedModelTest : public SimTest {
     RobotDef def;
     def.model = (kModels / file).string();
     def.keyframe = keyframe;
-    return Robot::Load(def, 0.002);  // the quickstart's timestep
+    return Robot::Load(def);  // the quickstart's timestep
   }
 };
 

@@ -29,10 +29,11 @@ class SimTest : public ::testing::Test {
 
 inline std::string DataPath(const std::string& name) { return std::string(SIGEL_TEST_DATA_DIR) + "/" + name; }
 
-inline Robot LoadBuiltin(const std::string& name, double timestep = 0.002) {
+inline Robot LoadBuiltin(const std::string& name, double timestep = kDefaultTimestep) {
   RobotDef def;
   def.model = name;
-  return Robot::Load(def, timestep);
+  def.timestep = timestep;
+  return Robot::Load(def);
 }
 
 inline vm::DecodedProgram DecodeText(const std::string& text, const vm::ControllerDef& def = {}) {

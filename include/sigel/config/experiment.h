@@ -2,6 +2,7 @@
 // Unknown keys and out-of-range values are errors naming the file, line and key.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <utility>
@@ -58,5 +59,11 @@ int KeyLine(const std::string& text, const std::string& key);
 // checks every value (the key table's ranges, then the rules between keys); throws InputError
 // naming `source` and the key. Parse and Load call it.
 void Validate(const Experiment& e, const std::string& source);
+
+// how many of the first population are imported programs: init.import_fraction of it, rounded
+int ImportCount(const Experiment& e);
+
+// the import fraction that seeds `programs` of a population of `population` (at most all of it)
+double ImportFractionFor(std::size_t programs, int population);
 
 }  // namespace sigel::config

@@ -36,14 +36,15 @@ struct CActuator {
 struct CExportDef {
   std::string name = "sigel_controller";  // C identifier prefix and file stem
   vm::ControllerDef controller;
-  double timestep = 0.002;  // s: the control period, one call of NAME_step
+  double timestep = 0.0;  // s: the control period, one call of NAME_step (DescribeRobot: the robot's step)
   std::vector<CSensor> sensors;
   std::vector<CActuator> actuators;
   std::vector<std::string> provenance;  // lines for the header comment (experiment, run, fitness, ...)
 };
 
-// the sensors and actuators of `robot`, as its Robot::ReadSensors and Robot::Control see them
-CExportDef DescribeRobot(const sim::Robot& robot, const vm::ControllerDef& controller, double timestep);
+// the sensors and actuators of `robot`, as its Robot::ReadSensors and Robot::Control see them,
+// called once per step of its model
+CExportDef DescribeRobot(const sim::Robot& robot, const vm::ControllerDef& controller);
 
 // --- the export -------------------------------------------------------------------------------
 

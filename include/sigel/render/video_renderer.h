@@ -52,4 +52,9 @@ struct VideoReport {
 VideoReport RenderVideo(const sim::Robot& robot, const vm::DecodedProgram& program, const sim::SimulationDef& sim,
                         const sim::FitnessDef& fitness, const VideoOptions& options, const std::string& out);
 
+// the same as an MP4 file's bytes, drawn into a scratch folder that is removed (the dashboard's
+// video.mp4)
+std::string RenderMp4(const sim::Robot& robot, const vm::DecodedProgram& program, const sim::SimulationDef& sim,
+                      const sim::FitnessDef& fitness, const VideoOptions& options = {});
+
 }  // namespace sigel::render

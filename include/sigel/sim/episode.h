@@ -17,8 +17,8 @@
 namespace sigel::sim {
 
 struct SimulationDef {
-  double timestep = 0.002;  // s; also the VM's budget per step
-  double duration = 60.0;   // s simulated per evaluation
+  // the step is the robot's (its model's opt.timestep)
+  double duration = 60.0;  // s simulated per evaluation
   // wall-clock seconds an evaluation may take (SIGEL's timeout), checked every 256 steps; one
   // that takes longer ends with EndReason::kWallTime and scores 0. 0 = no limit. A limit makes
   // results depend on the machine's speed: off by default.
@@ -38,8 +38,7 @@ class Episode {
   explicit Episode(const Robot& robot);
 
   // the robot must be the one this episode was made for; `program` decoded for its controller;
-  // `record` (optional) receives the state after the reset and after every step. Throws
-  // InputError if sim.timestep is not the one the robot was loaded for.
+  // `record` (optional) receives the state after the reset and after every step
   EpisodeResult Run(const Robot& robot, const vm::DecodedProgram& program, const SimulationDef& sim,
                     const FitnessDef& fitness, Trajectory* record = nullptr);
 
@@ -57,5 +56,14 @@ class Episode {
   std::vector<vm::ActuatorCommand> commands_;
   std::vector<vm::Ticks> hold_until_;  // force actuators return to rest after move_time
 };
+
+// one episode recorded at `frame_rate` frames per simulated second (the replay's): its result
+// and what it recorded
+struct RecordedEpisode {
+  EpisodeResult result;
+  Trajectory trajectory;
+};
+RecordedEpisode RecordEpisode(const Robot& robot, const vm::DecodedProgram& program, const SimulationDef& sim,
+                              const FitnessDef& fitness, double frame_rate, bool trace = false);
 
 }  // namespace sigel::sim

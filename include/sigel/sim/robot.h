@@ -22,6 +22,9 @@ std::string_view AddedActuatorsName(AddedActuators a);
 // throws InputError naming robot.add_actuators and the valid names
 AddedActuators ParseAddedActuators(std::string_view name);
 
+// s: SIGEL's physics step and control period
+inline constexpr double kDefaultTimestep = 0.002;
+
 struct RobotDef {
   std::string model = "quadruped";       // a built-in name, or a path to an MJCF, URDF or SIGEL .rrb file
   std::vector<std::string> lock_joints;  // joints frozen at their start angle (the stiff leg)
@@ -32,6 +35,9 @@ struct RobotDef {
   bool sense_contacts = false;           // add one ground-contact channel per foot (leaf body)
   AddedActuators add_actuators = AddedActuators::kTorque;  // for a model without actuators
   double motor_torque = 0.0;  // force limit of the actuators sigel adds, N·m or N; 0 = auto
+  // s: the physics step, also the controller's budget per step (the key simulation.timestep).
+  // Load writes it into the model's opt.timestep, which is where everything reads it from.
+  double timestep = kDefaultTimestep;
 };
 
 // largest settle_time accepted, s
@@ -106,10 +112,12 @@ std::array<double, 2> PitchRoll(const double* quat);
 
 class Robot {
  public:
-  // built-in name or file path; throws InputError naming the file and quoting MuJoCo's message
-  static Robot Load(const RobotDef& def, double timestep);
+  // built-in name or file path, stepped at def.timestep; throws InputError naming the file and
+  // quoting MuJoCo's message
+  static Robot Load(const RobotDef& def);
 
   const mjModel& model() const { return *model_; }
+  double timestep() const;  // s: the model's opt.timestep
   const std::string& name() const { return name_; }
   const std::string& path() const { return path_; }
   int torso() const { return torso_; }

@@ -15,10 +15,13 @@
 #include <filesystem>
 #include <functional>
 #include <iterator>
+#include <memory>
+#include <new>
 #include <optional>
 #include <span>
 #include <string>
 #include <string_view>
+#include <tuple>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -106,31 +109,33 @@ using Field = std::variant<std::nullptr_t, std::int64_t, double, std::string>;
 class Statement {
  public:
   Statement(sqlite3* db, const std::string& path, const char* sql) : db_(db), path_(path), sql_(sql) {
-    if (sqlite3_prepare_v2(db, sql, -1, &stmt_, nullptr) != SQLITE_OK) Fail();
+    sqlite3_stmt* stmt = nullptr;
+    const int rc = sqlite3_prepare_v2(db, sql, -1, &stmt, nullptr);
+    stmt_.reset(stmt);
+    if (rc != SQLITE_OK) Fail();
   }
   Statement(sqlite3* db, const std::string& path, const std::string& sql) : Statement(db, path, sql.c_str()) {}
   Statement(const Statement&) = delete;
   Statement& operator=(const Statement&) = delete;
-  ~Statement() { sqlite3_finalize(stmt_); }
 
   Statement& Bind(int i, std::int64_t v) {
-    Check(sqlite3_bind_int64(stmt_, i, v));
+    Check(sqlite3_bind_int64(stmt_.get(), i, v));
     return *this;
   }
   Statement& Bind(int i, int v) { return Bind(i, static_cast<std::int64_t>(v)); }
   Statement& Bind(int i, double v) {
-    Check(sqlite3_bind_double(stmt_, i, v));
+    Check(sqlite3_bind_double(stmt_.get(), i, v));
     return *this;
   }
   Statement& Bind(int i, const std::string& v) {
-    Check(sqlite3_bind_text(stmt_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
+    Check(sqlite3_bind_text(stmt_.get(), i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT));
     return *this;
   }
   Statement& Bind(int i, const Field& f) {
     if (const auto* v = std::get_if<std::int64_t>(&f)) return Bind(i, *v);
     if (const auto* v = std::get_if<double>(&f)) return Bind(i, *v);
     if (const auto* v = std::get_if<std::string>(&f)) return Bind(i, *v);
-    Check(sqlite3_bind_null(stmt_, i));
+    Check(sqlite3_bind_null(stmt_.get(), i));
     return *this;
   }
   // the fields as parameters 1..n
@@ -139,12 +144,12 @@ class Statement {
     return *this;
   }
   Statement& BindBlob(int i, const void* data, std::size_t size) {
-    Check(sqlite3_bind_blob(stmt_, i, data, static_cast<int>(size), SQLITE_TRANSIENT));
+    Check(sqlite3_bind_blob(stmt_.get(), i, data, static_cast<int>(size), SQLITE_TRANSIENT));
     return *this;
   }
   // true while there is a row
   bool Step() {
-    const int rc = sqlite3_step(stmt_);
+    const int rc = sqlite3_step(stmt_.get());
     if (rc == SQLITE_ROW) return true;
     if (rc != SQLITE_DONE) Fail();
     return false;
@@ -156,20 +161,20 @@ class Statement {
     Reset();
   }
   void Reset() {
-    sqlite3_reset(stmt_);
-    sqlite3_clear_bindings(stmt_);
+    sqlite3_reset(stmt_.get());
+    sqlite3_clear_bindings(stmt_.get());
   }
-  std::int64_t Int(int col) const { return sqlite3_column_int64(stmt_, col); }
-  bool Null(int col) const { return sqlite3_column_type(stmt_, col) == SQLITE_NULL; }
-  int Type(int col) const { return sqlite3_column_type(stmt_, col); }
-  double Real(int col) const { return sqlite3_column_double(stmt_, col); }
+  std::int64_t Int(int col) const { return sqlite3_column_int64(stmt_.get(), col); }
+  bool Null(int col) const { return sqlite3_column_type(stmt_.get(), col) == SQLITE_NULL; }
+  int Type(int col) const { return sqlite3_column_type(stmt_.get(), col); }
+  double Real(int col) const { return sqlite3_column_double(stmt_.get(), col); }
   std::string Text(int col) const {
-    const auto* p = sqlite3_column_text(stmt_, col);
+    const auto* p = sqlite3_column_text(stmt_.get(), col);
     return p != nullptr ? reinterpret_cast<const char*>(p) : "";
   }
   std::vector<std::uint8_t> Blob(int col) const {
-    const auto* p = static_cast<const std::uint8_t*>(sqlite3_column_blob(stmt_, col));
-    const int n = sqlite3_column_bytes(stmt_, col);
+    const auto* p = static_cast<const std::uint8_t*>(sqlite3_column_blob(stmt_.get(), col));
+    const int n = sqlite3_column_bytes(stmt_.get(), col);
     return p != nullptr ? std::vector<std::uint8_t>(p, p + n) : std::vector<std::uint8_t>{};
   }
 
@@ -182,7 +187,10 @@ class Statement {
   sqlite3* db_;
   const std::string& path_;
   const char* sql_;
-  sqlite3_stmt* stmt_ = nullptr;
+  struct Finalize {
+    void operator()(sqlite3_stmt* stmt) const { sqlite3_finalize(stmt); }
+  };
+  std::unique_ptr<sqlite3_stmt, Finalize> stmt_;
 };
 
 void Exec(sqlite3* db, const std::string& path, const char* sql) {
@@ -296,32 +304,106 @@ std::vector<Field> ReadFields(const Statement& q, int n) {
   return fields;
 }
 
-// a table whose rows drive decisions (resume, status, report), with its fields in checksum order
-struct DecisionTable {
+// The checksums as SQL functions, for the migrations and a reader's views of an older database
+// (below): each reads its arguments as the reads above read a row's columns (text up to a NUL, as
+// Statement::Text), so that a checksum computed in SQL is the one C++ computes and verifies.
+std::string_view TextOf(sqlite3_value* v) {
+  const auto* p = reinterpret_cast<const char*>(sqlite3_value_text(v));
+  return p != nullptr ? std::string_view(p) : std::string_view();
+}
+std::span<const std::uint8_t> BlobOf(sqlite3_value* v) {
+  const auto* p = static_cast<const std::uint8_t*>(sqlite3_value_blob(v));
+  return {p, p != nullptr ? static_cast<std::size_t>(sqlite3_value_bytes(v)) : 0};
+}
+
+// sigel_fields_checksum(field, ...): FieldsChecksum, each field as ReadFields reads it
+void FieldsChecksumSql(sqlite3_context* context, int argc, sqlite3_value** argv) {
+  try {
+    std::vector<Field> fields;
+    for (int i = 0; i < argc; ++i) {
+      switch (sqlite3_value_type(argv[i])) {
+        case SQLITE_INTEGER:
+          fields.emplace_back(sqlite3_value_int64(argv[i]));
+          break;
+        case SQLITE_FLOAT:
+          fields.emplace_back(sqlite3_value_double(argv[i]));
+          break;
+        case SQLITE_NULL:
+          fields.emplace_back(nullptr);
+          break;
+        default:
+          fields.emplace_back(std::string(TextOf(argv[i])));
+      }
+    }
+    sqlite3_result_int64(context, FieldsChecksum(fields));
+  } catch (const std::bad_alloc&) {
+    sqlite3_result_error_nomem(context);
+  }
+}
+
+// sigel_individual_checksum(run, id, generation, origin, parent1, parent2, fitness, evaluated, program)
+void IndividualChecksumSql(sqlite3_context* context, int /*argc*/, sqlite3_value** argv) {
+  const auto integer = [argv](int i) { return sqlite3_value_int64(argv[i]); };
+  sqlite3_result_int64(
+      context, IndividualChecksum(static_cast<int>(integer(0)), static_cast<std::uint64_t>(integer(1)),
+                                  static_cast<int>(integer(2)), TextOf(argv[3]), static_cast<std::uint64_t>(integer(4)),
+                                  static_cast<std::uint64_t>(integer(5)), sqlite3_value_double(argv[6]),
+                                  integer(7) != 0, BlobOf(argv[8])));
+}
+
+// sigel_checkpoint_checksum(run, generation, master, next_id, slots)
+void CheckpointChecksumSql(sqlite3_context* context, int /*argc*/, sqlite3_value** argv) {
+  sqlite3_result_int64(context, CheckpointChecksum(static_cast<int>(sqlite3_value_int64(argv[0])),
+                                                   static_cast<int>(sqlite3_value_int64(argv[1])), BlobOf(argv[2]),
+                                                   static_cast<std::uint64_t>(sqlite3_value_int64(argv[3])),
+                                                   BlobOf(argv[4])));
+}
+
+void RegisterChecksums(sqlite3* db, const std::string& path) {
+  using Function = void (*)(sqlite3_context*, int, sqlite3_value**);
+  for (const auto& [name, argc, function] : {std::tuple<const char*, int, Function>{"sigel_fields_checksum", -1,
+                                                                                     FieldsChecksumSql},
+                                             {"sigel_individual_checksum", 9, IndividualChecksumSql},
+                                             {"sigel_checkpoint_checksum", 5, CheckpointChecksumSql}}) {
+    if (sqlite3_create_function(db, name, argc, SQLITE_UTF8 | SQLITE_DETERMINISTIC, nullptr, function, nullptr,
+                                nullptr) != SQLITE_OK) {
+      throw DatabaseError(db, path, sqlite3_errmsg(db));
+    }
+  }
+}
+
+// A table of the newest schema: its fields (every column but the last, `checksum`) in checksum
+// order, and the SQL function (RegisterChecksums) that computes a row's checksum from them. The
+// first four drive decisions (resume, status, report) and are checksummed by FieldsChecksum.
+struct Table {
   const char* name;
   const char* fields;
   int count;
+  const char* checksum;
 };
-constexpr DecisionTable kMetaTable{"meta", "key, value", 2};
-constexpr DecisionTable kExperimentTable{"experiment", "id, name, source_path, given, resolved", 5};
-constexpr DecisionTable kRunsTable{"runs", "run, seed, generations, generation, finished, best_fitness, digest", 7};
-constexpr DecisionTable kGenerationsTable{
+constexpr Table kMetaTable{"meta", "key, value", 2, "sigel_fields_checksum"};
+constexpr Table kExperimentTable{"experiment", "id, name, source_path, given, resolved", 5, "sigel_fields_checksum"};
+constexpr Table kRunsTable{"runs", "run, seed, generations, generation, finished, best_fitness, digest", 7,
+                           "sigel_fields_checksum"};
+constexpr Table kGenerationsTable{
     "generations",
-    "run, generation, best, mean, worst, evaluations, simulated_steps, wall_seconds, busy_seconds, cache_hits", 10};
-// a database from before cache_hits (schema 1, read-only) reads 0 for it
-constexpr const char* kGenerationFieldsWithoutCacheHits =
-    "run, generation, best, mean, worst, evaluations, simulated_steps, wall_seconds, busy_seconds, 0";
+    "run, generation, best, mean, worst, evaluations, simulated_steps, wall_seconds, busy_seconds, cache_hits", 10,
+    "sigel_fields_checksum"};
+constexpr Table kIndividualsTable{"individuals",
+                                  "run, id, generation, origin, parent1, parent2, fitness, evaluated, program", 9,
+                                  "sigel_individual_checksum"};
+constexpr Table kCheckpointsTable{"checkpoints", "run, generation, master, next_id, slots", 5,
+                                  "sigel_checkpoint_checksum"};
+constexpr Table kTables[] = {kMetaTable,        kExperimentTable,  kRunsTable,
+                             kGenerationsTable, kIndividualsTable, kCheckpointsTable};
 
 InputError Damaged(const std::string& path, const std::string& row) {
   return InputError(
       fmt::format("{}: {} is damaged (checksum mismatch); restore the database from a copy", path, row));
 }
 
-// a decision row read as its fields, then its checksum. `strict` (schema 2): a row without one is
-// damaged too; otherwise (schema 1, opened read-only) the column reads NULL and the row is unverified.
-void VerifyRow(const Statement& q, int n, bool strict, const std::string& path,
-               const std::function<std::string()>& row) {
-  if (q.Null(n) && !strict) return;
+// a decision row read as its fields, then its checksum; a row without one is damaged too
+void VerifyRow(const Statement& q, int n, const std::string& path, const std::function<std::string()>& row) {
   if (q.Null(n) || q.Int(n) != FieldsChecksum(ReadFields(q, n))) throw Damaged(path, row());
 }
 
@@ -333,7 +415,7 @@ std::string Placeholders(int n) {
 }
 
 // a new decision row with its checksum
-void InsertRow(sqlite3* db, const std::string& path, const DecisionTable& t, const std::vector<Field>& fields) {
+void InsertRow(sqlite3* db, const std::string& path, const Table& t, const std::vector<Field>& fields) {
   Statement q(db, path,
               fmt::format("INSERT INTO {} ({}, checksum) VALUES ({}?)", t.name, t.fields, Placeholders(t.count)));
   q.BindRow(fields).Bind(t.count + 1, FieldsChecksum(fields)).Run();
@@ -395,30 +477,26 @@ struct Store::Lock {
   int fd = -1;
 };
 
-Store::Store(Store&& other) noexcept
-    : db_(std::exchange(other.db_, nullptr)),
-      path_(std::move(other.path_)),
-      version_(other.version_),
-      has_cache_hits_(other.has_cache_hits_),
-      has_checksums_(other.has_checksums_),
-      saved_(other.saved_),
-      lock_(std::move(other.lock_)) {}
+void CloseDatabase::operator()(sqlite3* db) const { sqlite3_close(db); }
 
-Store& Store::operator=(Store&& other) noexcept {
-  if (this != &other) {
-    sqlite3_close(db_);
-    db_ = std::exchange(other.db_, nullptr);
-    path_ = std::move(other.path_);
-    version_ = other.version_;
-    has_cache_hits_ = other.has_cache_hits_;
-    has_checksums_ = other.has_checksums_;
-    saved_ = other.saved_;
-    lock_ = std::move(other.lock_);
-  }
-  return *this;
+Store::Store(Store&&) noexcept = default;
+Store& Store::operator=(Store&&) noexcept = default;
+Store::~Store() = default;
+
+namespace {
+
+using Database = std::unique_ptr<sqlite3, CloseDatabase>;
+
+// opens `name` into `db`, which owns the connection even when opening fails (SQLite makes one
+// then, for its message); SQLite's result code
+int Connect(const std::string& name, int flags, Database& db) {
+  sqlite3* handle = nullptr;
+  const int rc = sqlite3_open_v2(name.c_str(), &handle, flags, nullptr);
+  db.reset(handle);
+  return rc;
 }
 
-Store::~Store() { sqlite3_close(db_); }
+}  // namespace
 
 Store Store::Create(const std::string& dir, const ExperimentRecord& experiment, const std::vector<RunRecord>& runs,
                     bool replace) {
@@ -437,14 +515,11 @@ Store Store::Create(const std::string& dir, const ExperimentRecord& experiment, 
   const std::string tmp = s.path_ + kBuildingSuffix;
   for (const char* suffix : {"", "-wal", "-shm", "-journal"}) fs::remove(tmp + suffix);
   {
-    sqlite3* db = nullptr;
-    if (sqlite3_open_v2(tmp.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) != SQLITE_OK) {
-      sqlite3_close(db);
+    Database building;
+    if (Connect(tmp, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, building) != SQLITE_OK) {
       throw InputError(fmt::format("{}: cannot create the database", tmp));
     }
-    Store builder;
-    builder.db_ = db;
-    builder.path_ = tmp;
+    sqlite3* db = building.get();
     Exec(db, tmp, "BEGIN");
     Exec(db, tmp, kSchema);
     for (const auto& [key, value] :
@@ -462,18 +537,19 @@ Store Store::Create(const std::string& dir, const ExperimentRecord& experiment, 
     Exec(db, tmp, "COMMIT");
   }
   fs::rename(tmp, s.path_);
-  if (sqlite3_open_v2(s.path_.c_str(), &s.db_, SQLITE_OPEN_READWRITE, nullptr) != SQLITE_OK) {
+  if (Connect(s.path_, SQLITE_OPEN_READWRITE, s.db_) != SQLITE_OK) {
     throw InputError(fmt::format("{}: cannot open the database", s.path_));
   }
-  Exec(s.db_, s.path_, "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL;");
+  Exec(s.db_.get(), s.path_, "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL;");
   return s;
 }
 
 namespace {
 
+// whether the file's own table has the column (a reader's view of the same name aside)
 bool HasColumn(sqlite3* db, const std::string& path, const char* table, const char* column) {
   Statement q(db, path,
-              fmt::format("SELECT COUNT(*) FROM pragma_table_info('{}') WHERE name = '{}'", table, column));
+              fmt::format("SELECT COUNT(*) FROM pragma_table_info('{}', 'main') WHERE name = '{}'", table, column));
   return q.Step() && q.Int(0) > 0;
 }
 
@@ -509,7 +585,8 @@ std::string ReaderUri(const std::string& path) {
 }
 
 // the schema version, its row verified where meta has checksums; the first read also tells a
-// database from any other file
+// database from any other file. It is read before the schema is known, so it alone asks which
+// columns there are.
 int ReadSchemaVersion(sqlite3* db, const std::string& path) {
   bool checksums = false;
   std::vector<Field> row;
@@ -557,90 +634,98 @@ void QuickCheck(sqlite3* db, const std::string& path) {
   }
 }
 
-// the checksums of every row of `t` that has none yet, from its fields as stored
-void FillChecksums(sqlite3* db, const std::string& path, const DecisionTable& t) {
-  std::vector<std::pair<std::int64_t, std::int64_t>> sums;  // rowid, checksum
-  {
-    Statement q(db, path, fmt::format("SELECT {}, rowid FROM {} WHERE checksum IS NULL", t.fields, t.name));
-    while (q.Step()) sums.emplace_back(q.Int(t.count), FieldsChecksum(ReadFields(q, t.count)));
-  }
-  Statement u(db, path, fmt::format("UPDATE {} SET checksum = ? WHERE rowid = ?", t.name));
-  for (const auto& [rowid, sum] : sums) u.Bind(1, sum).Bind(2, rowid).Run();
-}
+// --- the schema's history ------------------------------------------------------
+//
+// Every query in this file is written once, for the newest schema. A writer brings an older
+// database up to it at opening: the migrations after its version, in order, in one transaction
+// that also sets the new version, so a writer killed midway leaves the old version intact. A
+// reader must not write (it opens read-only, perhaps immutable, maybe on read-only media), so it
+// reads an older database through views instead: temporary views (SQLite's temp schema, private
+// to the connection, never the database file) named as the tables hide them, since an unqualified
+// name is looked up in temp first, and present the file as a writer's migration would leave it.
+// The views compute the checksums with the same SQL functions as the migration, so a reader reads
+// an old database exactly as it reads it after a writer migrated it.
 
-// the same for individuals and checkpoints, by their own checksums; `sum` reads a row
-void FillChecksums(sqlite3* db, const std::string& path, const char* select, const char* update,
-                   const std::function<std::int64_t(const Statement&)>& sum) {
-  std::vector<std::pair<std::int64_t, std::int64_t>> sums;  // rowid, checksum
-  {
-    Statement q(db, path, select);
-    while (q.Step()) sums.emplace_back(q.Int(0), sum(q));
-  }
-  Statement u(db, path, update);
-  for (const auto& [rowid, s] : sums) u.Bind(1, s).Bind(2, rowid).Run();
-}
+// the columns schema 1 gained during its life (cache_hits; individuals and checkpoints gained
+// their checksums too, handled with the others), so that a database of schema 1 may lack them;
+// `value` is what its rows from before read for them
+struct GainedColumn {
+  const char* table;
+  const char* name;
+  const char* definition;
+  const char* value;
+};
+constexpr GainedColumn kGainedWithinVersion1[] = {{"generations", "cache_hits", "INTEGER NOT NULL DEFAULT 0", "0"}};
 
-// schema 1 to 2: checksums on the decision rows, and on every individual and checkpoint written
-// before they had them (so that from here on a row without one is damage)
+// schema 1 to 2: a checksum on every row. Those written before (every row of the decision
+// tables; the programs and checkpoints of a sigel from before their checksums) get one computed
+// from their fields as stored, so that from here on a row without one is damage.
 void AddChecksums(sqlite3* db, const std::string& path) {
-  // columns schema 1 gained during its life: an old database may lack them
-  if (!HasColumn(db, path, "generations", "cache_hits")) {
-    Exec(db, path, "ALTER TABLE generations ADD COLUMN cache_hits INTEGER NOT NULL DEFAULT 0");
-  }
-  for (const char* table : {"individuals", "checkpoints"}) {
-    if (!HasColumn(db, path, table, "checksum")) {
-      Exec(db, path, fmt::format("ALTER TABLE {} ADD COLUMN checksum INTEGER", table).c_str());
+  for (const GainedColumn& c : kGainedWithinVersion1) {
+    if (!HasColumn(db, path, c.table, c.name)) {
+      Exec(db, path, fmt::format("ALTER TABLE {} ADD COLUMN {} {}", c.table, c.name, c.definition).c_str());
     }
   }
-  for (const DecisionTable& t : {kMetaTable, kExperimentTable, kRunsTable, kGenerationsTable}) {
-    Exec(db, path, fmt::format("ALTER TABLE {} ADD COLUMN checksum INTEGER", t.name).c_str());
-    FillChecksums(db, path, t);
+  for (const Table& t : kTables) {
+    if (!HasColumn(db, path, t.name, "checksum")) {
+      Exec(db, path, fmt::format("ALTER TABLE {} ADD COLUMN checksum INTEGER", t.name).c_str());
+    }
+    Exec(db, path,
+         fmt::format("UPDATE {} SET checksum = {}({}) WHERE checksum IS NULL", t.name, t.checksum, t.fields).c_str());
   }
-  FillChecksums(db, path,
-                "SELECT rowid, run, id, generation, origin, parent1, parent2, fitness, evaluated, program FROM "
-                "individuals WHERE checksum IS NULL",
-                "UPDATE individuals SET checksum = ? WHERE rowid = ?", [](const Statement& q) {
-                  return IndividualChecksum(static_cast<int>(q.Int(1)), static_cast<std::uint64_t>(q.Int(2)),
-                                            static_cast<int>(q.Int(3)), q.Text(4),
-                                            static_cast<std::uint64_t>(q.Int(5)),
-                                            static_cast<std::uint64_t>(q.Int(6)), q.Real(7), q.Int(8) != 0,
-                                            q.Blob(9));
-                });
-  FillChecksums(db, path,
-                "SELECT rowid, run, generation, master, next_id, slots FROM checkpoints WHERE checksum IS NULL",
-                "UPDATE checkpoints SET checksum = ? WHERE rowid = ?", [](const Statement& q) {
-                  return CheckpointChecksum(static_cast<int>(q.Int(1)), static_cast<int>(q.Int(2)), q.Blob(3),
-                                            static_cast<std::uint64_t>(q.Int(4)), q.Blob(5));
-                });
 }
 
-// The schema's history: each step brings a database of version `to` - 1 to `to`, in order, each
-// in one transaction with the new version number, so a writer killed midway leaves the old one.
+// A database of schema 1 as AddChecksums would make it, for a reader: per table a view with the
+// columns gained within schema 1 filled in, and each row's checksum where it has one, else the one
+// the migration would compute for it (a row of schema 1 without one thus reads unverified).
+void ViewVersion1(sqlite3* db, const std::string& path) {
+  for (const Table& t : kTables) {
+    std::string filled;  // what the file lacks, appended to its own columns
+    for (const GainedColumn& c : kGainedWithinVersion1) {
+      if (t.name == std::string_view(c.table) && !HasColumn(db, path, c.table, c.name)) {
+        filled += fmt::format(", {} AS {}", c.value, c.name);
+      }
+    }
+    if (!HasColumn(db, path, t.name, "checksum")) filled += ", NULL AS checksum";
+    // creating a temp view is no write to the file: Step, not Run (no fault injection either)
+    Statement(db, path,
+              fmt::format("CREATE TEMP VIEW {0} AS SELECT {1}, COALESCE(checksum, {2}({1})) AS checksum FROM "
+                          "(SELECT *{3} FROM main.{0})",
+                          t.name, t.fields, t.checksum, filled))
+        .Step();
+  }
+}
+
+// The steps, in order: `apply` brings a writer's database of version `to` - 1 to `to`; `view`
+// presents a database of version `to` - 1 to a reader as the newest schema. Views read the file's
+// own tables, so they do not stack as the steps do: a new version brings every older version's
+// `view` up to it (the second assert is the reminder).
 struct Migration {
   int to;
   void (*apply)(sqlite3* db, const std::string& path);
+  void (*view)(sqlite3* db, const std::string& path);
 };
-constexpr Migration kMigrations[] = {{2, AddChecksums}};
+constexpr Migration kMigrations[] = {{2, AddChecksums, ViewVersion1}};
 static_assert(static_cast<int>(std::size(kMigrations)) == kSchemaVersion - 1,
               "a migration for every schema version after 1");
+static_assert(kSchemaVersion == 2, "ViewVersion1 presents schema 1 as schema 2: update it for the new version");
 
-int Migrate(sqlite3* db, const std::string& path, int version) {
-  for (const Migration& m : kMigrations) {
-    if (m.to <= version) continue;
-    Exec(db, path, "BEGIN IMMEDIATE");
-    try {
-      m.apply(db, path);
-      const std::vector<Field> row = {std::string("schema_version"), std::to_string(m.to)};
-      Statement q(db, path, "UPDATE meta SET value = ?, checksum = ? WHERE key = 'schema_version'");
-      q.Bind(1, row[1]).Bind(2, FieldsChecksum(row)).Run();
-      Exec(db, path, "COMMIT");
-    } catch (...) {
-      sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
-      throw;
+// a writer's: every migration after `version`, in one transaction
+void Migrate(sqlite3* db, const std::string& path, int version) {
+  if (version == kSchemaVersion) return;
+  Exec(db, path, "BEGIN IMMEDIATE");
+  try {
+    for (const Migration& m : kMigrations) {
+      if (m.to > version) m.apply(db, path);
     }
-    version = m.to;
+    const std::vector<Field> row = {std::string("schema_version"), std::to_string(kSchemaVersion)};
+    Statement q(db, path, "UPDATE meta SET value = ?, checksum = ? WHERE key = 'schema_version'");
+    q.Bind(1, row[1]).Bind(2, FieldsChecksum(row)).Run();
+    Exec(db, path, "COMMIT");
+  } catch (...) {
+    sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
   }
-  return version;
 }
 
 }  // namespace
@@ -658,50 +743,51 @@ Store Store::Open(const std::string& dir, bool write) {
     throw InputError(fmt::format("{}: no sigel database here (not an output folder of sigel run)", dir));
   }
   if (write) s.lock_ = std::make_unique<Lock>(dir);
-  const int rc = write ? sqlite3_open_v2(s.path_.c_str(), &s.db_, SQLITE_OPEN_READWRITE, nullptr)
-                       : sqlite3_open_v2(ReaderUri(s.path_).c_str(), &s.db_, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI,
-                                         nullptr);
+  const int rc = write ? Connect(s.path_, SQLITE_OPEN_READWRITE, s.db_)
+                       : Connect(ReaderUri(s.path_), SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, s.db_);
+  sqlite3* db = s.db_.get();
   if (rc != SQLITE_OK) {
-    throw InputError(fmt::format("{}: cannot open the database: {}", s.path_, sqlite3_errmsg(s.db_)));
+    throw InputError(fmt::format("{}: cannot open the database: {}", s.path_, sqlite3_errmsg(db)));
   }
-  sqlite3_busy_timeout(s.db_, 5000);
-  s.version_ = ReadSchemaVersion(s.db_, s.path_);
-  QuickCheck(s.db_, s.path_);  // before anything is written
+  sqlite3_busy_timeout(db, 5000);
+  RegisterChecksums(db, s.path_);
+  const int version = ReadSchemaVersion(db, s.path_);
+  QuickCheck(db, s.path_);  // before anything is written
   if (write) {
-    if (sqlite3_db_readonly(s.db_, "main") == 1) {
+    if (sqlite3_db_readonly(db, "main") == 1) {
       throw InputError(
           fmt::format("{}: cannot write: the database file is read-only; a writer needs a writable database", s.path_));
     }
-    Exec(s.db_, s.path_, "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL;");
-    s.version_ = Migrate(s.db_, s.path_, s.version_);
+    Exec(db, s.path_, "PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL;");
+    Migrate(db, s.path_, version);
+  } else if (version < kSchemaVersion) {
+    kMigrations[version - 1].view(db, s.path_);
   }
-  s.has_cache_hits_ = HasColumn(s.db_, s.path_, "generations", "cache_hits");
-  s.has_checksums_ = HasColumn(s.db_, s.path_, "checkpoints", "checksum");
   // every meta row, so that a damaged key is found too (a lookup by key would just miss it)
-  Statement meta(s.db_, s.path_, fmt::format("SELECT key, value, {} FROM meta", s.ChecksumColumn()));
-  while (meta.Step()) VerifyRow(meta, 2, s.checksummed(), s.path_, [&] { return "meta row " + meta.Text(0); });
+  Statement meta(db, s.path_, "SELECT key, value, checksum FROM meta");
+  while (meta.Step()) VerifyRow(meta, kMetaTable.count, s.path_, [&] { return "meta row " + meta.Text(0); });
   return s;
 }
 
 ExperimentRecord Store::Experiment() const {
-  Statement q(db_, path_, fmt::format("SELECT {}, {} FROM experiment WHERE id = 1", kExperimentTable.fields,
-                                      ChecksumColumn()));
+  Statement q(db_.get(), path_,
+              fmt::format("SELECT {}, checksum FROM experiment WHERE id = 1", kExperimentTable.fields));
   if (!q.Step()) throw InputError(fmt::format("{}: the database holds no experiment", path_));
-  VerifyRow(q, kExperimentTable.count, checksummed(), path_, [] { return std::string("experiment row"); });
+  VerifyRow(q, kExperimentTable.count, path_, [] { return std::string("experiment row"); });
   return {q.Text(1), q.Text(2), q.Text(3), q.Text(4)};
 }
 
 std::optional<std::string> Store::Meta(const std::string& key) const {
-  Statement q(db_, path_, fmt::format("SELECT key, value, {} FROM meta WHERE key = ?", ChecksumColumn()));
+  Statement q(db_.get(), path_, "SELECT key, value, checksum FROM meta WHERE key = ?");
   q.Bind(1, key);
   if (!q.Step()) return std::nullopt;
-  VerifyRow(q, kMetaTable.count, checksummed(), path_, [&] { return "meta row " + key; });
+  VerifyRow(q, kMetaTable.count, path_, [&] { return "meta row " + key; });
   return q.Text(1);
 }
 
 void Store::SetMeta(const std::string& key, const std::string& value) {
   const std::int64_t checksum = FieldsChecksum({key, value});
-  Statement q(db_, path_,
+  Statement q(db_.get(), path_,
               "INSERT INTO meta (key, value, checksum) VALUES (?, ?, ?) ON CONFLICT (key) DO UPDATE SET value = ?, "
               "checksum = ?");
   q.Bind(1, key).Bind(2, value).Bind(3, checksum).Bind(4, value).Bind(5, checksum).Run();
@@ -740,28 +826,28 @@ std::string GenerationRow(const Statement& q) {
   return fmt::format("generations row of run {}, generation {}", q.Int(0), q.Int(1));
 }
 
-}  // namespace
-
-std::string Store::GenerationsQuery(const char* where) const {
-  return fmt::format("SELECT {}, {} FROM generations {} ORDER BY run, generation",
-                     has_cache_hits_ ? kGenerationsTable.fields : kGenerationFieldsWithoutCacheHits,
-                     ChecksumColumn(), where);
+// every generation row (`where` narrows it) with its checksum, in run and generation order
+std::string GenerationsQuery(const char* where) {
+  return fmt::format("SELECT {}, checksum FROM generations {} ORDER BY run, generation", kGenerationsTable.fields,
+                     where);
 }
+
+}  // namespace
 
 std::vector<RunRecord> Store::Runs() const {
   std::vector<RunRecord> runs;
   {
-    Statement q(db_, path_, fmt::format("SELECT {}, {} FROM runs ORDER BY run", kRunsTable.fields, ChecksumColumn()));
+    Statement q(db_.get(), path_, fmt::format("SELECT {}, checksum FROM runs ORDER BY run", kRunsTable.fields));
     while (q.Step()) {
-      VerifyRow(q, kRunsTable.count, checksummed(), path_, [&] { return RunRow(q); });
+      VerifyRow(q, kRunsTable.count, path_, [&] { return RunRow(q); });
       runs.push_back(RunFromRow(q));
     }
   }
   // evaluations and cache hits summed over the runs' verified generation rows
-  Statement g(db_, path_, GenerationsQuery(""));
+  Statement g(db_.get(), path_, GenerationsQuery(""));
   std::size_t i = 0;
   while (g.Step()) {
-    VerifyRow(g, kGenerationsTable.count, checksummed(), path_, [&] { return GenerationRow(g); });
+    VerifyRow(g, kGenerationsTable.count, path_, [&] { return GenerationRow(g); });
     const int run = static_cast<int>(g.Int(0));
     while (i < runs.size() && runs[i].run < run) ++i;  // both in run order
     if (i == runs.size() || runs[i].run != run) continue;
@@ -773,10 +859,10 @@ std::vector<RunRecord> Store::Runs() const {
 
 std::vector<evo::GenerationStats> Store::Stats(int run) const {
   std::vector<evo::GenerationStats> out;
-  Statement q(db_, path_, GenerationsQuery("WHERE run = ?"));
+  Statement q(db_.get(), path_, GenerationsQuery("WHERE run = ?"));
   q.Bind(1, run);
   while (q.Step()) {
-    VerifyRow(q, kGenerationsTable.count, checksummed(), path_, [&] { return GenerationRow(q); });
+    VerifyRow(q, kGenerationsTable.count, path_, [&] { return GenerationRow(q); });
     out.push_back(StatsFromRow(q));
   }
   return out;
@@ -784,17 +870,17 @@ std::vector<evo::GenerationStats> Store::Stats(int run) const {
 
 namespace {
 
-// the columns ReadIndividual reads; a database from before checksums reads NULL for them
-std::string IndividualColumns(bool checksums, bool program = true) {
-  return fmt::format("generation, origin, parent1, parent2, fitness, evaluated, {}, {}",
+// the columns ReadIndividual reads
+std::string IndividualColumns(bool program = true) {
+  return fmt::format("generation, origin, parent1, parent2, fitness, evaluated, {}, checksum",
                      // an empty program's bytes in place of the blob
-                     program ? "program" : "x'5347500100000000'", checksums ? "checksum" : "NULL");
+                     program ? "program" : "x'5347500100000000'");
 }
 
 // individual `id` of `run` from a row of IndividualColumns (starting at column `c`), its
-// checksum verified when the program was read and the row has one (`strict`: it must)
+// checksum verified when the program was read
 evo::Individual ReadIndividual(const Statement& q, int c, int run, std::uint64_t id, const std::string& path,
-                               bool strict, bool program = true) {
+                               bool program = true) {
   evo::Individual x;
   x.id = id;
   x.generation = static_cast<int>(q.Int(c));
@@ -805,7 +891,7 @@ evo::Individual ReadIndividual(const Statement& q, int c, int run, std::uint64_t
   x.fitness = q.Real(c + 4);
   x.evaluated = q.Int(c + 5) != 0;
   const std::vector<std::uint8_t> bytes = q.Blob(c + 6);
-  if (program && (strict || !q.Null(c + 7)) &&
+  if (program &&
       (q.Null(c + 7) ||
        q.Int(c + 7) !=
            IndividualChecksum(run, id, x.generation, origin, x.parent1, x.parent2, x.fitness, x.evaluated, bytes))) {
@@ -819,14 +905,14 @@ evo::Individual ReadIndividual(const Statement& q, int c, int run, std::uint64_t
 }
 
 // the individuals a checkpoint's slot list names, in slot order
-evo::Population ReadSlots(sqlite3* db, const std::string& path, bool checksums, bool strict, int run,
-                          int generation, const std::vector<std::uint8_t>& slots) {
+evo::Population ReadSlots(sqlite3* db, const std::string& path, int run, int generation,
+                          const std::vector<std::uint8_t>& slots) {
   if (slots.size() % 8 != 0) {
     throw InputError(fmt::format("{}: corrupt checkpoint of run {} generation {}", path, run, generation));
   }
   evo::Population population;
   const std::string sql =
-      fmt::format("SELECT {} FROM individuals WHERE run = ? AND id = ?", IndividualColumns(checksums));
+      fmt::format("SELECT {} FROM individuals WHERE run = ? AND id = ?", IndividualColumns());
   Statement ind(db, path, sql.c_str());
   for (std::size_t i = 0; i < slots.size(); i += 8) {
     std::uint64_t id = 0;
@@ -836,7 +922,7 @@ evo::Population ReadSlots(sqlite3* db, const std::string& path, bool checksums, 
       throw InputError(
           fmt::format("{}: generation {} of run {} names missing individual {}", path, generation, run, id));
     }
-    population.push_back(ReadIndividual(ind, 0, run, id, path, strict));
+    population.push_back(ReadIndividual(ind, 0, run, id, path));
     ind.Reset();
   }
   return population;
@@ -847,29 +933,28 @@ evo::Population ReadSlots(sqlite3* db, const std::string& path, bool checksums, 
 std::vector<evo::Individual> Store::Individuals(int run) const {
   std::vector<evo::Individual> out;
   const std::string sql =
-      fmt::format("SELECT id, {} FROM individuals WHERE run = ? ORDER BY id", IndividualColumns(has_checksums_));
-  Statement q(db_, path_, sql.c_str());
+      fmt::format("SELECT id, {} FROM individuals WHERE run = ? ORDER BY id", IndividualColumns());
+  Statement q(db_.get(), path_, sql.c_str());
   q.Bind(1, run);
   while (q.Step()) {
-    out.push_back(ReadIndividual(q, 1, run, static_cast<std::uint64_t>(q.Int(0)), path_, checksummed()));
+    out.push_back(ReadIndividual(q, 1, run, static_cast<std::uint64_t>(q.Int(0)), path_));
   }
   return out;
 }
 
 std::optional<evo::Individual> Store::FindIndividual(int run, std::uint64_t id, bool program) const {
   const std::string sql =
-      fmt::format("SELECT {} FROM individuals WHERE run = ? AND id = ?", IndividualColumns(has_checksums_, program));
-  Statement q(db_, path_, sql.c_str());
+      fmt::format("SELECT {} FROM individuals WHERE run = ? AND id = ?", IndividualColumns(program));
+  Statement q(db_.get(), path_, sql.c_str());
   q.Bind(1, run).Bind(2, static_cast<std::int64_t>(id));
   if (!q.Step()) return std::nullopt;
-  return ReadIndividual(q, 0, run, id, path_, checksummed(), program);
+  return ReadIndividual(q, 0, run, id, path_, program);
 }
 
 std::optional<evo::EvolutionState> Store::LatestCheckpoint(int run) const {
-  const std::string sql = fmt::format(
-      "SELECT generation, master, next_id, slots, {} FROM checkpoints WHERE run = ? ORDER BY generation DESC LIMIT 1",
-      has_checksums_ ? "checksum" : "NULL");
-  Statement q(db_, path_, sql.c_str());
+  Statement q(db_.get(), path_,
+              "SELECT generation, master, next_id, slots, checksum FROM checkpoints WHERE run = ? ORDER BY generation "
+              "DESC LIMIT 1");
   q.Bind(1, run);
   if (!q.Step()) return std::nullopt;
   evo::EvolutionState state;
@@ -881,14 +966,13 @@ std::optional<evo::EvolutionState> Store::LatestCheckpoint(int run) const {
   std::memcpy(state.master.data(), master.data(), master.size());
   state.next_id = static_cast<std::uint64_t>(q.Int(2));
   const std::vector<std::uint8_t> slots = q.Blob(3);
-  if ((checksummed() || !q.Null(4)) &&
-      (q.Null(4) || q.Int(4) != CheckpointChecksum(run, state.generation, master, state.next_id, slots))) {
+  if (q.Null(4) || q.Int(4) != CheckpointChecksum(run, state.generation, master, state.next_id, slots)) {
     throw InputError(
         fmt::format("{}: damaged row: the checkpoint of run {}, generation {} does not match its checksum; restore the "
                     "database from a copy",
                     path_, run, state.generation));
   }
-  state.population = ReadSlots(db_, path_, has_checksums_, checksummed(), run, state.generation, slots);
+  state.population = ReadSlots(db_.get(), path_, run, state.generation, slots);
   return state;
 }
 
@@ -898,39 +982,36 @@ evo::Population Store::PopulationAt(int run, int generation) const {
     if (!state) throw InputError(fmt::format("{}: run {} has no stored generation yet", path_, run));
     return state->population;
   }
-  const std::string sql =
-      fmt::format("SELECT slots, master, next_id, {} FROM checkpoints WHERE run = ? AND generation = ?",
-                  has_checksums_ ? "checksum" : "NULL");
-  Statement c(db_, path_, sql.c_str());
+  Statement c(db_.get(), path_,
+              "SELECT slots, master, next_id, checksum FROM checkpoints WHERE run = ? AND generation = ?");
   c.Bind(1, run).Bind(2, generation);
   if (!c.Step()) throw InputError(fmt::format("{}: run {} has no generation {}", path_, run, generation));
   const std::vector<std::uint8_t> slots = c.Blob(0);
-  if ((checksummed() || !c.Null(3)) &&
-      (c.Null(3) ||
-       c.Int(3) != CheckpointChecksum(run, generation, c.Blob(1), static_cast<std::uint64_t>(c.Int(2)), slots))) {
+  if (c.Null(3) ||
+      c.Int(3) != CheckpointChecksum(run, generation, c.Blob(1), static_cast<std::uint64_t>(c.Int(2)), slots)) {
     throw InputError(
         fmt::format("{}: damaged row: the checkpoint of run {}, generation {} does not match its checksum; restore the "
                     "database from a copy",
                     path_, run, generation));
   }
-  return ReadSlots(db_, path_, has_checksums_, checksummed(), run, generation, slots);
+  return ReadSlots(db_.get(), path_, run, generation, slots);
 }
 
 // the run's row after a generation, read (and verified) first for the fields that stay
 void Store::UpdateRun(int run, int generation, bool finished, double best_fitness, const std::string& digest) {
   std::vector<Field> fields;
   {
-    Statement q(db_, path_, fmt::format("SELECT {}, checksum FROM runs WHERE run = ?", kRunsTable.fields));
+    Statement q(db_.get(), path_, fmt::format("SELECT {}, checksum FROM runs WHERE run = ?", kRunsTable.fields));
     q.Bind(1, run);
     if (!q.Step()) throw InputError(fmt::format("{}: holds no run {}", path_, run));
-    VerifyRow(q, kRunsTable.count, true, path_, [&] { return RunRow(q); });
+    VerifyRow(q, kRunsTable.count, path_, [&] { return RunRow(q); });
     fields = ReadFields(q, kRunsTable.count);
   }
   fields[3] = std::int64_t{generation};
   fields[4] = std::int64_t{finished ? 1 : 0};
   fields[5] = best_fitness;
   fields[6] = digest;
-  Statement u(db_, path_,
+  Statement u(db_.get(), path_,
               "UPDATE runs SET generation = ?, finished = ?, best_fitness = ?, digest = ?, checksum = ? WHERE run = ?");
   u.Bind(1, fields[3]).Bind(2, fields[4]).Bind(3, fields[5]).Bind(4, fields[6]).Bind(5, FieldsChecksum(fields));
   u.Bind(6, run).Run();
@@ -939,13 +1020,13 @@ void Store::UpdateRun(int run, int generation, bool finished, double best_fitnes
 void Store::SaveGeneration(int run, const evo::GenerationStats& s, const std::vector<evo::Individual>& created,
                            const evo::EvolutionState& state, const evo::Individual& best, const std::string& digest,
                            bool finished) {
-  Exec(db_, path_, "BEGIN IMMEDIATE");
+  Exec(db_.get(), path_, "BEGIN IMMEDIATE");
   try {
-    InsertRow(db_, path_, kGenerationsTable,
+    InsertRow(db_.get(), path_, kGenerationsTable,
               {std::int64_t{run}, std::int64_t{s.generation}, s.best, s.mean, s.worst, s.evaluations,
                s.simulated_steps, s.wall_seconds, s.busy_seconds, s.cache_hits});
     Statement ind(
-        db_, path_,
+        db_.get(), path_,
         "INSERT INTO individuals (run, id, generation, origin, parent1, parent2, fitness, evaluated, program, "
         "checksum) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
     for (const evo::Individual& x : created) {
@@ -963,21 +1044,21 @@ void Store::SaveGeneration(int run, const evo::GenerationStats& s, const std::ve
     const std::span<const std::uint8_t> master(reinterpret_cast<const std::uint8_t*>(state.master.data()),
                                                sizeof(state.master));
     Statement c(
-        db_, path_,
+        db_.get(), path_,
         "INSERT INTO checkpoints (run, generation, master, next_id, slots, checksum) VALUES (?, ?, ?, ?, ?, ?)");
     c.Bind(1, run).Bind(2, state.generation).BindBlob(3, master.data(), master.size());
     c.Bind(4, static_cast<std::int64_t>(state.next_id)).BindBlob(5, slots.data(), slots.size());
     c.Bind(6, CheckpointChecksum(run, state.generation, master, state.next_id, slots)).Run();
     UpdateRun(run, state.generation, finished, best.fitness, digest);
-    Exec(db_, path_, "COMMIT");
+    Exec(db_.get(), path_, "COMMIT");
   } catch (...) {
-    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    sqlite3_exec(db_.get(), "ROLLBACK", nullptr, nullptr, nullptr);
     throw;
   }
   // into the database file itself now and then, so that a lost -wal file loses little; passive:
   // a reader (the dashboard) is never waited for, what it still reads waits for the next time
   if (++saved_ % kCheckpointEvery == 0) {
-    sqlite3_wal_checkpoint_v2(db_, nullptr, SQLITE_CHECKPOINT_PASSIVE, nullptr, nullptr);
+    sqlite3_wal_checkpoint_v2(db_.get(), nullptr, SQLITE_CHECKPOINT_PASSIVE, nullptr, nullptr);
   }
 }
 

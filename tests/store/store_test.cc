@@ -1,19 +1,30 @@
 #include "sigel/store/store.h"
 
 #include <sqlite3.h>
+#include <unistd.h>
 
+#include <csignal>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iterator>
+#include <map>
+#include <optional>
+#include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <gtest/gtest.h>
 
 #include "sigel/common/error.h"
 #include "sigel/common/hash.h"
 #include "sigel/common/rng.h"
+#include "sigel/vm/program_binary.h"
 #include "sigel/vm/program_generator.h"
 
 namespace sigel::store {
@@ -471,6 +482,412 @@ TEST_F(StoreTest, CorruptTruncatedOrForeignFilesGiveClearErrors) {
   const std::string damaged = OpenError(dir_);
   EXPECT_NE(damaged.find(db), std::string::npos) << damaged;
   EXPECT_NE(damaged.find("damaged"), std::string::npos) << damaged;
+}
+
+// --- stores as earlier sigels wrote them -----------------------------------------
+
+// FNV-1a 64 over 8-byte little-endian words and length-prefixed bytes, as docs/store.md defines
+// the checksums of individuals and checkpoints
+class DocumentedHash {
+ public:
+  DocumentedHash& Word(std::uint64_t v) {
+    std::uint8_t b[8];
+    for (int k = 0; k < 8; ++k) b[k] = static_cast<std::uint8_t>(v >> (8 * k));
+    h_ = Fnv1a64(b, h_);
+    return *this;
+  }
+  DocumentedHash& Real(double v) {
+    std::uint64_t bits = 0;
+    std::memcpy(&bits, &v, sizeof bits);
+    return Word(bits);
+  }
+  DocumentedHash& Bytes(std::span<const std::uint8_t> bytes) {
+    Word(bytes.size());
+    h_ = Fnv1a64(bytes, h_);
+    return *this;
+  }
+  std::int64_t value() const { return static_cast<std::int64_t>(h_); }
+
+ private:
+  std::uint64_t h_ = kFnvOffset;
+};
+
+// how the store of an earlier sigel looked, each as kSchema read at that commit
+enum class Schema1 {
+  kFirst,      // a81a57a: no cache_hits, no checksums
+  kCacheHits,  // 4efcef0: cache_hits
+  // 4efcef0 for generation 0, then continued by 0761f7b (its opening added the columns):
+  // checksums on the later individuals and checkpoints
+  kRowChecksums,
+};
+
+// an earlier sigel's SQL, a statement at a time with bound values
+class OldSigel {
+ public:
+  OldSigel(const std::string& db, Schema1 schema) : schema_(schema) {
+    EXPECT_EQ(sqlite3_open(db.c_str(), &db_), SQLITE_OK);
+    const char* cache_hits = schema == Schema1::kFirst ? "" : "\n  cache_hits INTEGER NOT NULL DEFAULT 0,";
+    Exec("BEGIN");
+    Exec(std::string(R"SQL(
+CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE experiment (
+  id INTEGER PRIMARY KEY CHECK (id = 1),
+  name TEXT NOT NULL, source_path TEXT NOT NULL, given TEXT NOT NULL, resolved TEXT NOT NULL);
+CREATE TABLE runs (
+  run INTEGER PRIMARY KEY, seed INTEGER NOT NULL, generations INTEGER NOT NULL,
+  generation INTEGER NOT NULL DEFAULT -1, finished INTEGER NOT NULL DEFAULT 0,
+  best_fitness REAL, digest TEXT);
+CREATE TABLE generations (
+  run INTEGER NOT NULL, generation INTEGER NOT NULL, best REAL, mean REAL, worst REAL,
+  evaluations INTEGER, simulated_steps INTEGER, wall_seconds REAL, busy_seconds REAL,)SQL") +
+         cache_hits + R"SQL( PRIMARY KEY (run, generation));
+CREATE TABLE individuals (
+  run INTEGER NOT NULL, id INTEGER NOT NULL, generation INTEGER NOT NULL, origin TEXT NOT NULL,
+  parent1 INTEGER NOT NULL, parent2 INTEGER NOT NULL, fitness REAL NOT NULL, evaluated INTEGER NOT NULL,
+  program BLOB NOT NULL, PRIMARY KEY (run, id));
+CREATE TABLE checkpoints (
+  run INTEGER NOT NULL, generation INTEGER NOT NULL, master BLOB NOT NULL, next_id INTEGER NOT NULL,
+  slots BLOB NOT NULL, PRIMARY KEY (run, generation));
+)SQL");
+    Exec("INSERT INTO meta (key, value) VALUES ('schema_version', '1'), ('written_by', 'sigel 0.1.0')");
+    Exec("INSERT INTO experiment (id, name, source_path, given, resolved) VALUES (1, 'old', '/x/old.toml', "
+         "'name = \"old\"\n', 'name = \"old\"\nruns = 2\n')");
+    Exec("INSERT INTO runs (run, seed, generations) VALUES (0, -81985529216486896, 5), (1, 7, 5)");
+    Exec("COMMIT");
+    Exec("PRAGMA journal_mode = WAL; PRAGMA synchronous = NORMAL;");
+  }
+  ~OldSigel() { sqlite3_close(db_); }
+
+  // one generation of run 0 as SaveGeneration wrote it then
+  void Save(const evo::EvolutionState& s, const std::string& digest) {
+    if (schema_ == Schema1::kRowChecksums && s.generation == 1) {
+      Exec("ALTER TABLE individuals ADD COLUMN checksum INTEGER; ALTER TABLE checkpoints ADD COLUMN checksum INTEGER");
+    }
+    const bool checksums = schema_ == Schema1::kRowChecksums && s.generation >= 1;
+    Exec("BEGIN IMMEDIATE");
+    Run(schema_ == Schema1::kFirst
+            ? "INSERT INTO generations (run, generation, best, mean, worst, evaluations, simulated_steps, "
+              "wall_seconds, busy_seconds) VALUES (0, ?1, ?2, 0.5, 0.25, 6, 1200, 0.75, 0.125)"
+            : "INSERT INTO generations (run, generation, best, mean, worst, evaluations, simulated_steps, "
+              "wall_seconds, busy_seconds, cache_hits) VALUES (0, ?1, ?2, 0.5, 0.25, 6, 1200, 0.75, 0.125, 2)",
+        {s.generation}, {1.0 + s.generation});
+    for (const evo::Individual& x : s.population) {
+      const std::vector<std::uint8_t> program = vm::EncodeProgram(x.program);
+      const std::string origin(evo::OriginName(x.origin));
+      sqlite3_stmt* q = Prepare(
+          checksums ? "INSERT INTO individuals (run, id, generation, origin, parent1, parent2, fitness, evaluated, "
+                      "program, checksum) VALUES (0, ?, ?, ?, ?, ?, ?, ?, ?, ?)"
+                    : "INSERT INTO individuals (run, id, generation, origin, parent1, parent2, fitness, evaluated, "
+                      "program) VALUES (0, ?, ?, ?, ?, ?, ?, ?, ?)");
+      sqlite3_bind_int64(q, 1, static_cast<std::int64_t>(x.id));
+      sqlite3_bind_int64(q, 2, x.generation);
+      sqlite3_bind_text(q, 3, origin.c_str(), -1, SQLITE_TRANSIENT);
+      sqlite3_bind_int64(q, 4, static_cast<std::int64_t>(x.parent1));
+      sqlite3_bind_int64(q, 5, static_cast<std::int64_t>(x.parent2));
+      sqlite3_bind_double(q, 6, x.fitness);
+      sqlite3_bind_int64(q, 7, x.evaluated ? 1 : 0);
+      sqlite3_bind_blob(q, 8, program.data(), static_cast<int>(program.size()), SQLITE_TRANSIENT);
+      if (checksums) {
+        const auto* o = reinterpret_cast<const std::uint8_t*>(origin.data());
+        sqlite3_bind_int64(q, 9,
+                           DocumentedHash()
+                               .Word(0)  // the run
+                               .Word(x.id)
+                               .Word(static_cast<std::uint64_t>(x.generation))
+                               .Bytes({o, origin.size()})
+                               .Word(x.parent1)
+                               .Word(x.parent2)
+                               .Real(x.fitness)
+                               .Word(x.evaluated ? 1ULL : 0ULL)
+                               .Bytes(program)
+                               .value());
+      }
+      Step(q);
+    }
+    std::vector<std::uint8_t> master(32), slots;
+    std::memcpy(master.data(), s.master.data(), master.size());
+    for (const evo::Individual& x : s.population) {
+      for (int k = 0; k < 8; ++k) slots.push_back(static_cast<std::uint8_t>(x.id >> (8 * k)));
+    }
+    sqlite3_stmt* c = Prepare(checksums ? "INSERT INTO checkpoints (run, generation, master, next_id, slots, checksum) "
+                                          "VALUES (0, ?, ?, ?, ?, ?)"
+                                        : "INSERT INTO checkpoints (run, generation, master, next_id, slots) VALUES "
+                                          "(0, ?, ?, ?, ?)");
+    sqlite3_bind_int64(c, 1, s.generation);
+    sqlite3_bind_blob(c, 2, master.data(), 32, SQLITE_TRANSIENT);
+    sqlite3_bind_int64(c, 3, static_cast<std::int64_t>(s.next_id));
+    sqlite3_bind_blob(c, 4, slots.data(), static_cast<int>(slots.size()), SQLITE_TRANSIENT);
+    if (checksums) {
+      sqlite3_bind_int64(c, 5,
+                         DocumentedHash()
+                             .Word(0)  // the run
+                             .Word(static_cast<std::uint64_t>(s.generation))
+                             .Bytes(master)
+                             .Word(s.next_id)
+                             .Bytes(slots)
+                             .value());
+    }
+    Step(c);
+    Run("UPDATE runs SET generation = ?1, finished = 0, best_fitness = ?2, digest = ?3 WHERE run = 0", {s.generation},
+        {s.population[0].fitness}, digest);
+    Exec("COMMIT");
+  }
+
+  void Exec(const std::string& sql) {
+    ASSERT_EQ(sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db_);
+  }
+
+ private:
+  sqlite3_stmt* Prepare(const char* sql) {
+    sqlite3_stmt* q = nullptr;
+    EXPECT_EQ(sqlite3_prepare_v2(db_, sql, -1, &q, nullptr), SQLITE_OK) << sqlite3_errmsg(db_);
+    return q;
+  }
+  void Step(sqlite3_stmt* q) {
+    EXPECT_EQ(sqlite3_step(q), SQLITE_DONE) << sqlite3_errmsg(db_);
+    sqlite3_finalize(q);
+  }
+  void Run(const char* sql, std::optional<std::int64_t> i, std::optional<double> d, const std::string& text = "") {
+    sqlite3_stmt* q = Prepare(sql);
+    if (i) sqlite3_bind_int64(q, 1, *i);
+    if (d) sqlite3_bind_double(q, 2, *d);
+    if (!text.empty()) sqlite3_bind_text(q, 3, text.c_str(), -1, SQLITE_TRANSIENT);
+    Step(q);
+  }
+
+  sqlite3* db_ = nullptr;
+  Schema1 schema_;
+};
+
+// everything a store gives back, as text, so that two readings compare in one assertion
+std::string Snapshot(const Store& store) {
+  std::string out;
+  const auto population = [&out](const evo::Population& p) {
+    for (const evo::Individual& x : p) {
+      std::string program;
+      for (const std::uint8_t b : vm::EncodeProgram(x.program)) program += fmt::format("{:02x}", b);
+      out += fmt::format("  {} g{} {} {}+{} {:a} {} {}\n", x.id, x.generation, evo::OriginName(x.origin), x.parent1,
+                         x.parent2, x.fitness, x.evaluated, program);
+    }
+  };
+  const ExperimentRecord e = store.Experiment();
+  out += fmt::format("experiment {}|{}|{}|{}\n", e.name, e.source_path, e.given, e.resolved);
+  out += fmt::format("written_by {}\n", store.Meta("written_by").value_or("-"));
+  for (const RunRecord& r : store.Runs()) {
+    out += fmt::format("run {} seed {} of {} at {} finished {} best {:a} digest {} evaluations {} hits {}\n", r.run,
+                       r.seed, r.generations, r.generation, r.finished, r.best_fitness, r.digest, r.evaluations,
+                       r.cache_hits);
+    for (const evo::GenerationStats& g : store.Stats(r.run)) {
+      out += fmt::format(" generation {} {:a} {:a} {:a} {} {} {} {:a} {:a}\n", g.generation, g.best, g.mean, g.worst,
+                         g.evaluations, g.cache_hits, g.simulated_steps, g.wall_seconds, g.busy_seconds);
+      out += fmt::format(" population after {}\n", g.generation);
+      population(store.PopulationAt(r.run, g.generation));
+    }
+    if (const std::optional<evo::EvolutionState> s = store.LatestCheckpoint(r.run)) {
+      out += fmt::format(" checkpoint {} next {} master {}\n", s->generation, s->next_id, fmt::join(s->master, " "));
+      population(s->population);
+    }
+    out += " individuals\n";
+    population(store.Individuals(r.run));
+    if (const std::optional<evo::Individual> x = store.FindIndividual(r.run, 12, false)) {
+      out += fmt::format(" 12 without program: {:a} {}\n", x->fitness, x->program.size());
+    }
+  }
+  return out;
+}
+
+// every file of the folder with its bytes
+std::map<std::string, std::string> Files(const std::string& dir) {
+  std::map<std::string, std::string> files;
+  for (const auto& f : fs::directory_iterator(dir)) files[f.path().filename().string()] = Bytes(f.path().string());
+  return files;
+}
+
+// A store of schema 1, as each earlier sigel wrote it, reads as it is without a byte written; a
+// writer migrates it (filling every checksum) and then it reads the same, now verified.
+TEST_F(StoreTest, StoresOfSchema1AsEarlierSigelsWroteThemReadTheSameBeforeAndAfterMigrating) {
+  for (const Schema1 schema : {Schema1::kFirst, Schema1::kCacheHits, Schema1::kRowChecksums}) {
+    SCOPED_TRACE(static_cast<int>(schema));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    const std::string db = dir_ + "/sigel.db";
+    {
+      OldSigel old(db, schema);
+      for (int g = 0; g < 3; ++g) old.Save(State(g, static_cast<std::uint64_t>(g) + 1), fmt::format("d{}", g));
+    }
+    const std::string before = Bytes(db);
+    std::string read;
+    {
+      const Store reader = Store::Open(dir_, false);
+      EXPECT_EQ(reader.Meta("schema_version"), "1");
+      read = Snapshot(reader);
+      const RunRecord run = reader.Runs()[0];
+      EXPECT_EQ(run.seed, 0xfedcba9876543210ULL);
+      EXPECT_EQ(run.generation, 2);
+      EXPECT_EQ(run.digest, "d2");
+      EXPECT_EQ(run.evaluations, 18);
+      EXPECT_EQ(run.cache_hits, schema == Schema1::kFirst ? 0 : 6);  // a store from before the cache: none
+      ASSERT_EQ(reader.Stats(0).size(), 3u);
+      EXPECT_EQ(reader.Stats(0)[2].best, 3.0);
+      EXPECT_EQ(reader.Stats(0)[2].simulated_steps, 1200);
+      const evo::EvolutionState expected = State(2, 3);
+      const std::optional<evo::EvolutionState> latest = reader.LatestCheckpoint(0);
+      ASSERT_TRUE(latest);
+      EXPECT_EQ(latest->master, expected.master);
+      EXPECT_EQ(latest->next_id, expected.next_id);
+      ExpectSame(latest->population, expected.population);
+      ExpectSame(reader.PopulationAt(0, 0), State(0, 1).population);
+      EXPECT_EQ(reader.Individuals(0).size(), 18u);
+    }
+    EXPECT_TRUE(Bytes(db) == before) << "a reader wrote to the database";
+    EXPECT_FALSE(fs::exists(db + "-wal") && fs::file_size(db + "-wal") > 0);
+    {
+      Store writer = Store::Open(dir_, true);
+      EXPECT_EQ(writer.Meta("schema_version"), "2");
+      EXPECT_EQ(Snapshot(writer), read);
+    }
+    for (const char* table : {"meta", "experiment", "runs", "generations", "individuals", "checkpoints"}) {
+      EXPECT_EQ(Count(db, std::string("SELECT COUNT(*) FROM ") + table + " WHERE checksum IS NULL"), 0) << table;
+    }
+    EXPECT_EQ(Snapshot(Store::Open(dir_, false)), read);
+    // and from here on a changed row is damage
+    ExecSql(db, "UPDATE generations SET best = 4.0 WHERE run = 0 AND generation = 2");
+    EXPECT_NE(
+        Error([&] { Store::Open(dir_, false).Stats(0); }).find("generations row of run 0, generation 2 is damaged"),
+        std::string::npos);
+  }
+}
+
+// a checksum a sigel of schema 1 stored is verified, by a reader and after migrating: the views
+// and the migration compute only the missing ones
+TEST_F(StoreTest, ChecksumsStoredUnderSchema1AreVerified) {
+  fs::create_directories(dir_);
+  const std::string db = dir_ + "/sigel.db";
+  {
+    OldSigel old(db, Schema1::kRowChecksums);
+    for (int g = 0; g < 3; ++g) old.Save(State(g, static_cast<std::uint64_t>(g) + 1), "d");
+    old.Exec("UPDATE individuals SET fitness = fitness + 1e-9 WHERE id = 23");
+    old.Exec("UPDATE checkpoints SET next_id = next_id + 1 WHERE generation = 1");
+  }
+  const std::string individual = "damaged row: run 0, generation 2, individual 23 does not match its checksum";
+  const std::string checkpoint = "damaged row: the checkpoint of run 0, generation 1 does not match its checksum";
+  EXPECT_NE(Error([&] { Store::Open(dir_, false).FindIndividual(0, 23); }).find(individual), std::string::npos);
+  EXPECT_NE(Error([&] { Store::Open(dir_, false).PopulationAt(0, 1); }).find(checkpoint), std::string::npos);
+  EXPECT_EQ(Error([&] { Store::Open(dir_, false).PopulationAt(0, 0); }), "");  // no checksums there yet
+  { Store writer = Store::Open(dir_, true); }
+  EXPECT_NE(Error([&] { Store::Open(dir_, false).FindIndividual(0, 23); }).find(individual), std::string::npos);
+  EXPECT_NE(Error([&] { Store::Open(dir_, false).PopulationAt(0, 1); }).find(checkpoint), std::string::npos);
+  EXPECT_EQ(Error([&] { Store::Open(dir_, false).PopulationAt(0, 0); }), "");
+}
+
+// the migrations are one transaction: one that fails leaves the store as it was, still of schema 1
+TEST_F(StoreTest, AFailedMigrationLeavesTheOldStore) {
+  fs::create_directories(dir_);
+  const std::string db = dir_ + "/sigel.db";
+  {
+    OldSigel old(db, Schema1::kFirst);
+    for (int g = 0; g < 2; ++g) old.Save(State(g, static_cast<std::uint64_t>(g) + 1), "d");
+    // the last table the migration fills refuses it
+    old.Exec("CREATE TRIGGER refuse BEFORE UPDATE ON checkpoints BEGIN SELECT RAISE(ABORT, 'refused'); END");
+  }
+  const std::string read = Snapshot(Store::Open(dir_, false));
+  EXPECT_NE(Error([&] { Store::Open(dir_, true); }).find("refused"), std::string::npos);
+  EXPECT_EQ(Count(db, "SELECT COUNT(*) FROM pragma_table_info('meta') WHERE name = 'checksum'"), 0);
+  EXPECT_EQ(Count(db, "SELECT COUNT(*) FROM pragma_table_info('generations') WHERE name = 'cache_hits'"), 0);
+  const Store reader = Store::Open(dir_, false);
+  EXPECT_EQ(reader.Meta("schema_version"), "1");
+  EXPECT_EQ(Snapshot(reader), read);
+}
+
+// A writer killed before any write statement of the migration (the fault hook, as `sigel resume`
+// killed there) leaves a store of schema 1 that reads as before, and the next writer migrates it.
+TEST_F(StoreTest, AWriterKilledMidMigrationLeavesTheOldStore) {
+  // each death test's child runs this test afresh in a process of its own (so the hook's count
+  // starts at 0 there) and must work in this process's folder, hence its name in the environment
+  const std::string death_test_style = GTEST_FLAG_GET(death_test_style);
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  ::setenv("SIGEL_STORE_TEST_FOLDER", dir_.c_str(), 0);
+  const std::string dir = std::getenv("SIGEL_STORE_TEST_FOLDER");
+  const std::string db = dir + "/sigel.db";
+  const auto make = [&] {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    OldSigel old(db, Schema1::kFirst);
+    for (int g = 0; g < 2; ++g) old.Save(State(g, static_cast<std::uint64_t>(g) + 1), "d");
+  };
+  make();
+  const std::string read = Snapshot(Store::Open(dir, false));
+  // the writer's statements at opening this store: the journal mode, BEGIN, 7 columns added
+  // (cache_hits, 6 checksums), 6 tables' checksums filled, the version, COMMIT
+  constexpr int kStatements = 17;
+  for (int n = 1; n <= kStatements; ++n) {
+    SCOPED_TRACE(n);
+    make();
+    const std::string last = n == 2 ? "BEGIN IMMEDIATE" : n == kStatements ? "COMMIT" : "";
+    EXPECT_EXIT(
+        {
+          ::setenv("SIGEL_FAULT_AT_STATEMENT", std::to_string(n).c_str(), 1);
+          Store::Open(dir, true);
+        },
+        ::testing::KilledBySignal(SIGKILL), fmt::format("killed before write statement {}: {}", n, last));
+    const Store reader = Store::Open(dir, false);
+    EXPECT_EQ(reader.Meta("schema_version"), "1");
+    EXPECT_EQ(Snapshot(reader), read);
+    EXPECT_EQ(Count(db, "SELECT COUNT(*) FROM pragma_table_info('meta') WHERE name = 'checksum'"), 0);
+  }
+  {
+    Store writer = Store::Open(dir, true);
+    EXPECT_EQ(writer.Meta("schema_version"), "2");
+    EXPECT_EQ(Snapshot(writer), read);
+  }
+  ::unsetenv("SIGEL_STORE_TEST_FOLDER");
+  GTEST_FLAG_SET(death_test_style, death_test_style);
+}
+
+// stores that earlier sigels wrote, kept as the store fuzzer's seeds: one of schema 1 (written
+// by sigel 0.1.0) and one of schema 2 with copies damaged in one row each
+TEST_F(StoreTest, StoresWrittenByEarlierSigelsStillReadAndVerify) {
+  const fs::path corpus = fs::path(SIGEL_SOURCE_DIR) / "tests/fuzz/corpus/store";
+  const std::string db = dir_ + "/sigel.db";
+  const auto open = [&](const char* file) {
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    fs::copy_file(corpus / file, db);
+  };
+  for (const char* file : {"tiny.db", "v2.db"}) {
+    SCOPED_TRACE(file);
+    open(file);
+    const std::string before = Bytes(db);
+    std::string read;
+    ASSERT_EQ(Error([&] { read = Snapshot(Store::Open(dir_, false)); }), "");
+    EXPECT_TRUE(Bytes(db) == before) << "a reader wrote to the database";
+    EXPECT_NE(read.find("finished true"), std::string::npos) << read;
+    { Store writer = Store::Open(dir_, true); }
+    EXPECT_EQ(Snapshot(Store::Open(dir_, false)), read);
+  }
+  for (const auto& [file, row] : {std::pair<const char*, const char*>{"v2-generations.db", "generations row of run"},
+                                  {"v2-meta.db", "meta row"},
+                                  {"v2-runs-digest.db", "runs row"},
+                                  {"v2-runs-finished.db", "runs row"}}) {
+    open(file);
+    EXPECT_NE(Error([&] { Snapshot(Store::Open(dir_, false)); }).find(row), std::string::npos) << file;
+  }
+}
+
+// a store of a later schema is refused by readers and writers alike, naming both versions, and
+// left as it is
+TEST_F(StoreTest, AStoreOfANewerSchemaIsRefusedUnchanged) {
+  { Store::Create(dir_, Experiment(), Runs(), false); }
+  SetSchemaVersion(dir_ + "/sigel.db", std::to_string(kSchemaVersion + 1));
+  const std::map<std::string, std::string> before = Files(dir_);
+  ASSERT_EQ(before.size(), 2u);  // sigel.db and sigel.lock
+  const std::string expected =
+      fmt::format("{}/sigel.db: schema version {} is newer than this sigel reads ({}); use a newer sigel", dir_,
+                  kSchemaVersion + 1, kSchemaVersion);
+  for (const bool write : {false, true}) {
+    EXPECT_NE(Error([&] { Store::Open(dir_, write); }).find(expected), std::string::npos) << write;
+  }
+  EXPECT_EQ(Files(dir_), before);
 }
 
 }  // namespace

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "sigel/evo/evolution.h"
+#include "sigel/evo/evolution_state.h"
 #include "sigel/evo/individual.h"
 
 // the database connection, kept opaque so that callers need not see <sqlite3.h>
@@ -22,7 +22,13 @@ struct sqlite3;
 
 namespace sigel::store {
 
-// 2: checksums on the meta, experiment, runs and generations rows (a writer migrates version 1)
+// closes a connection (the deleter a Store owns its connection with)
+struct CloseDatabase {
+  void operator()(sqlite3* db) const;
+};
+
+// 2: checksums on the meta, experiment, runs and generations rows (a writer migrates version 1;
+// the history is kMigrations in store.cc)
 inline constexpr int kSchemaVersion = 2;
 // the write-ahead log is copied into the database file after every this many saved generations
 inline constexpr int kCheckpointEvery = 5;
@@ -54,10 +60,12 @@ class Store {
                       bool replace);
   // an existing database; `write` takes the lock, runs SQLite's quick check and migrates an older
   // schema before anything else is written. A reader opens read-only (immutable where the folder
-  // cannot be written). Throws InputError for a missing, corrupt, truncated, damaged or foreign
-  // file, or a schema version this sigel does not read.
+  // cannot be written) and reads an older schema as if migrated, writing nothing. Throws
+  // InputError for a missing, corrupt, truncated, damaged or foreign file, or a schema version
+  // this sigel does not read.
   static Store Open(const std::string& dir, bool write);
 
+  // = default in store.cc, where Lock is complete
   Store(Store&&) noexcept;
   Store& operator=(Store&&) noexcept;
   ~Store();
@@ -86,21 +94,14 @@ class Store {
  private:
   Store() = default;
   struct Lock;
-  // schema 2 and later: every row has a checksum, and one without is damaged
-  bool checksummed() const { return version_ >= 2; }
-  // the checksum column of the decision tables, or NULL (schema 1: they have none)
-  const char* ChecksumColumn() const { return checksummed() ? "checksum" : "NULL"; }
-  // every generation row (`where` narrows it) with its checksum, in run and generation order
-  std::string GenerationsQuery(const char* where) const;
   void UpdateRun(int run, int generation, bool finished, double best_fitness, const std::string& digest);
 
-  sqlite3* db_ = nullptr;
-  std::string path_;
-  int version_ = kSchemaVersion;  // older: a database of an earlier schema, opened read-only
-  bool has_cache_hits_ = true;    // false: a database from before the column, opened read-only
-  bool has_checksums_ = true;     // the same for the checksums of individuals and checkpoints
-  int saved_ = 0;               // generations saved through this connection
+  // the lock first: members are destroyed last to first, so the connection is closed (and its
+  // log copied into the file) before another writer may come in
   std::unique_ptr<Lock> lock_;
+  std::unique_ptr<sqlite3, CloseDatabase> db_;
+  std::string path_;
+  int saved_ = 0;  // generations saved through this connection
 };
 
 }  // namespace sigel::store

@@ -148,6 +148,7 @@ add_library(sigel_server
   src/server/catalog.cc
   src/server/scene_export.cc
   src/server/static_files.cc
+  src/server/experiment_values.cc
   src/server/api.cc
   src/server/dashboard_server.cc)
 target_include_directories(sigel_server PUBLIC ${PROJECT_SOURCE_DIR}/include)

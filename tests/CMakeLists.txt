@@ -126,6 +126,11 @@ if(SIGEL_BUILD_WEB)
                    SIGEL_WEB_ARTIFACTS=${CMAKE_BINARY_DIR}/test-artifacts/web
                    ${SIGEL_NODE} --test --test-reporter=spec ${CMAKE_CURRENT_SOURCE_DIR}/web/dashboard.test.mjs)
   set_tests_properties(sigel_web PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+  # the front end's JavaScript held to its ESLint and Prettier configuration (web/lint.mjs, as
+  # `npm run lint`), with the packages `npm ci` put into the build tree; skipped where they are not
+  add_test(NAME sigel_web_lint COMMAND ${SIGEL_NODE} ${PROJECT_SOURCE_DIR}/web/lint.mjs ${SIGEL_WEB_NODE_DIR}/node_modules
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}/web)
+  set_tests_properties(sigel_web_lint PROPERTIES LABELS lint SKIP_RETURN_CODE 77 TIMEOUT 120)
 endif()
 
 # a store on read-only media read by every reader, a writer refused there, a full disk at creation

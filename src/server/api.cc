@@ -34,6 +34,7 @@
 #include "sigel/render/offscreen_context.h"
 #include "sigel/render/video_renderer.h"
 #include "sigel/server/api_error.h"
+#include "sigel/server/experiment_values.h"
 #include "sigel/server/scene_export.h"
 #include "sigel/sim/episode.h"
 #include "sigel/sim/fitness.h"
@@ -299,7 +300,8 @@ json Detail(const ServedExperiment& x) {
     const auto eta = RunEta(r, v.status);
     const bool stored = r.record.generation >= 0;
     runs.push_back({{"run", r.record.run},
-                    {"seed", r.record.seed},
+                    // a 64-bit seed as a string: a JSON number loses its digits past 2^53 in JavaScript
+                    {"seed", std::to_string(r.record.seed)},
                     {"status", std::string(StatusName(RunStatus(r.record, v.status)))},
                     {"generation", r.record.generation},
                     {"generations", r.record.generations},
@@ -742,9 +744,28 @@ std::string BoundedRobotSummary(const config::Experiment& e, std::chrono::millis
   return summary.get();
 }
 
+// the experiment text of a request: `toml` as given, or `values` written by the key table
+std::string ExperimentSource(const json& body) {
+  if (body.contains("values")) {
+    if (body.contains("toml")) throw ApiError(400, "give \"toml\" or \"values\", not both", "values");
+    return ExperimentText(body.at("values"));
+  }
+  if (!body.contains("toml")) {
+    throw ApiError(400, "missing \"toml\" (the experiment file's text) or \"values\" (its keys' values)", "toml");
+  }
+  return StringField(body, "toml", true);
+}
+
+// the text that `values` make, unchecked beyond their types: what a form shows it will write
+json Format(const ApiRequest& r) {
+  const json body = ParseBody(r, false);
+  if (!body.contains("values")) throw ApiError(400, "missing \"values\"", "values");
+  return {{"toml", ExperimentText(body.at("values"))}};
+}
+
 json Check(const Catalog& catalog, const ApiRequest& r, std::chrono::milliseconds model_check_time) {
   const json body = ParseBody(r, false);
-  const std::string text = StringField(body, "toml", true);
+  const std::string text = ExperimentSource(body);
   const config::Experiment e = ParseChecked(text);
   try {
     catalog.CheckReads(e);
@@ -786,10 +807,21 @@ json CheckProgram(const Catalog& catalog, const ApiRequest& r) {
   return {{"ok", true}, {"programs", programs.size()}, {"length", length}, {"effective_length", effective}};
 }
 
+// a whole number as a JSON integer or a string of decimal digits (a 64-bit value past 2^53 does
+// not survive JavaScript's numbers): its decimal text, for the path's own parsers
+std::optional<std::string> WholeNumberText(const json& v) {
+  if (v.is_number_unsigned()) return std::to_string(v.get<std::uint64_t>());
+  if (v.is_number_integer()) return std::to_string(v.get<std::int64_t>());
+  if (!v.is_string()) return std::nullopt;
+  const std::string& s = v.get_ref<const std::string&>();
+  if (s.empty() || s.find_first_not_of("0123456789") != std::string::npos) return std::nullopt;
+  return s;
+}
+
 ApiResponse CreateExperiment(Catalog& catalog, const ApiRequest& r) {
   const json body = ParseBody(r, false);
   const std::string name = StringField(body, "name", true);
-  const std::string text = StringField(body, "toml", true);
+  const std::string text = ExperimentSource(body);
   const config::Experiment e = ParseChecked(text);
   std::vector<vm::Program> seeds;
   if (body.contains("seed")) {
@@ -807,12 +839,15 @@ ApiResponse CreateExperiment(Catalog& catalog, const ApiRequest& r) {
       const std::string from = StringField(s, "experiment", true);
       const auto x = catalog.Find(from);
       if (!x) throw ApiError(404, fmt::format("{}: no experiment \"{}\"", field, from), field);
-      if (!s.contains("run") || !s.at("run").is_number_integer() || !s.contains("individual") ||
-          !s.at("individual").is_number_integer()) {
-        throw ApiError(400, fmt::format("{}: needs integer \"run\" and \"individual\"", field), field);
+      const auto run_text = s.contains("run") ? WholeNumberText(s.at("run")) : std::nullopt;
+      const auto id_text = s.contains("individual") ? WholeNumberText(s.at("individual")) : std::nullopt;
+      if (!run_text || !id_text) {
+        throw ApiError(
+            400, fmt::format("{}: needs \"run\" and \"individual\", each an integer or a string of digits", field),
+            field);
       }
-      const int run = RunIndex(*x, std::to_string(s.at("run").get<std::int64_t>()));
-      const evo::Individual ind = FindIndividual(*x, run, s.at("individual").get<std::uint64_t>());
+      const int run = RunIndex(*x, *run_text);
+      const evo::Individual ind = FindIndividual(*x, run, IndividualId(*id_text));
       try {
         vm::Decode(ind.program, e.controller);
       } catch (const InputError& error) {
@@ -860,6 +895,10 @@ ApiResponse Api::Route(const ApiRequest& r) const {
   if (n == 2 && s[1] == "check") {
     RequireMethod(r, "POST");
     return Json(Check(catalog_, r, model_check_time_));
+  }
+  if (n == 2 && s[1] == "format") {
+    RequireMethod(r, "POST");
+    return Json(Format(r));
   }
   if (n == 3 && s[1] == "programs" && s[2] == "check") {
     RequireMethod(r, "POST");

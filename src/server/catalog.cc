@@ -263,7 +263,9 @@ std::string Catalog::Create(const std::string& name, const std::string& toml, co
   CheckReads(e);
   const std::lock_guard lock(create_mutex_);
   const fs::path dir = fs::path(options_.experiments) / name;
-  if (fs::exists(dir) || Find(name)) throw ApiError(409, fmt::format("an experiment \"{}\" exists already", name));
+  if (fs::exists(dir) || Find(name)) {
+    throw ApiError(409, fmt::format("an experiment \"{}\" exists already", name), "name");
+  }
   fs::create_directories(dir);
   try {
     if (!seeds.empty()) {

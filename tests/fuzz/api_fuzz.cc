@@ -1,7 +1,7 @@
 // libFuzzer target: the dashboard's request handlers (server/api.h) over a catalog serving one
 // small stored experiment. The input is "METHOD PATH?QUERY\nBODY"; GET goes anywhere, POST to the
-// endpoints that only read (check, programs/check), so that no run is started. Every request
-// is answered (never a throw) with a status the contract allows.
+// endpoints that only read (check, programs/check, format), so that no run is started. Every
+// request is answered (never a throw) with a status the contract allows.
 #include <unistd.h>
 
 #include <cstddef>
@@ -81,7 +81,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       query = amp == std::string_view::npos ? "" : query.substr(amp + 1);
     }
   }
-  if (request.method != "GET" && request.path != "/api/check" && request.path != "/api/programs/check") return -1;
+  if (request.method != "GET" && request.path != "/api/check" && request.path != "/api/programs/check" &&
+      request.path != "/api/format") {
+    return -1;
+  }
   if (request.path.find("/video.mp4") != std::string::npos) return -1;  // draws for seconds
   const sigel::server::ApiResponse response = served.api->Handle(request);
   if (response.status < 200 || response.status > 599) std::abort();

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <set>
 #include <string>
 #include <thread>
@@ -14,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sigel/common/error.h"
+#include "sigel/config/experiment.h"
 #include "sigel/config/experiment_keys.h"
 #include "sigel/eval/thread_evaluator.h"
 #include "sigel/store/store.h"
@@ -83,12 +85,17 @@ TEST_F(ApiTest, DetailHasTheStoredRunsAndTheExperimentText) {
   const store::Store store = store::Store::Open((dir_ / "served" / "tiny").string(), false);
   const std::vector<store::RunRecord> runs = store.Runs();
   ASSERT_EQ(x["runs"].size(), runs.size());
+  bool past_doubles = false;
   for (std::size_t i = 0; i < runs.size(); ++i) {
+    // a seed is a string of its digits: past 2^53 a JSON number loses digits in JavaScript
+    EXPECT_EQ(x["runs"][i]["seed"], std::to_string(runs[i].seed));
+    past_doubles = past_doubles || runs[i].seed > (std::uint64_t{1} << 53);
     EXPECT_EQ(x["runs"][i]["digest"], runs[i].digest);
     EXPECT_EQ(x["runs"][i]["status"], "finished");
     EXPECT_EQ(x["runs"][i]["evaluations"], runs[i].evaluations);
     EXPECT_EQ(x["runs"][i]["best"].get<double>(), runs[i].best_fitness);
   }
+  EXPECT_TRUE(past_doubles) << "the run seeds of seed 3 are past 2^53, the case the string is for";
   EXPECT_EQ(x["source"], kTinyExperiment);
   EXPECT_NE(x["resolved"].get<std::string>().find("population = 8"), std::string::npos);
 }
@@ -311,6 +318,182 @@ TEST_F(ApiTest, CheckValidatesAsSigelCheck) {
   EXPECT_EQ(Post("/api/check", json{{"toml", 5}}.dump()).status, 400);
 }
 
+// kTinyExperiment as the values of its keys, as the dashboard's form sends them
+json TinyValues() {
+  return {{"name", "tiny"},
+          {"seed", 3},
+          {"runs", 2},
+          {"robot.model", "hopper"},
+          {"simulation.duration", 0.5},
+          {"evolution.population", 8},
+          {"evolution.generations", 4},
+          {"evolution.min_length", 5},
+          {"evolution.max_length", 30}};
+}
+
+TEST_F(ApiTest, FormatWritesTheKeysGivenInTheFilesOrder) {
+  Open();
+  const json values = {{"controller.instructions", {{"MOVE", 3}, {"ADD", "1"}}},
+                       {"evolution.population", "16"},
+                       {"seed", "9223372036854775807"},
+                       {"name", "formed \"x\""},
+                       {"robot.lock_joints", json::array({"a", "b"})},
+                       {"robot.sense_contacts", true},
+                       {"simulation.duration", 0.5},
+                       {"controller.move_time", "0.25"},
+                       {"controller.durations", {{"MOVE", "0.5"}}}};
+  const ApiResponse r = Post("/api/format", json{{"values", values}}.dump());
+  ASSERT_EQ(r.status, 200) << r.body;
+  const std::string text = Body(r)["toml"];
+  EXPECT_EQ(text,
+            "name = \"formed \\\"x\\\"\"\nseed = 9223372036854775807\n\n[robot]\nlock_joints = [\"a\", \"b\"]\n"
+            "sense_contacts = true\n\n[simulation]\nduration = 0.5\n\n[controller]\nmove_time = 0.25\n\n"
+            "[controller.durations]\nMOVE = 0.5\n\n[controller.instructions]\nADD = 1\nMOVE = 3\n\n[evolution]\n"
+            "population = 16\n");
+  // the text reads back as the values
+  const config::Experiment e = config::ParseExperiment(text, "formatted");
+  EXPECT_EQ(e.name, "formed \"x\"");
+  EXPECT_EQ(e.seed, 9223372036854775807ULL);
+  EXPECT_EQ(e.evolution.population, 16);
+  EXPECT_EQ(e.controller.move_time, 0.25);
+  EXPECT_EQ(e.robot.lock_joints, (std::vector<std::string>{"a", "b"}));
+  // a seed as a number or as a string of digits is the same seed
+  EXPECT_EQ(Body(Post("/api/format", json{{"values", {{"seed", 5}}}}.dump()))["toml"], "seed = 5\n");
+  EXPECT_EQ(Body(Post("/api/format", json{{"values", {{"seed", "5"}}}}.dump()))["toml"], "seed = 5\n");
+  // only a table's own table given: no empty [controller] before it
+  EXPECT_EQ(Body(Post("/api/format", json{{"values", {{"controller.instructions", json::object()}}}}.dump()))["toml"],
+            "[controller.instructions]\n");
+  EXPECT_EQ(Body(Post("/api/format", json{{"values", json::object()}}.dump()))["toml"], "");
+}
+
+// a value of the wrong JSON type is a 400 naming its key; so is a key the file does not have
+TEST_F(ApiTest, FormatNamesTheKeyOfAValueOfTheWrongType) {
+  Open();
+  struct Case {
+    json values;
+    std::string field;
+    std::string says;
+  };
+  const std::vector<Case> cases = {
+      {{{"evolution.population", 1.5}}, "evolution.population", "expected an integer"},
+      {{{"evolution.population", "12a"}}, "evolution.population", "expected an integer"},
+      {{{"evolution.population", "+12"}}, "evolution.population", "expected an integer"},
+      {{{"evolution.population", nullptr}}, "evolution.population", "expected an integer"},
+      {{{"seed", "99999999999999999999"}}, "seed", "must be in 0..9223372036854775807"},
+      {{{"seed", 18446744073709551615ULL}}, "seed", "must be in 0..9223372036854775807"},
+      {{{"simulation.duration", "fast"}}, "simulation.duration", "expected a number"},
+      {{{"simulation.duration", "nan"}}, "simulation.duration", "expected a number"},
+      {{{"simulation.duration", "1e999"}}, "simulation.duration", "expected a number"},
+      {{{"simulation.duration", ""}}, "simulation.duration", "expected a number"},
+      {{{"robot.sense_contacts", "true"}}, "robot.sense_contacts", "expected true or false"},
+      {{{"robot.lock_joints", "a, b"}}, "robot.lock_joints", "expected an array of strings"},
+      {{{"robot.lock_joints", json::array({1})}}, "robot.lock_joints", "expected an array of strings"},
+      {{{"name", 5}}, "name", "expected a string"},
+      {{{"controller.instructions", json::array({"MOVE"})}}, "controller.instructions", "expected an object"},
+      {{{"controller.instructions", {{"MOVE", 0.5}}}}, "controller.instructions.MOVE", "expected an integer"},
+      {{{"controller.durations", {{"MOVE", "soon"}}}}, "controller.durations.MOVE", "expected a number"},
+      {{{"evolution.colour", 1}}, "evolution.colour", "unknown key"},
+      {{{"evolution", {{"population", 8}}}}, "evolution", "unknown key"},
+  };
+  for (const Case& c : cases) {
+    const ApiResponse r = Post("/api/format", json{{"values", c.values}}.dump());
+    EXPECT_EQ(r.status, 400) << c.values.dump() << ": " << r.body;
+    EXPECT_EQ(Body(r).value("field", ""), c.field) << c.values.dump() << ": " << r.body;
+    EXPECT_NE(Body(r).value("error", "").find(c.says), std::string::npos) << c.values.dump() << ": " << r.body;
+    // the check and the create refuse it alike, and create nothing
+    EXPECT_EQ(Body(Post("/api/check", json{{"values", c.values}}.dump())).value("field", ""), c.field);
+    EXPECT_EQ(Post("/api/experiments", json{{"name", "typed"}, {"values", c.values}}.dump()).status, 400);
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "experiments" / "typed"));
+  EXPECT_EQ(Body(Post("/api/format", json{{"values", json::array({1})}}.dump())).value("field", ""), "values");
+  EXPECT_EQ(Post("/api/format", "{}").status, 400);
+  EXPECT_EQ(Get("/api/format").status, 405);
+}
+
+// values are checked as the text they make: the same errors, naming the key and its line there
+TEST_F(ApiTest, CheckOfValuesIsTheCheckOfTheirText) {
+  Open();
+  const ApiResponse ok = Post("/api/check", json{{"values", TinyValues()}}.dump());
+  ASSERT_EQ(ok.status, 200) << ok.body;
+  EXPECT_NE(Body(ok)["summary"].get<std::string>().find("hopper"), std::string::npos);
+
+  const std::vector<json> invalid = {
+      {{"name", "x"}, {"evolution.population", "1"}},
+      {{"evolution.min_length", 50}, {"evolution.max_length", 10}},
+      {{"runs", 0}},
+      {{"name", "a/b"}},
+      {{"seed", "-1"}},
+      {{"controller.instructions", {{"FLY", 1}}}},
+      {{"controller.instructions", {{"MOVE", "2000000"}}}},
+      {{"controller.instructions", {{"a b = 1", 1}}}},
+      {{"controller.durations", {{"MOVE", 0}}}},
+      {{"fitness.function", "swimming"}},
+      {{"robot.model", "no-such-robot"}},
+      {{"robot.model", "/etc/passwd.xml"}},
+  };
+  for (const json& values : invalid) {
+    const std::string text = Body(Post("/api/format", json{{"values", values}}.dump()))["toml"];
+    const ApiResponse by_values = Post("/api/check", json{{"values", values}}.dump());
+    const ApiResponse by_text = Post("/api/check", json{{"toml", text}}.dump());
+    EXPECT_GE(by_values.status, 400) << values.dump() << ": " << by_values.body;
+    EXPECT_EQ(by_values.status, by_text.status) << values.dump();
+    EXPECT_EQ(by_values.body, by_text.body) << values.dump() << "\n" << text;
+    EXPECT_FALSE(Body(by_values).value("field", "").empty()) << values.dump() << ": " << by_values.body;
+  }
+  const json range = Body(Post("/api/check", json{{"values", invalid[0]}}.dump()));
+  EXPECT_EQ(range["field"], "evolution.population");
+  EXPECT_EQ(range["line"], 4);  // name, a blank line, [evolution], population
+  const json mnemonic = Body(Post("/api/check", json{{"values", invalid[5]}}.dump()));
+  EXPECT_EQ(mnemonic["field"], "controller.instructions.FLY");
+  // a name that is no bare TOML key is quoted: the parser names it, no syntax error
+  EXPECT_EQ(Body(Post("/api/check", json{{"values", invalid[7]}}.dump()))["field"], "controller.instructions.a b = 1");
+
+  const ApiResponse both = Post("/api/check", json{{"toml", kTinyExperiment}, {"values", TinyValues()}}.dump());
+  EXPECT_EQ(both.status, 400);
+  EXPECT_EQ(Body(both)["field"], "values");
+  EXPECT_EQ(Body(Post("/api/check", "{}"))["field"], "toml");
+}
+
+TEST_F(ApiTest, CreatesFromValuesTheSameExperimentAsFromItsText) {
+  Open();
+  const ApiResponse created = Post("/api/experiments", json{{"name", "by-values"}, {"values", TinyValues()}}.dump());
+  ASSERT_EQ(created.status, 201) << created.body;
+  const json mine = Body(Get("/api/experiments/by-values"));
+  EXPECT_EQ(mine["source"], Body(Post("/api/format", json{{"values", TinyValues()}}.dump()))["toml"]);
+  EXPECT_EQ(mine["resolved"], Body(Get("/api/experiments/tiny"))["resolved"]);
+  EXPECT_EQ(mine["writable"], true);
+
+  // ids and runs of seeds may come as strings of digits, as 64-bit values must from JavaScript
+  const json best = Body(Get("/api/experiments/tiny/runs/1/population", {{"sort", "fitness"}, {"order", "desc"}}));
+  const std::string picked = std::to_string(best["individuals"][0]["id"].get<std::uint64_t>());
+  const json seeded = {{"name", "seeded-by-values"},
+                       {"values", TinyValues()},
+                       {"seed", json::array({{{"experiment", "tiny"}, {"run", "1"}, {"individual", picked}}})}};
+  ASSERT_EQ(Post("/api/experiments", seeded.dump()).status, 201);
+  // one seed of 8 slots
+  const std::string resolved = Body(Get("/api/experiments/seeded-by-values"))["resolved"];
+  EXPECT_NE(resolved.find("import_fraction = 0.125"), std::string::npos) << resolved;
+
+  json bad_range = TinyValues();
+  bad_range["runs"] = "0";
+  const ApiResponse invalid = Post("/api/experiments", json{{"name", "bad"}, {"values", bad_range}}.dump());
+  EXPECT_EQ(invalid.status, 400);
+  EXPECT_EQ(Body(invalid)["field"], "runs");
+  EXPECT_EQ(Body(invalid)["line"], 3);
+  EXPECT_FALSE(fs::exists(dir_ / "experiments" / "bad"));
+  for (const json& individual : {json("abc"), json("-3"), json(""), json(1.5), json(nullptr)}) {
+    const ApiResponse r =
+        Post("/api/experiments",
+             json{{"name", "bad-seed"},
+                  {"values", TinyValues()},
+                  {"seed", json::array({{{"experiment", "tiny"}, {"run", 1}, {"individual", individual}}})}}
+                 .dump());
+    EXPECT_EQ(r.status, 400) << individual.dump() << ": " << r.body;
+    EXPECT_EQ(Body(r).value("field", ""), "seed[0]") << r.body;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "experiments" / "bad-seed"));
+}
+
 TEST_F(ApiTest, ProgramCheckNamesTheLine) {
   MakeFolder("no-jumps",
              "name = \"nj\"\n[robot]\nmodel = \"hopper\"\n[simulation]\nduration = 0.2\n"
@@ -360,7 +543,9 @@ TEST_F(ApiTest, CreatesOnlyInsideTheExperimentsFolder) {
   EXPECT_EQ(mine["status"], "new");
   EXPECT_EQ(mine["writable"], true);
   EXPECT_EQ(mine["generation"], -1);
-  EXPECT_EQ(Post("/api/experiments", body.dump()).status, 409);
+  const ApiResponse taken = Post("/api/experiments", body.dump());
+  EXPECT_EQ(taken.status, 409);
+  EXPECT_EQ(Body(taken).value("field", ""), "name");  // a form shows it at its name
   EXPECT_EQ(Post("/api/experiments", json{{"name", "tiny"}, {"toml", kTinyExperiment}}.dump()).status, 409);
   EXPECT_EQ(Post("/api/experiments", json{{"name", "../up"}, {"toml", kTinyExperiment}}.dump()).status, 400);
   EXPECT_EQ(Post("/api/experiments", json{{"name", ".."}, {"toml", kTinyExperiment}}.dump()).status, 400);

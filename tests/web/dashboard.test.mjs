@@ -248,13 +248,45 @@ import_fraction = 0.25
     const fieldError = page.locator('.field-error[data-field="evolution.population"]');
     await page.waitForFunction(() => document.querySelector('.field-error[data-field="evolution.population"]').textContent.length > 0);
     assert.match(await fieldError.innerText(), /2\.\.|population/);
+    assert.match(await page.locator('#toml-preview').innerText(), /population = 0/);
     await screenshot(page, 'steer-errors', { fullPage: true });
     await screenshot(page, 'steer-errors-top', { fullPage: true, clip: { x: 0, y: 0, width: 1360, height: 1080 } });
     await screenshot(page, 'steer-errors-form', { element: '#experiment-form fieldset[data-section="evolution"]' });
+    // a value the server cannot read as the key's type: the error is next to its field too, and
+    // there is no experiment file to show
+    await page.locator('#experiment-form input[name="evolution.population"]').fill('12a');
+    await page.waitForFunction(() => /expected an integer/.test(document.querySelector('.field-error[data-field="evolution.population"]').textContent));
+    assert.equal(await page.locator('#toml-preview').innerText(), '');
+    await screenshot(page, 'steer-type-error', { fullPage: true, clip: { x: 0, y: 0, width: 1360, height: 1080 } });
+    // the upload's error stays while the form is checked, until the next upload
+    assert.match(await seedError.innerText(), /broken\.txt/);
     // a good program is accepted as a seed
     await page.locator('#seed-files').setInputFiles({ name: 'good.txt', mimeType: 'text/plain', buffer: Buffer.from(twitch) });
     await page.locator('#seed-list li:has-text("good.txt")').waitFor();
     assert.deepEqual(page.errors.filter((e) => !/status of 400/.test(e)), []);
+  });
+
+  test('steer: a key type the page does not know is an error at its key, not a guess', async (t) => {
+    const page = await newPage(browser, t);
+    // a server newer than the page: one key of a type this page was not built for
+    await page.route('**/api/schema', async (route) => {
+      const res = await route.fetch();
+      const schema = await res.json();
+      const evolution = schema.sections.find((sec) => sec.name === 'evolution');
+      evolution.keys.find((k) => k.key === 'population').type = 'int';
+      await route.fulfill({ response: res, json: schema });
+    });
+    await page.goto(`${server.base}/#/steer`);
+    const row = page.locator('#experiment-form .field[data-field="evolution.population"]');
+    await row.locator('.schema-error').waitFor();
+    assert.match(await row.innerText(), /"int" for evolution\.population/);
+    assert.equal(await row.locator('input').count(), 0);
+    assert.match(await page.locator('#schema-error').innerText(), /evolution\.population/);
+    await screenshot(page, 'steer-unknown-type', { element: '#experiment-form fieldset[data-section="evolution"]' });
+    // the rest of the form still works, without that key
+    await page.waitForFunction(() => document.querySelector('#check-summary').classList.contains('ok'));
+    assert.doesNotMatch(await page.locator('#toml-preview').innerText(), /population/);
+    assert.deepEqual(page.errors, []);
   });
 
   test('steer: create, start, stop and resume an experiment; the same digest as the CLI', async (t) => {
@@ -297,6 +329,10 @@ import_fraction = 0.25
     assert.match(await page.locator('#runs tbody').innerText(), /finished/);
     await screenshot(page, 'experiment', { fullPage: true });
     assert.doesNotMatch(await page.locator('#view').innerText(), /\bnull\b|undefined|NaN/);
+    // a run's seed is 64 bits, sent as a string of its digits, shown as it is
+    assert.match(done.runs[0].seed, /^\d+$/);
+    assert.ok(BigInt(done.runs[0].seed) > BigInt(Number.MAX_SAFE_INTEGER), `seed ${done.runs[0].seed} is past 2^53`);
+    assert.match(await page.locator('#runs tbody').innerText(), new RegExp(`\\b${done.runs[0].seed}\\b`));
 
     // the same experiment by the CLI
     const cliDir = join(tmp, 'steered-cli');

@@ -12,12 +12,13 @@ export class ApiError extends Error {
   }
 }
 
-// Integers past 2^53 (64-bit run seeds) would lose digits as JSON numbers: keep them as strings.
-function parseJson(text) {
+// the server sends 64-bit values (run seeds) as strings, so JSON.parse loses no digit; an answer
+// that is not JSON is an error of its own rather than an empty result
+function parseJson(text, status, path) {
   try {
-    return JSON.parse(text.replace(/([:\[,]\s*)(-?\d{16,})(?=\s*[,}\]])/g, '$1"$2"'));
+    return JSON.parse(text);
   } catch {
-    return null;
+    throw new ApiError(status, { error: `HTTP ${status}: the answer to ${path} is not JSON` });
   }
 }
 
@@ -48,7 +49,7 @@ async function request(method, path, body, params) {
   const type = res.headers.get('Content-Type') || '';
   let data = null;
   if (type.includes('json')) {
-    data = parseJson(await res.text());
+    data = parseJson(await res.text(), res.status, path);
   } else {
     const text = await res.text();
     data = res.ok ? text : { error: text || `HTTP ${res.status}` };
@@ -64,6 +65,10 @@ export const api = {
 
 const enc = encodeURIComponent;
 export const paths = {
+  schema: () => '/api/schema',
+  check: () => '/api/check',
+  format: () => '/api/format',
+  checkPrograms: () => '/api/programs/check',
   experiments: () => '/api/experiments',
   experiment: (id) => `/api/experiments/${enc(id)}`,
   stats: (id) => `/api/experiments/${enc(id)}/stats`,
@@ -86,12 +91,20 @@ function ensureSource() {
   for (const name of ['progress', 'status']) {
     source.addEventListener(name, (ev) => {
       let data;
-      try { data = JSON.parse(ev.data); } catch { return; }
+      try {
+        data = JSON.parse(ev.data);
+      } catch {
+        return;
+      }
       for (const fn of listeners[name]) fn(data);
     });
   }
-  source.onopen = () => { for (const fn of listeners.open) fn(); };
-  source.onerror = () => { for (const fn of listeners.error) fn(); };
+  source.onopen = () => {
+    for (const fn of listeners.open) fn();
+  };
+  source.onerror = () => {
+    for (const fn of listeners.error) fn();
+  };
 }
 
 export function onEvent(name, fn) {

@@ -3,8 +3,18 @@
 import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
 
-export const palette = ['#2563eb', '#dc2626', '#059669', '#d97706', '#7c3aed', '#0891b2', '#db2777', '#4b5563',
-  '#65a30d', '#9333ea'];
+export const palette = [
+  '#2563eb',
+  '#dc2626',
+  '#059669',
+  '#d97706',
+  '#7c3aed',
+  '#0891b2',
+  '#db2777',
+  '#4b5563',
+  '#65a30d',
+  '#9333ea',
+];
 
 function alpha(hex, a) {
   const n = parseInt(hex.slice(1), 16);
@@ -49,7 +59,7 @@ export class FitnessChart {
     experiments.forEach((e, k) => {
       const color = palette[k % palette.length];
       const cols = { best: [], bestHi: [], bestLo: [], mean: [], meanHi: [], meanLo: [] };
-      for (const c of Object.values(cols)) c.length = xs.length, c.fill(null);
+      for (const c of Object.values(cols)) ((c.length = xs.length), c.fill(null));
       for (const p of e.stats.summary || []) {
         const i = index.get(p.generation);
         cols.best[i] = p.best_mean;
@@ -65,17 +75,56 @@ export class FitnessChart {
       const base = data.length;
       data.push(cols.best, cols.bestHi, cols.bestLo);
       series.push(
-        { label: `${suffix}best${n > 1 ? ` (mean of ${n} runs)` : ''}`, stroke: color, width: 2, points: { show: xs.length <= 30 }, value: (u, v) => fmtv(v) },
-        { label: `${suffix}best + se`, stroke: alpha(color, 0.25), width: 0.5, points: { show: false }, value: (u, v) => fmtv(v) },
-        { label: `${suffix}best − se`, stroke: alpha(color, 0.25), width: 0.5, points: { show: false }, value: (u, v) => fmtv(v) });
+        {
+          label: `${suffix}best${n > 1 ? ` (mean of ${n} runs)` : ''}`,
+          stroke: color,
+          width: 2,
+          points: { show: xs.length <= 30 },
+          value: (u, v) => fmtv(v),
+        },
+        {
+          label: `${suffix}best + se`,
+          stroke: alpha(color, 0.25),
+          width: 0.5,
+          points: { show: false },
+          value: (u, v) => fmtv(v),
+        },
+        {
+          label: `${suffix}best − se`,
+          stroke: alpha(color, 0.25),
+          width: 0.5,
+          points: { show: false },
+          value: (u, v) => fmtv(v),
+        },
+      );
       bands.push({ series: [base + 1, base + 2], fill: alpha(color, 0.14) });
       if (this.showMean) {
         const m = data.length;
         data.push(cols.mean, cols.meanHi, cols.meanLo);
         series.push(
-          { label: `${suffix}mean`, stroke: color, width: 1.5, dash: [6, 4], points: { show: false }, value: (u, v) => fmtv(v) },
-          { label: `${suffix}mean + se`, stroke: alpha(color, 0.18), width: 0.5, points: { show: false }, value: (u, v) => fmtv(v) },
-          { label: `${suffix}mean − se`, stroke: alpha(color, 0.18), width: 0.5, points: { show: false }, value: (u, v) => fmtv(v) });
+          {
+            label: `${suffix}mean`,
+            stroke: color,
+            width: 1.5,
+            dash: [6, 4],
+            points: { show: false },
+            value: (u, v) => fmtv(v),
+          },
+          {
+            label: `${suffix}mean + se`,
+            stroke: alpha(color, 0.18),
+            width: 0.5,
+            points: { show: false },
+            value: (u, v) => fmtv(v),
+          },
+          {
+            label: `${suffix}mean − se`,
+            stroke: alpha(color, 0.18),
+            width: 0.5,
+            points: { show: false },
+            value: (u, v) => fmtv(v),
+          },
+        );
         bands.push({ series: [m + 1, m + 2], fill: alpha(color, 0.07) });
       }
     });
@@ -96,7 +145,12 @@ export class FitnessChart {
       bands,
       scales: { x: { time: false } },
       axes: [
-        { label: 'generation', grid: { stroke: '#eef0f3' }, incrs: generationSteps, values: (u, v) => v.map((x) => String(x)) },
+        {
+          label: 'generation',
+          grid: { stroke: '#eef0f3' },
+          incrs: generationSteps,
+          values: (u, v) => v.map((x) => String(x)),
+        },
         { label: 'fitness', grid: { stroke: '#eef0f3' }, size: 60 },
       ],
       legend: { live: true },
@@ -137,8 +191,14 @@ export class TraceChart {
   set(t, columns, names) {
     const data = [t, ...columns];
     const series = [{ label: 't (s)', value: (u, v) => (v === null ? '–' : v.toFixed(2)) }];
-    names.forEach((n, i) => series.push({ label: n, stroke: palette[i % palette.length], width: 1.25,
-      value: (u, v) => (v === null || v === undefined ? '–' : v.toFixed(3)) }));
+    names.forEach((n, i) =>
+      series.push({
+        label: n,
+        stroke: palette[i % palette.length],
+        width: 1.25,
+        value: (u, v) => (v === null || v === undefined ? '–' : v.toFixed(3)),
+      }),
+    );
     if (this.plot) this.plot.destroy();
     const self = this;
     const opts = {
@@ -151,18 +211,20 @@ export class TraceChart {
       legend: { show: names.length <= 24, live: false },
       cursor: { show: false },
       hooks: {
-        draw: [(u) => {
-          const x = u.valToPos(self.cursorT, 'x', true);
-          const { ctx } = u;
-          ctx.save();
-          ctx.strokeStyle = '#111827';
-          ctx.lineWidth = 1.5 * devicePixelRatio;
-          ctx.beginPath();
-          ctx.moveTo(x, u.bbox.top);
-          ctx.lineTo(x, u.bbox.top + u.bbox.height);
-          ctx.stroke();
-          ctx.restore();
-        }],
+        draw: [
+          (u) => {
+            const x = u.valToPos(self.cursorT, 'x', true);
+            const { ctx } = u;
+            ctx.save();
+            ctx.strokeStyle = '#111827';
+            ctx.lineWidth = 1.5 * devicePixelRatio;
+            ctx.beginPath();
+            ctx.moveTo(x, u.bbox.top);
+            ctx.lineTo(x, u.bbox.top + u.bbox.height);
+            ctx.stroke();
+            ctx.restore();
+          },
+        ],
       },
     };
     this.plot = new uPlot(opts, data, this.el);

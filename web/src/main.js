@@ -25,7 +25,14 @@ async function route() {
   const [path, query] = hash.split('?');
   const params = new URLSearchParams(query || '');
   const main = document.getElementById('view');
-  if (cleanup) { try { cleanup(); } catch { /* ignore */ } cleanup = null; }
+  if (cleanup) {
+    try {
+      cleanup();
+    } catch {
+      /* ignore */
+    }
+    cleanup = null;
+  }
   clear(main);
   const my = ++generation;
   for (const [re, view, tab] of routes) {
@@ -41,35 +48,65 @@ async function route() {
     main.dataset.loading = '1';
     try {
       const c = await view(main, params, ...m.slice(1).map(decodeURIComponent));
-      if (my === generation) cleanup = c || null; else if (c) c();
+      if (my === generation) cleanup = c || null;
+      else if (c) c();
     } catch (err) {
-      if (my === generation) main.append(h('section', { class: 'card error-card' }, h('h2', {}, 'Could not load this page'), h('p', {}, err.message)));
+      if (my === generation)
+        main.append(
+          h('section', { class: 'card error-card' }, h('h2', {}, 'Could not load this page'), h('p', {}, err.message)),
+        );
     } finally {
       if (my === generation) delete main.dataset.loading;
     }
     return;
   }
-  main.append(h('section', { class: 'card' }, h('h2', {}, 'Not found'), h('p', {}, h('a', { href: '#/watch' }, 'Back to the experiments'))));
+  main.append(
+    h(
+      'section',
+      { class: 'card' },
+      h('h2', {}, 'Not found'),
+      h('p', {}, h('a', { href: '#/watch' }, 'Back to the experiments')),
+    ),
+  );
 }
 
 function shell() {
   const live = h('span', { class: 'live', id: 'live', title: 'live updates (server-sent events)' }, '● connecting');
   document.body.append(
-    h('header', {},
+    h(
+      'header',
+      {},
       h('a', { class: 'brand', href: '#/watch' }, h('span', { class: 'logo' }, 'σ'), 'sigel'),
-      h('nav', {},
+      h(
+        'nav',
+        {},
         h('a', { href: '#/watch', 'data-tab': 'watch' }, 'Watch'),
-        h('a', { href: '#/watch', 'data-tab': 'browse', title: 'open an experiment\'s population from Watch' }, 'Browse'),
+        h(
+          'a',
+          { href: '#/watch', 'data-tab': 'browse', title: "open an experiment's population from Watch" },
+          'Browse',
+        ),
         h('a', { href: '#/watch', 'data-tab': 'replay', title: 'open an individual and press Replay' }, 'Replay'),
-        h('a', { href: '#/steer', 'data-tab': 'steer' }, 'Steer')),
-      live),
+        h('a', { href: '#/steer', 'data-tab': 'steer' }, 'Steer'),
+      ),
+      live,
+    ),
     h('div', { id: 'messages' }),
-    h('main', { id: 'view' }));
-  onEvent('open', () => { live.textContent = '● live'; live.className = 'live on'; });
-  onEvent('error', () => { live.textContent = '● reconnecting'; live.className = 'live off'; });
+    h('main', { id: 'view' }),
+  );
+  onEvent('open', () => {
+    live.textContent = '● live';
+    live.className = 'live on';
+  });
+  onEvent('error', () => {
+    live.textContent = '● reconnecting';
+    live.className = 'live off';
+  });
 }
 
 window.addEventListener('hashchange', route);
-window.addEventListener('unhandledrejection', (ev) => notify(String(ev.reason && ev.reason.message ? ev.reason.message : ev.reason)));
+window.addEventListener('unhandledrejection', (ev) =>
+  notify(String(ev.reason && ev.reason.message ? ev.reason.message : ev.reason)),
+);
 shell();
 route();

@@ -33,8 +33,13 @@ function geomObject(g, meshes) {
   let geo;
   const rgba = g.rgba || [0.6, 0.6, 0.6, 1];
   const color = new THREE.Color(rgba[0], rgba[1], rgba[2]);
-  let material = new THREE.MeshStandardMaterial({ color, roughness: 0.65, metalness: 0.05,
-    transparent: rgba[3] < 1, opacity: rgba[3] });
+  let material = new THREE.MeshStandardMaterial({
+    color,
+    roughness: 0.65,
+    metalness: 0.05,
+    transparent: rgba[3] < 1,
+    opacity: rgba[3],
+  });
   switch (g.type) {
     case 'plane': {
       const w = s[0] > 0 ? 2 * s[0] : 200;
@@ -46,11 +51,24 @@ function geomObject(g, meshes) {
       material = new THREE.MeshStandardMaterial({ map: tex, roughness: 0.95, metalness: 0 });
       break;
     }
-    case 'sphere': geo = new THREE.SphereGeometry(s[0], 24, 16); break;
-    case 'ellipsoid': geo = new THREE.SphereGeometry(1, 24, 16); geo.scale(s[0], s[1], s[2]); break;
-    case 'capsule': geo = new THREE.CapsuleGeometry(s[0], 2 * s[1], 8, 16); geo.rotateX(Math.PI / 2); break;
-    case 'cylinder': geo = new THREE.CylinderGeometry(s[0], s[0], 2 * s[1], 24); geo.rotateX(Math.PI / 2); break;
-    case 'box': geo = new THREE.BoxGeometry(2 * s[0], 2 * s[1], 2 * s[2]); break;
+    case 'sphere':
+      geo = new THREE.SphereGeometry(s[0], 24, 16);
+      break;
+    case 'ellipsoid':
+      geo = new THREE.SphereGeometry(1, 24, 16);
+      geo.scale(s[0], s[1], s[2]);
+      break;
+    case 'capsule':
+      geo = new THREE.CapsuleGeometry(s[0], 2 * s[1], 8, 16);
+      geo.rotateX(Math.PI / 2);
+      break;
+    case 'cylinder':
+      geo = new THREE.CylinderGeometry(s[0], s[0], 2 * s[1], 24);
+      geo.rotateX(Math.PI / 2);
+      break;
+    case 'box':
+      geo = new THREE.BoxGeometry(2 * s[0], 2 * s[1], 2 * s[2]);
+      break;
     case 'mesh': {
       const m = meshes[g.mesh];
       if (!m) return null;
@@ -62,7 +80,8 @@ function geomObject(g, meshes) {
       material.flatShading = true;
       break;
     }
-    default: return null;
+    default:
+      return null;
   }
   const obj = new THREE.Mesh(geo, material);
   obj.position.set(...g.pos);
@@ -95,7 +114,10 @@ export class ReplayScene {
     sun.castShadow = true;
     sun.shadow.mapSize.set(1024, 1024);
     const sc = sun.shadow.camera;
-    sc.left = sc.bottom = -3; sc.right = sc.top = 3; sc.near = 0.1; sc.far = 30;
+    sc.left = sc.bottom = -3;
+    sc.right = sc.top = 3;
+    sc.near = 0.1;
+    sc.far = 30;
     scene.add(sun, sun.target);
     this.sun = sun;
 
@@ -114,7 +136,10 @@ export class ReplayScene {
     }
     container.dataset.types = JSON.stringify(types);
     if (!hasPlane) {
-      const floor = geomObject({ type: 'plane', size: [0, 0, 1], pos: [0, 0, 0], quat: [1, 0, 0, 0], rgba: [0.55, 0.6, 0.65, 1] }, []);
+      const floor = geomObject(
+        { type: 'plane', size: [0, 0, 1], pos: [0, 0, 0], quat: [1, 0, 0, 0], rgba: [0.55, 0.6, 0.65, 1] },
+        [],
+      );
       scene.add(floor);
     }
 
@@ -123,7 +148,10 @@ export class ReplayScene {
     const torso = replay.torso ?? 0;
     const pts = f.pos.map((p) => new THREE.Vector3(p[torso][0], p[torso][1], 0.003));
     if (pts.length > 1) {
-      const line = new THREE.Line(new THREE.BufferGeometry().setFromPoints(pts), new THREE.LineBasicMaterial({ color: 0xd97706 }));
+      const line = new THREE.Line(
+        new THREE.BufferGeometry().setFromPoints(pts),
+        new THREE.LineBasicMaterial({ color: 0xd97706 }),
+      );
       scene.add(line);
     }
 
@@ -209,10 +237,25 @@ export async function replayView(root, params, id, run, iid) {
   const duration = params.get('duration') || undefined;
   const status = h('p', { class: 'note', id: 'replay-status' }, 'Running the episode on the server…');
   const stage = h('div', { class: 'stage', id: 'replay-stage' });
-  root.append(h('section', { class: 'card', id: 'replay-card' },
-    h('div', { class: 'title-row' },
-      h('h2', {}, link(`#/experiment/${encodeURIComponent(id)}`, id), ` · run ${run} · `, link(`#/individual/${encodeURIComponent(id)}/${run}/${iid}`, `individual #${iid}`), ' · replay')),
-    status));
+  root.append(
+    h(
+      'section',
+      { class: 'card', id: 'replay-card' },
+      h(
+        'div',
+        { class: 'title-row' },
+        h(
+          'h2',
+          {},
+          link(`#/experiment/${encodeURIComponent(id)}`, id),
+          ` · run ${run} · `,
+          link(`#/individual/${encodeURIComponent(id)}/${run}/${iid}`, `individual #${iid}`),
+          ' · replay',
+        ),
+      ),
+      status,
+    ),
+  );
   const replay = await api.get(paths.replay(id, run, iid), { duration, fps: params.get('fps') || undefined });
   const f = replay.frames;
   const n = f.t.length;
@@ -220,11 +263,23 @@ export async function replayView(root, params, id, run, iid) {
   const tEnd = n ? f.t[n - 1] : 0;
 
   const timeLabel = h('span', { class: 'mono time', id: 'replay-time' });
-  const slider = h('input', { type: 'range', min: 0, max: Math.max(0, n - 1), value: 0, step: 1, id: 'replay-slider', class: 'grow' });
+  const slider = h('input', {
+    type: 'range',
+    min: 0,
+    max: Math.max(0, n - 1),
+    value: 0,
+    step: 1,
+    id: 'replay-slider',
+    class: 'grow',
+  });
   const playBtn = h('button', { class: 'btn primary', id: 'replay-play', title: 'play / pause (space)' }, '▶ Play');
   const backBtn = h('button', { class: 'btn', id: 'replay-back', title: 'one frame back (←)' }, '‹ frame');
   const stepBtn = h('button', { class: 'btn', id: 'replay-step', title: 'one frame on (→)' }, 'frame ›');
-  const speed = h('select', { id: 'replay-speed', title: 'speed' }, [0.1, 0.25, 0.5, 1, 2, 4].map((s) => h('option', { value: s, selected: s === 1 }, `${s}×`)));
+  const speed = h(
+    'select',
+    { id: 'replay-speed', title: 'speed' },
+    [0.1, 0.25, 0.5, 1, 2, 4].map((s) => h('option', { value: s, selected: s === 1 }, `${s}×`)),
+  );
   const follow = h('input', { type: 'checkbox', checked: true, id: 'replay-follow' });
   const videoHref = url(paths.video(id, run, iid), { duration });
   const res = replay.result || {};
@@ -235,23 +290,36 @@ export async function replayView(root, params, id, run, iid) {
   const card = root.lastChild;
   // the server renders the video on request: fetch it, then save it, so that a failure shows
   const videoName = `${id}-run-${run}-${iid}.mp4`;
-  const videoLink = h('a', { class: 'btn', href: videoHref, download: videoName, id: 'video-link', title: 'the sigel render video of this episode' }, '⤓ video.mp4');
+  const videoLink = h(
+    'a',
+    {
+      class: 'btn',
+      href: videoHref,
+      download: videoName,
+      id: 'video-link',
+      title: 'the sigel render video of this episode',
+    },
+    '⤓ video.mp4',
+  );
   videoLink.addEventListener('click', async (ev) => {
     ev.preventDefault();
     if (videoLink.dataset.busy) return;
     videoLink.dataset.busy = '1';
     videoLink.textContent = 'rendering…';
     try {
-      const res = await fetch(videoHref);
-      if (!res.ok) {
-        const body = await res.json().catch(() => ({}));
-        throw new Error(body.error || `HTTP ${res.status}`);
+      const answer = await fetch(videoHref);
+      if (!answer.ok) {
+        const body = await answer.json().catch(() => ({}));
+        throw new Error(body.error || `HTTP ${answer.status}`);
       }
-      const blob = await res.blob();
+      const blob = await answer.blob();
       const a = h('a', { href: URL.createObjectURL(blob), download: videoName });
       document.body.append(a);
       a.click();
-      setTimeout(() => { URL.revokeObjectURL(a.href); a.remove(); }, 1000);
+      setTimeout(() => {
+        URL.revokeObjectURL(a.href);
+        a.remove();
+      }, 1000);
     } catch (err) {
       notify(`video: ${err.message}`);
     } finally {
@@ -261,13 +329,35 @@ export async function replayView(root, params, id, run, iid) {
   });
   card.querySelector('.title-row').append(h('div', { class: 'actions' }, videoLink));
   card.append(
-    h('div', { class: 'replay' },
-      h('div', { class: 'replay-main' }, stage,
-        h('div', { class: 'transport' }, backBtn, playBtn, stepBtn, slider, timeLabel, speed,
-          h('label', { class: 'small' }, follow, ' follow torso'))),
-      h('div', { class: 'replay-side' },
-        h('h3', {}, 'SENSE (sensor readings)'), senseEl,
-        h('h3', {}, 'MOVE (actuator commands)'), moveEl)));
+    h(
+      'div',
+      { class: 'replay' },
+      h(
+        'div',
+        { class: 'replay-main' },
+        stage,
+        h(
+          'div',
+          { class: 'transport' },
+          backBtn,
+          playBtn,
+          stepBtn,
+          slider,
+          timeLabel,
+          speed,
+          h('label', { class: 'small' }, follow, ' follow torso'),
+        ),
+      ),
+      h(
+        'div',
+        { class: 'replay-side' },
+        h('h3', {}, 'SENSE (sensor readings)'),
+        senseEl,
+        h('h3', {}, 'MOVE (actuator commands)'),
+        moveEl,
+      ),
+    ),
+  );
 
   const scene = new ReplayScene(stage, replay);
   const tr = replay.trace || { t: [], sensors: [], controls: [] };
@@ -276,8 +366,16 @@ export async function replayView(root, params, id, run, iid) {
   const move = new TraceChart(moveEl, { height: 190 });
   const sCols = transpose(tr.sensors || []);
   const mCols = transpose(tr.controls || []);
-  sense.set(tr.t, sCols, tr.sensor_names && tr.sensor_names.length === sCols.length ? tr.sensor_names : sCols.map((_, i) => `s${i}`));
-  move.set(tr.t, mCols, tr.actuator_names && tr.actuator_names.length === mCols.length ? tr.actuator_names : mCols.map((_, i) => `a${i}`));
+  sense.set(
+    tr.t,
+    sCols,
+    tr.sensor_names && tr.sensor_names.length === sCols.length ? tr.sensor_names : sCols.map((_, i) => `s${i}`),
+  );
+  move.set(
+    tr.t,
+    mCols,
+    tr.actuator_names && tr.actuator_names.length === mCols.length ? tr.actuator_names : mCols.map((_, i) => `a${i}`),
+  );
 
   let playing = false;
   let t = 0;
@@ -294,8 +392,13 @@ export async function replayView(root, params, id, run, iid) {
     move.setCursor(t);
   }
   function frameAt(time) {
-    let lo = 0; let hi = n - 1;
-    while (lo < hi) { const mid = (lo + hi + 1) >> 1; if (f.t[mid] <= time + 1e-9) lo = mid; else hi = mid - 1; }
+    let lo = 0;
+    let hi = n - 1;
+    while (lo < hi) {
+      const mid = (lo + hi + 1) >> 1;
+      if (f.t[mid] <= time + 1e-9) lo = mid;
+      else hi = mid - 1;
+    }
     return lo;
   }
   function tick(now) {
@@ -303,7 +406,10 @@ export async function replayView(root, params, id, run, iid) {
     const el = (now - last) / 1000;
     last = now;
     t += el * Number(speed.value);
-    if (t >= tEnd) { t = tEnd; setPlaying(false); }
+    if (t >= tEnd) {
+      t = tEnd;
+      setPlaying(false);
+    }
     show(frameAt(t));
     raf = requestAnimationFrame(tick);
   }
@@ -311,26 +417,58 @@ export async function replayView(root, params, id, run, iid) {
     playing = on;
     playBtn.textContent = on ? '⏸ Pause' : '▶ Play';
     if (on) {
-      if (scene.frame >= n - 1) { show(0); t = 0; }
+      if (scene.frame >= n - 1) {
+        show(0);
+        t = 0;
+      }
       last = performance.now();
       raf = requestAnimationFrame(tick);
     } else cancelAnimationFrame(raf);
   }
   playBtn.onclick = () => setPlaying(!playing);
-  stepBtn.onclick = () => { setPlaying(false); show(scene.frame + 1); };
-  backBtn.onclick = () => { setPlaying(false); show(scene.frame - 1); };
-  slider.oninput = () => { setPlaying(false); show(Number(slider.value), true); };
-  follow.onchange = () => { scene.follow = follow.checked; if (follow.checked) scene.lastTarget.copy(scene.controls.target); };
-  scene.controls.addEventListener('change', () => { if (!playing) scene.render(); });
+  stepBtn.onclick = () => {
+    setPlaying(false);
+    show(scene.frame + 1);
+  };
+  backBtn.onclick = () => {
+    setPlaying(false);
+    show(scene.frame - 1);
+  };
+  slider.oninput = () => {
+    setPlaying(false);
+    show(Number(slider.value), true);
+  };
+  follow.onchange = () => {
+    scene.follow = follow.checked;
+    if (follow.checked) scene.lastTarget.copy(scene.controls.target);
+  };
+  scene.controls.addEventListener('change', () => {
+    if (!playing) scene.render();
+  });
   const keys = (ev) => {
     if (ev.target.tagName === 'INPUT' && ev.target.type !== 'range') return;
-    if (ev.key === ' ') { ev.preventDefault(); setPlaying(!playing); }
-    if (ev.key === 'ArrowRight') { ev.preventDefault(); stepBtn.onclick(); }
-    if (ev.key === 'ArrowLeft') { ev.preventDefault(); backBtn.onclick(); }
+    if (ev.key === ' ') {
+      ev.preventDefault();
+      setPlaying(!playing);
+    }
+    if (ev.key === 'ArrowRight') {
+      ev.preventDefault();
+      stepBtn.onclick();
+    }
+    if (ev.key === 'ArrowLeft') {
+      ev.preventDefault();
+      backBtn.onclick();
+    }
   };
   document.addEventListener('keydown', keys);
   show(0);
   stage.dataset.ready = '1';
   void dt;
-  return () => { setPlaying(false); document.removeEventListener('keydown', keys); scene.destroy(); sense.destroy(); move.destroy(); };
+  return () => {
+    setPlaying(false);
+    document.removeEventListener('keydown', keys);
+    scene.destroy();
+    sense.destroy();
+    move.destroy();
+  };
 }

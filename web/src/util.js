@@ -47,7 +47,12 @@ export function link(href, ...children) {
 export function notify(message, kind = 'error') {
   const bar = document.getElementById('messages');
   if (!bar) return;
-  const item = h('div', { class: `message ${kind}` }, message, h('button', { class: 'close', onclick: () => item.remove(), title: 'dismiss' }, '×'));
+  const item = h(
+    'div',
+    { class: `message ${kind}` },
+    message,
+    h('button', { class: 'close', onclick: () => item.remove(), title: 'dismiss' }, '×'),
+  );
   bar.append(item);
   if (kind !== 'error') setTimeout(() => item.remove(), 4000);
 }

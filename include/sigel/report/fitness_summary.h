@@ -9,7 +9,7 @@
 #include <span>
 #include <vector>
 
-#include "sigel/evo/evolution.h"
+#include "sigel/evo/evolution_state.h"
 
 namespace sigel::store {
 class Store;

@@ -76,6 +76,7 @@ add_library(sigel_sim
   src/sim/gait.cc
   src/sim/vrml_mesh.cc
   src/sim/rrb_robot.cc
+  src/sim/tokenizer.cc
   src/sim/rrb_mjcf.cc)
 target_include_directories(sigel_sim PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_include_directories(sigel_sim PRIVATE ${PROJECT_SOURCE_DIR})

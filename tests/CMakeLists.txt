@@ -22,6 +22,7 @@ add_executable(sigel_tests
   sim/physics_stress_test.cc
   sim/vrml_mesh_test.cc
   sim/rrb_robot_test.cc
+  sim/tokenizer_test.cc
   sim/rrb_mjcf_test.cc
   sim/gait_test.cc
   config/experiment_test.cc

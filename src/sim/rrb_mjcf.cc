@@ -235,7 +235,7 @@ class Assembler {
     const AxisFrame p = Frame(j, forward ? j.a : j.b);
     const AxisFrame c = Frame(j, forward ? j.b : j.a);
     const double sign = forward ? 1.0 : -1.0;  // the angle turns side a's hand into side b's
-    const bool slide = j.kind == "translational";
+    const bool slide = j.kind == RrbJointKind::kTranslational;
     const Pose& pp = poses_[static_cast<std::size_t>(parent)];
     // in the parent's coordinates: the child's axis frame onto the parent's, turned by the angle
     const Mat turn = slide ? kIdentity : Rotation(p.axis, -sign * j.init * std::numbers::pi / 180.0);
@@ -355,7 +355,7 @@ class Assembler {
     const RrbJoint& j = robot_.joints[joint];
     const AxisFrame& c = child_frame_.at(joint);
     const double sign = child_sign_.at(joint);
-    const bool slide = j.kind == "translational";
+    const bool slide = j.kind == RrbJointKind::kTranslational;
     const double unit = slide ? 1.0 : std::numbers::pi / 180.0;
     tinyxml2::XMLElement* e = body->InsertNewChildElement("joint");
     e->SetAttribute("name", j.name.c_str());
@@ -399,12 +399,12 @@ class Assembler {
   void WriteChannels(tinyxml2::XMLElement* root) {
     std::string channels;
     for (const RrbSensor& s : robot_.sensors) {
-      channels += fmt::format("{}{}:{}", channels.empty() ? "" : " ", s.kind, s.target);
-      if (s.kind == "pitch" || s.kind == "roll") {
+      channels += fmt::format("{}{}:{}", channels.empty() ? "" : " ", sim::Name(s.kind), s.target);
+      if (s.kind == RrbSensorKind::kPitch || s.kind == RrbSensorKind::kRoll) {
         notes_.push_back(
             fmt::format("{}:{}: sensor {}: {} by sigel's formula (SIGEL reads acos or asin of one "
                         "entry of the orientation matrix, its pitch only in the upper half)",
-                        path_, s.line, s.name, s.kind));
+                        path_, s.line, s.name, sim::Name(s.kind)));
       }
     }
     if (channels.empty()) channels = "none";

@@ -4,75 +4,32 @@
 #include <cctype>
 #include <cmath>
 #include <cstddef>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "sigel/common/error.h"
 #include "sigel/common/text_file.h"
+#include "src/sim/tokenizer.h"
 
 namespace sigel::sim {
 
 namespace {
 
-struct Token {
-  enum Kind { kWord, kNumber, kString, kPunct, kEnd } kind = kEnd;
-  std::string text;
-  int line = 0;
-};
-
-std::vector<Token> Tokenize(std::string_view text, const std::string& source) {
-  std::vector<Token> out;
-  int line = 1;
-  for (std::size_t i = 0; i < text.size();) {
-    const char c = text[i];
-    if (c == '\n') {
-      ++line;
-      ++i;
-    } else if (std::isspace(static_cast<unsigned char>(c)) != 0) {
-      ++i;
-    } else if (c == '#' || (c == '/' && i + 1 < text.size() && text[i + 1] == '/')) {
-      while (i < text.size() && text[i] != '\n') ++i;
-    } else if (c == '/' && i + 1 < text.size() && text[i + 1] == '*') {
-      const int start = line;
-      for (i += 2; i + 1 < text.size() && !(text[i] == '*' && text[i + 1] == '/'); ++i) line += text[i] == '\n';
-      if (i + 1 >= text.size()) throw InputError(fmt::format("{}:{}: a comment is not closed", source, start));
-      i += 2;
-    } else if (c == '"') {
-      const int start = line;
-      std::size_t j = i + 1;
-      while (j < text.size() && text[j] != '"' && text[j] != '\n') ++j;
-      if (j >= text.size() || text[j] != '"')
-        throw InputError(fmt::format("{}:{}: a string is not closed", source, start));
-      out.push_back({Token::kString, std::string(text.substr(i + 1, j - i - 1)), line});
-      i = j + 1;
-    } else if (std::string_view("{}(),;=").find(c) != std::string_view::npos) {
-      out.push_back({Token::kPunct, std::string(1, c), line});
-      ++i;
-    } else if (std::isdigit(static_cast<unsigned char>(c)) != 0 || c == '-' || c == '+' || c == '.') {
-      std::size_t j = i + 1;
-      while (j < text.size() && (std::isalnum(static_cast<unsigned char>(text[j])) != 0 || text[j] == '.' ||
-                                 ((text[j] == '-' || text[j] == '+') && (text[j - 1] == 'e' || text[j - 1] == 'E'))))
-        ++j;
-      out.push_back({Token::kNumber, std::string(text.substr(i, j - i)), line});
-      i = j;
-    } else if (std::isalpha(static_cast<unsigned char>(c)) != 0 || c == '_') {
-      std::size_t j = i + 1;
-      while (j < text.size() && (std::isalnum(static_cast<unsigned char>(text[j])) != 0 || text[j] == '_')) ++j;
-      out.push_back({Token::kWord, std::string(text.substr(i, j - i)), line});
-      i = j;
-    } else {
-      const bool printable = static_cast<unsigned char>(c) >= 32 && static_cast<unsigned char>(c) < 127;
-      throw InputError(
-          fmt::format("{}:{}: unexpected character {}", source, line,
-                      printable ? fmt::format("'{}'", c) : fmt::format("\\x{:02x}", static_cast<unsigned char>(c))));
-    }
-  }
-  out.push_back({Token::kEnd, "", line});
-  return out;
+// the kind of `names` (kRrbJointKinds, ...) called `name`, if any
+template <class Kind, std::size_t N>
+std::optional<Kind> KindNamed(const std::array<std::string_view, N>& names, std::string_view name) {
+  const auto it = std::find(names.begin(), names.end(), name);
+  if (it == names.end()) return std::nullopt;
+  return static_cast<Kind>(it - names.begin());
 }
+
+// SIGEL 1.3's robot files: C and shell comments, and the statement punctuation
+constexpr Lexicon kRrb{.punctuation = "{}(),;=", .c_comments = true};
 
 class Parser {
  public:
@@ -253,10 +210,10 @@ class Parser {
   void Joint(int line) {
     RrbJoint j;
     j.line = line;
-    j.kind = Name("rotational, translational or cylindrical");
-    if (j.kind != "rotational" && j.kind != "translational" && j.kind != "cylindrical") {
-      Fail(line, fmt::format("joint {}: unknown kind (rotational, translational, cylindrical)", j.kind));
-    }
+    const std::string kind = Name("rotational, translational or cylindrical");
+    const auto known = KindNamed<RrbJointKind>(kRrbJointKinds, kind);
+    if (!known) Fail(line, fmt::format("joint {}: unknown kind ({})", kind, fmt::join(kRrbJointKinds, ", ")));
+    j.kind = *known;
     j.name = Name("the joint's name");
     Expect("{");
     while (!Accept("}")) {
@@ -282,7 +239,7 @@ class Parser {
       Expect(";");
     }
     if (j.a.link.empty()) Fail(line, fmt::format("joint {}: no \"between\"", j.name));
-    if (j.kind == "cylindrical") {
+    if (j.kind == RrbJointKind::kCylindrical) {
       robot_.not_reproduced.push_back(
           fmt::format("{}:{}: joint {}: cylindrical, reproduced as its rotation only", source_, line, j.name));
     }
@@ -297,8 +254,8 @@ class Parser {
     while (!Accept("}")) {
       const int at = Peek().line;
       const std::string key = Name("a drive property");
-      if (key == "force" || key == "relative" || key == "absolute" || key == "simpleservo") {
-        d.kind = key;
+      if (const auto kind = KindNamed<RrbDriveKind>(kRrbDriveKinds, key)) {
+        d.kind = *kind;
         d.joint = Name("a joint's name");
       } else if (key == "minimalforce") {
         d.minimal_force = Number();
@@ -310,9 +267,9 @@ class Parser {
       Expect(";");
     }
     if (d.joint.empty()) Fail(line, fmt::format("drive {}: names no joint (force JOINT;)", d.name));
-    if (d.kind != "force") {
-      robot_.not_reproduced.push_back(
-          fmt::format("{}:{}: drive {}: a {} drive, reproduced as a force drive", source_, line, d.name, d.kind));
+    if (d.kind != RrbDriveKind::kForce) {
+      robot_.not_reproduced.push_back(fmt::format("{}:{}: drive {}: a {} drive, reproduced as a force drive", source_,
+                                                  line, d.name, sim::Name(d.kind)));
     }
     robot_.drives.push_back(d);
   }
@@ -322,19 +279,22 @@ class Parser {
     s.line = line;
     s.name = Name("the sensor's name");
     Expect("{");
+    bool senses = false;
     while (!Accept("}")) {
       const int at = Peek().line;
       const std::string key = Name("joint, pitch, roll or contact");
-      if (key != "joint" && key != "pitch" && key != "roll" && key != "contact") {
-        Fail(at, fmt::format("sensor {}: unknown kind \"{}\"", s.name, key));
+      const auto kind = KindNamed<RrbSensorKind>(kRrbSensorKinds, key);
+      if (!kind) Fail(at, fmt::format("sensor {}: unknown kind \"{}\"", s.name, key));
+      if (senses) {
+        Fail(at,
+             fmt::format("sensor {}: senses {} already; one sensor senses one thing", s.name, sim::Name(s.kind)));
       }
-      if (!s.kind.empty())
-        Fail(at, fmt::format("sensor {}: senses {} already; one sensor senses one thing", s.name, s.kind));
-      s.kind = key;
-      s.target = Name(key == "joint" ? "a joint's name" : "a link's name");
+      senses = true;
+      s.kind = *kind;
+      s.target = Name(s.kind == RrbSensorKind::kJoint ? "a joint's name" : "a link's name");
       Expect(";");
     }
-    if (s.kind.empty()) Fail(line, fmt::format("sensor {}: senses nothing", s.name));
+    if (!senses) Fail(line, fmt::format("sensor {}: senses nothing", s.name));
     robot_.sensors.push_back(s);
   }
 
@@ -391,9 +351,10 @@ class Parser {
       if (!has(robot_.joints, d.joint)) Fail(d.line, fmt::format("drive {}: no joint \"{}\"", d.name, d.joint));
     }
     for (const RrbSensor& s : robot_.sensors) {
-      const bool ok = s.kind == "joint" ? has(robot_.joints, s.target) : has(robot_.links, s.target);
+      const bool joint = s.kind == RrbSensorKind::kJoint;
+      const bool ok = joint ? has(robot_.joints, s.target) : has(robot_.links, s.target);
       if (!ok)
-        Fail(s.line, fmt::format("sensor {}: no {} \"{}\"", s.name, s.kind == "joint" ? "joint" : "link", s.target));
+        Fail(s.line, fmt::format("sensor {}: no {} \"{}\"", s.name, joint ? "joint" : "link", s.target));
     }
   }
 
@@ -406,7 +367,7 @@ class Parser {
 }  // namespace
 
 RrbRobot ParseRrb(std::string_view text, const std::string& source) {
-  return Parser(Tokenize(text, source), source).Run();
+  return Parser(Tokenize(text, source, kRrb), source).Run();
 }
 
 RrbRobot ReadRrb(const std::string& path) { return ParseRrb(ReadTextFile(path, "SIGEL robot"), path); }

@@ -12,63 +12,15 @@
 
 #include "sigel/common/error.h"
 #include "sigel/common/text_file.h"
+#include "src/sim/tokenizer.h"
 
 namespace sigel::sim {
 
 namespace {
 
-enum class Kind { kWord, kNumber, kString, kOpenBrace, kCloseBrace, kOpenBracket, kCloseBracket, kEnd };
-
-struct Token {
-  Kind kind = Kind::kEnd;
-  std::string text;
-  int line = 0;
-};
-
-std::vector<Token> Tokenize(std::string_view text, const std::string& source) {
-  std::vector<Token> out;
-  int line = 1;
-  for (std::size_t i = 0; i < text.size();) {
-    const char c = text[i];
-    if (c == '\n') {
-      ++line;
-      ++i;
-    } else if (std::isspace(static_cast<unsigned char>(c)) != 0 || c == ',') {
-      ++i;
-    } else if (c == '#') {
-      while (i < text.size() && text[i] != '\n') ++i;
-    } else if (c == '{' || c == '}' || c == '[' || c == ']') {
-      const Kind k = c == '{'   ? Kind::kOpenBrace
-                     : c == '}' ? Kind::kCloseBrace
-                     : c == '[' ? Kind::kOpenBracket
-                                : Kind::kCloseBracket;
-      out.push_back({k, std::string(1, c), line});
-      ++i;
-    } else if (c == '"') {
-      const int start = line;
-      std::string s;
-      for (++i; i < text.size() && text[i] != '"'; ++i) {
-        if (text[i] == '\\' && i + 1 < text.size()) ++i;
-        if (text[i] == '\n') ++line;
-        s += text[i];
-      }
-      if (i >= text.size()) throw InputError(fmt::format("{}:{}: a string is not closed", source, start));
-      ++i;
-      out.push_back({Kind::kString, s, start});
-    } else {
-      std::size_t j = i;
-      while (j < text.size() && std::isspace(static_cast<unsigned char>(text[j])) == 0 && text[j] != ',' &&
-             text[j] != '{' && text[j] != '}' && text[j] != '[' && text[j] != ']' && text[j] != '#' && text[j] != '"')
-        ++j;
-      const std::string word(text.substr(i, j - i));
-      const bool number = std::isdigit(static_cast<unsigned char>(c)) != 0 || c == '-' || c == '+' || c == '.';
-      out.push_back({number ? Kind::kNumber : Kind::kWord, word, line});
-      i = j;
-    }
-  }
-  out.push_back({Kind::kEnd, "", line});
-  return out;
-}
+// VRML 97's lexical rules as far as SIGEL 1.3's meshes use them: commas are white space, and a
+// word is anything between delimiters (numbers such as 1e-3 or -.5 included)
+constexpr Lexicon kVrml{.punctuation = "{}[]", .separators = ",", .string_escapes = true, .free_words = true};
 
 // an affine map: x -> m x + t
 struct Affine {
@@ -114,7 +66,7 @@ class Parser {
   Parser(std::vector<Token> tokens, std::string source) : tokens_(std::move(tokens)), source_(std::move(source)) {}
 
   TriangleMesh Run() {
-    while (Peek().kind != Kind::kEnd) Node(Affine{}, 0);
+    while (Peek().kind != Token::kEnd) Node(Affine{}, 0);
     return std::move(mesh_);
   }
 
@@ -128,13 +80,13 @@ class Parser {
   [[noreturn]] void Fail(const Token& at, const std::string& what) const {
     throw InputError(fmt::format("{}:{}: {}", source_, at.line, what));
   }
-  void Expect(Kind k, const char* what) {
-    if (Peek().kind != k) Fail(Peek(), fmt::format("expected {}, found \"{}\"", what, Peek().text));
+  void Expect(char punct) {
+    if (!Peek().Is(punct)) Fail(Peek(), fmt::format("expected {}, found \"{}\"", punct, Peek().text));
     Take();
   }
   double Number() {
     const Token& t = Peek();
-    if (t.kind != Kind::kNumber) Fail(t, fmt::format("expected a number, found \"{}\"", t.text));
+    if (t.kind != Token::kNumber) Fail(t, fmt::format("expected a number, found \"{}\"", t.text));
     Take();
     try {
       std::size_t used = 0;
@@ -150,31 +102,31 @@ class Parser {
     int depth = 0;
     do {
       const Token& t = Take();
-      if (t.kind == Kind::kEnd) Fail(t, "the file ends inside a node or a list");
-      if (t.kind == Kind::kOpenBrace || t.kind == Kind::kOpenBracket) ++depth;
-      if (t.kind == Kind::kCloseBrace || t.kind == Kind::kCloseBracket) --depth;
+      if (t.kind == Token::kEnd) Fail(t, "the file ends inside a node or a list");
+      if (t.Is('{') || t.Is('[')) ++depth;
+      if (t.Is('}') || t.Is(']')) --depth;
     } while (depth > 0);
   }
   // a field's value that sigel does not use
   void SkipValue() {
     const Token& t = Peek();
-    if (t.kind == Kind::kOpenBracket) return SkipBalanced();
-    if (t.kind == Kind::kWord && (t.text == "DEF" || t.text == "USE")) {
+    if (t.Is('[')) return SkipBalanced();
+    if (t.kind == Token::kWord && (t.text == "DEF" || t.text == "USE")) {
       Take();
       Take();
       if (t.text == "DEF") SkipValue();
       return;
     }
-    if (t.kind == Kind::kWord && Peek(1).kind == Kind::kOpenBrace) {
+    if (t.kind == Token::kWord && Peek(1).Is('{')) {
       Take();
       return SkipBalanced();
     }
-    if (t.kind == Kind::kWord || t.kind == Kind::kString) {
+    if (t.kind == Token::kWord || t.kind == Token::kString) {
       Take();
       return;
     }
-    if (t.kind != Kind::kNumber) Fail(t, fmt::format("unexpected \"{}\"", t.text));
-    while (Peek().kind == Kind::kNumber) Take();
+    if (t.kind != Token::kNumber) Fail(t, fmt::format("unexpected \"{}\"", t.text));
+    while (Peek().kind == Token::kNumber) Take();
   }
 
   void Node(const Affine& xf, int depth) {
@@ -182,7 +134,7 @@ class Parser {
     // USE repeats a node: a few lines can expand to an exponential number of them
     if (++nodes_ > kMaxVrmlNodes) Fail(Peek(), fmt::format("expands to more than {} nodes (USE)", kMaxVrmlNodes));
     const Token& first = Peek();
-    if (first.kind != Kind::kWord) Fail(first, fmt::format("expected a node, found \"{}\"", first.text));
+    if (first.kind != Token::kWord) Fail(first, fmt::format("expected a node, found \"{}\"", first.text));
     if (first.text == "USE") {
       Take();
       const Token& name = Take();
@@ -201,7 +153,7 @@ class Parser {
       return Node(xf, depth);
     }
     const std::string type = Take().text;
-    if (Peek().kind != Kind::kOpenBrace) Fail(Peek(), fmt::format("expected {{ after {}", type));
+    if (!Peek().Is('{')) Fail(Peek(), fmt::format("expected {{ after {}", type));
     if (type == "Transform" || type == "Group") return Grouping(type == "Transform", xf, depth);
     if (type == "Shape") return Shape(xf, depth);
     if (type == "IndexedFaceSet") return FaceSet(xf);
@@ -209,14 +161,14 @@ class Parser {
   }
 
   void Grouping(bool transform, const Affine& outer, int depth) {
-    Expect(Kind::kOpenBrace, "{");
+    Expect('{');
     double translation[3] = {0, 0, 0}, scale[3] = {1, 1, 1}, center[3] = {0, 0, 0};
     double rotation[4] = {0, 0, 1, 0};
     std::size_t children = 0;
     bool have_children = false;
-    while (Peek().kind != Kind::kCloseBrace) {
+    while (!Peek().Is('}')) {
       const Token& field = Take();
-      if (field.kind == Kind::kEnd) Fail(field, "the file ends inside a node");
+      if (field.kind == Token::kEnd) Fail(field, "the file ends inside a node");
       if (transform && field.text == "translation") {
         for (double& v : translation) v = Number();
       } else if (transform && field.text == "scale") {
@@ -251,10 +203,10 @@ class Parser {
     const Affine xf = outer.Then(local);
     if (have_children) {
       pos_ = children;
-      if (Peek().kind == Kind::kOpenBracket) {
+      if (Peek().Is('[')) {
         Take();
-        while (Peek().kind != Kind::kCloseBracket) {
-          if (Peek().kind == Kind::kEnd) Fail(Peek(), "the file ends inside a list of children");
+        while (!Peek().Is(']')) {
+          if (Peek().kind == Token::kEnd) Fail(Peek(), "the file ends inside a list of children");
           Node(xf, depth + 1);
         }
       } else {
@@ -262,14 +214,14 @@ class Parser {
       }
       pos_ = end;
     }
-    Expect(Kind::kCloseBrace, "}");
+    Expect('}');
   }
 
   void Shape(const Affine& xf, int depth) {
-    Expect(Kind::kOpenBrace, "{");
-    while (Peek().kind != Kind::kCloseBrace) {
+    Expect('{');
+    while (!Peek().Is('}')) {
       const Token& field = Take();
-      if (field.kind == Kind::kEnd) Fail(field, "the file ends inside a Shape");
+      if (field.kind == Token::kEnd) Fail(field, "the file ends inside a Shape");
       if (field.text == "geometry") {
         Node(xf, depth + 1);
       } else {
@@ -281,13 +233,13 @@ class Parser {
 
   void FaceSet(const Affine& xf) {
     const int line = Peek().line;
-    Expect(Kind::kOpenBrace, "{");
+    Expect('{');
     std::vector<std::array<double, 3>> points;
     std::vector<long> index;
     std::vector<int> index_lines;
-    while (Peek().kind != Kind::kCloseBrace) {
+    while (!Peek().Is('}')) {
       const Token& field = Take();
-      if (field.kind == Kind::kEnd) Fail(field, "the file ends inside an IndexedFaceSet");
+      if (field.kind == Token::kEnd) Fail(field, "the file ends inside an IndexedFaceSet");
       if (field.text == "coord") {
         if (Peek().text == "DEF") {
           Take();
@@ -295,16 +247,16 @@ class Parser {
         }
         if (Peek().text != "Coordinate") Fail(Peek(), "coord: expected a Coordinate node");
         Take();
-        Expect(Kind::kOpenBrace, "{");
-        while (Peek().kind != Kind::kCloseBrace) {
+        Expect('{');
+        while (!Peek().Is('}')) {
           const Token& f = Take();
-          if (f.kind == Kind::kEnd) Fail(f, "the file ends inside a Coordinate");
+          if (f.kind == Token::kEnd) Fail(f, "the file ends inside a Coordinate");
           if (f.text != "point") {
             SkipValue();
             continue;
           }
-          Expect(Kind::kOpenBracket, "[");
-          while (Peek().kind != Kind::kCloseBracket) {
+          Expect('[');
+          while (!Peek().Is(']')) {
             std::array<double, 3> p{};
             for (double& v : p) v = Number();
             points.push_back(xf.Apply(p));
@@ -313,8 +265,8 @@ class Parser {
         }
         Take();
       } else if (field.text == "coordIndex") {
-        Expect(Kind::kOpenBracket, "[");
-        while (Peek().kind != Kind::kCloseBracket) {
+        Expect('[');
+        while (!Peek().Is(']')) {
           index_lines.push_back(Peek().line);
           const double v = Number();
           if (v != std::floor(v) || std::abs(v) > 1e9) Fail(tokens_[pos_ - 1], "coordIndex: not an index");
@@ -363,7 +315,7 @@ TriangleMesh ParseVrmlMesh(std::string_view text, const std::string& source) {
   if (text.substr(0, 10) != "#VRML V2.0") {
     throw InputError(fmt::format("{}:1: not a VRML 2.0 file (it must begin with \"#VRML V2.0\")", source));
   }
-  TriangleMesh mesh = Parser(Tokenize(text, source), source).Run();
+  TriangleMesh mesh = Parser(Tokenize(text, source, kVrml), source).Run();
   if (mesh.triangles.empty()) throw InputError(fmt::format("{}: holds no IndexedFaceSet with a polygon", source));
   return mesh;
 }

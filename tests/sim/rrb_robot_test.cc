@@ -65,7 +65,7 @@ TEST(RrbRobot, ReadsEveryEntityInDeclarationOrder) {
   EXPECT_EQ(r.links[1].points[2].first, "h");
   EXPECT_EQ(r.links[1].points[2].second, (std::array<double, 3>{1.0, 0.0, -0.25}));
   ASSERT_EQ(r.joints.size(), 1u);
-  EXPECT_EQ(r.joints[0].kind, "rotational");
+  EXPECT_EQ(r.joints[0].kind, RrbJointKind::kRotational);
   EXPECT_EQ(r.joints[0].a.link, "base");
   EXPECT_EQ(r.joints[0].b.hand, "h");
   EXPECT_EQ(r.joints[0].minimal, -85.0);
@@ -74,7 +74,7 @@ TEST(RrbRobot, ReadsEveryEntityInDeclarationOrder) {
   EXPECT_EQ(r.drives[0].joint, "hinge");
   EXPECT_EQ(r.drives[0].maximal_force, 800.0);
   ASSERT_EQ(r.sensors.size(), 2u);
-  EXPECT_EQ(r.sensors[1].kind, "contact");
+  EXPECT_EQ(r.sensors[1].kind, RrbSensorKind::kContact);
   EXPECT_EQ(r.sensors[1].target, "arm");
   // friction and scaleall have no equivalent: listed with their lines
   ASSERT_EQ(r.not_reproduced.size(), 2u);

@@ -5,12 +5,25 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
 
 namespace sigel::sim {
+
+// the kinds of joint, drive and sensor, each with the names the file gives them in enumerator order
+enum class RrbJointKind { kRotational, kTranslational, kCylindrical };
+inline constexpr std::array<std::string_view, 3> kRrbJointKinds{"rotational", "translational", "cylindrical"};
+enum class RrbDriveKind { kForce, kRelative, kAbsolute, kSimpleServo };
+inline constexpr std::array<std::string_view, 4> kRrbDriveKinds{"force", "relative", "absolute", "simpleservo"};
+enum class RrbSensorKind { kJoint, kPitch, kRoll, kContact };
+inline constexpr std::array<std::string_view, 4> kRrbSensorKinds{"joint", "pitch", "roll", "contact"};
+
+inline std::string_view Name(RrbJointKind k) { return kRrbJointKinds[static_cast<std::size_t>(k)]; }
+inline std::string_view Name(RrbDriveKind k) { return kRrbDriveKinds[static_cast<std::size_t>(k)]; }
+inline std::string_view Name(RrbSensorKind k) { return kRrbSensorKinds[static_cast<std::size_t>(k)]; }
 
 struct RrbMaterial {
   std::string name;
@@ -35,7 +48,7 @@ struct RrbSide {
 
 struct RrbJoint {
   std::string name;
-  std::string kind;  // rotational | translational | cylindrical
+  RrbJointKind kind = RrbJointKind::kRotational;
   RrbSide a, b;
   double minimal = 0.0, maximal = 0.0, init = 0.0;  // degrees (lengths for translational)
   int line = 0;
@@ -43,7 +56,7 @@ struct RrbJoint {
 
 struct RrbDrive {
   std::string name;
-  std::string kind;  // force | relative | absolute | simpleservo
+  RrbDriveKind kind = RrbDriveKind::kForce;
   std::string joint;
   double minimal_force = 0.0, maximal_force = 0.0;
   int line = 0;
@@ -51,8 +64,8 @@ struct RrbDrive {
 
 struct RrbSensor {
   std::string name;
-  std::string kind;  // joint | pitch | roll | contact
-  std::string target;
+  RrbSensorKind kind = RrbSensorKind::kJoint;
+  std::string target;  // a joint's name for kJoint, else a link's
   int line = 0;
 };
 

@@ -64,30 +64,38 @@ target_include_directories(sigel_vm PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_include_directories(sigel_vm PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(sigel_vm PUBLIC sigel_common PRIVATE sigel_options fmt::fmt)
 
-# --- sim: robots, MuJoCo episodes, fitness ---------------------------------
+# --- sigel13: SIGEL 1.3's robots (.rrb, VRML meshes) read and assembled as MJCF ------
+add_library(sigel_sigel13
+  src/sigel13/tokenizer.cc
+  src/sigel13/vrml_mesh.cc
+  src/sigel13/rrb_robot.cc
+  src/sigel13/rrb_mjcf.cc)
+target_include_directories(sigel_sigel13 PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_include_directories(sigel_sigel13 PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(sigel_sigel13 PUBLIC sigel_common PRIVATE sigel_options fmt::fmt tinyxml2::tinyxml2 mujoco::mujoco)
+
+# --- sim: robots, MuJoCo episodes, fitness; model/ prepares any MJCF/URDF/.rrb model (private)
 add_library(sigel_sim
   src/sim/mujoco_errors.cc
-  src/sim/model_check.cc
-  src/sim/model_preparation.cc
+  src/model/model_check.cc
+  src/model/model_preparation.cc
   src/sim/robot.cc
   src/sim/fitness.cc
   src/sim/episode.cc
   src/sim/trajectory.cc
-  src/sim/gait.cc
-  src/sim/vrml_mesh.cc
-  src/sim/rrb_robot.cc
-  src/sim/tokenizer.cc
-  src/sim/rrb_mjcf.cc)
+  src/sim/orientation.cc
+  src/sim/gait.cc)
 target_include_directories(sigel_sim PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_include_directories(sigel_sim PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(sigel_sim PUBLIC sigel_vm mujoco::mujoco PRIVATE sigel_options fmt::fmt tinyxml2::tinyxml2
-                                                             nlohmann_json::nlohmann_json)
+target_link_libraries(sigel_sim PUBLIC sigel_vm sigel_sigel13 mujoco::mujoco PRIVATE sigel_options fmt::fmt
+                                                                           tinyxml2::tinyxml2 nlohmann_json::nlohmann_json)
 target_compile_definitions(sigel_sim PRIVATE SIGEL_SOURCE_ROBOTS_DIR="${PROJECT_SOURCE_DIR}/robots")
 
 # --- render: MuJoCo's renderer off screen (EGL), video through ffmpeg --------------
 add_library(sigel_render
   src/render/offscreen_context.cc
   src/render/camera_path.cc
+  src/render/drawn_geoms.cc
   src/render/frame_renderer.cc
   src/render/video_writer.cc
   src/render/video_renderer.cc)

@@ -14,16 +14,16 @@ add_executable(sigel_tests
   vm/machine_fuzz_test.cc
   vm/compat_test.cc
   sim/robot_test.cc
-  sim/model_check_test.cc
+  model/model_check_test.cc
   sim/episode_test.cc
   sim/fitness_test.cc
   sim/shared_models_test.cc
   sim/mujoco_errors_test.cc
   sim/physics_stress_test.cc
-  sim/vrml_mesh_test.cc
-  sim/rrb_robot_test.cc
-  sim/tokenizer_test.cc
-  sim/rrb_mjcf_test.cc
+  sigel13/vrml_mesh_test.cc
+  sigel13/rrb_robot_test.cc
+  sigel13/tokenizer_test.cc
+  sigel13/rrb_mjcf_test.cc
   sim/gait_test.cc
   config/experiment_test.cc
   config/experiment_keys_test.cc
@@ -73,12 +73,13 @@ gtest_discover_tests(sigel_alloc_tests DISCOVERY_TIMEOUT 60)
 # the renderer: MuJoCo off screen through EGL (llvmpipe), video through ffmpeg
 add_executable(sigel_render_tests
   render/camera_path_test.cc
+  render/drawn_geoms_test.cc
   render/frame_renderer_test.cc
   render/video_writer_test.cc
   render/video_renderer_test.cc)
 target_include_directories(sigel_render_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(sigel_render_tests PRIVATE sigel_render sigel_sim sigel_options fmt::fmt GTest::gtest GTest::gtest_main)
-target_compile_definitions(sigel_render_tests PRIVATE SIGEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(sigel_render_tests PRIVATE SIGEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SIGEL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(sigel_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 add_test(NAME sigel_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/sigel_cli_test.sh $<TARGET_FILE:sigel>

@@ -30,7 +30,7 @@
 #include "sigel/sim/fitness.h"
 #include "sigel/sim/gait.h"
 #include "sigel/sim/robot.h"
-#include "sigel/sim/rrb_mjcf.h"
+#include "sigel/sigel13/rrb_mjcf.h"
 #include "sigel/sim/trajectory.h"
 #include "sigel/vm/decoded_program.h"
 #include "sigel/vm/program_text.h"
@@ -185,9 +185,9 @@ struct ConvertOptions {
 };
 
 void Convert(const ConvertOptions& o) {
-  if (!sim::IsRrbPath(o.rrb)) throw InputError(fmt::format("{}: sigel convert reads SIGEL 1.3 robots (.rrb)", o.rrb));
+  if (!sigel13::IsRrbPath(o.rrb)) throw InputError(fmt::format("{}: sigel convert reads SIGEL 1.3 robots (.rrb)", o.rrb));
   CheckInputFile(o.rrb, "SIGEL robot");
-  const sim::RrbMjcf converted = sim::ReadRrbAsMjcf(o.rrb);
+  const sigel13::RrbMjcf converted = sigel13::ReadRrbAsMjcf(o.rrb);
   // never over the robot itself or one of its meshes
   std::error_code ec;
   const std::filesystem::path out = std::filesystem::weakly_canonical(o.out, ec);

@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "sigel/common/error.h"
+#include "sigel/render/drawn_geoms.h"
 #include "sigel/render/offscreen_context.h"
 #include "sigel/sim/mujoco_errors.h"
 
@@ -73,9 +74,9 @@ FrameRenderer::FrameRenderer(const sim::Robot& robot, int width, int height)
     r.model->vis.global.offwidth = width;
     r.model->vis.global.offheight = height;
     // a body without visual geoms is drawn by its collision shapes: moved into a group MuJoCo shows
-    const std::vector<char> drawn = sim::DrawnGeoms(*r.model);
+    const std::vector<char> drawn = DrawnGeoms(*r.model);
     for (std::size_t g = 0; g < drawn.size(); ++g) {
-      if (drawn[g] != 0 && r.model->geom_group[g] >= sim::kShownGeomGroups) r.model->geom_group[g] = 0;
+      if (drawn[g] != 0 && r.model->geom_group[g] >= kShownGeomGroups) r.model->geom_group[g] = 0;
     }
     r.data = mj_makeData(r.model);
   };

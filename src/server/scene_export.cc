@@ -8,6 +8,8 @@
 
 #include <fmt/format.h>
 
+#include "sigel/render/drawn_geoms.h"
+
 namespace sigel::server {
 
 namespace {
@@ -53,7 +55,7 @@ nlohmann::json SceneGeometry(const sim::Robot& robot) {
         {{"name", name != nullptr ? std::string(name) : fmt::format("body{}", b)}, {"parent", m.body_parentid[b] - 1}});
   }
   nlohmann::json geoms = nlohmann::json::array();
-  const std::vector<char> drawn = sim::DrawnGeoms(m);
+  const std::vector<char> drawn = render::DrawnGeoms(m);
   for (int g = 0; g < m.ngeom; ++g) {
     const char* type = GeomTypeName(m.geom_type[g]);
     if (type == nullptr || drawn[static_cast<std::size_t>(g)] == 0) continue;

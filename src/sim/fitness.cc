@@ -12,7 +12,7 @@
 #include <fmt/format.h>
 
 #include "sigel/common/error.h"
-#include "src/sim/model_preparation.h"
+#include "src/model/model_preparation.h"
 
 namespace sigel::sim {
 
@@ -71,14 +71,14 @@ bool FitnessMeter::Observe(const mjModel& m, const mjData& d) {
     double sum = 0.0;
     int n = 0;
     for (int j = 0; j < m.njnt; ++j) {
-      if (!IsHingeOrSlide(m, j)) continue;
+      if (!model::IsHingeOrSlide(m, j)) continue;
       sum += JointLoad(m, d, j);
       ++n;
     }
     if (n > 0) {
       const double mean = sum / n;
       for (int j = 0; j < m.njnt; ++j) {
-        if (IsHingeOrSlide(m, j)) unevenness_sum_ += std::abs(JointLoad(m, d, j) - mean);
+        if (model::IsHingeOrSlide(m, j)) unevenness_sum_ += std::abs(JointLoad(m, d, j) - mean);
       }
     }
   }

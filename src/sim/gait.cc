@@ -11,6 +11,8 @@
 
 #include <fmt/format.h>
 
+#include "sigel/sim/orientation.h"
+
 namespace sigel::sim {
 
 namespace {

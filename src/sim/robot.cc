@@ -22,9 +22,10 @@
 #include "sigel/common/error.h"
 #include "sigel/common/hash.h"
 #include "sigel/common/text_file.h"
+#include "sigel/sigel13/rrb_mjcf.h"
 #include "sigel/sim/mujoco_errors.h"
-#include "sigel/sim/rrb_mjcf.h"
-#include "src/sim/model_preparation.h"
+#include "sigel/sim/orientation.h"
+#include "src/model/model_preparation.h"
 
 namespace sigel::sim {
 
@@ -56,27 +57,6 @@ static_assert(std::is_same_v<mjtNum, double>);
 std::string ObjectName(const mjModel& m, int type, int id, const char* fallback) {
   const char* n = mj_id2name(&m, type, id);
   return n != nullptr && *n != '\0' ? n : fmt::format("{}{}", fallback, id);
-}
-
-std::vector<char> DrawnGeoms(const mjModel& m) {
-  const auto ngeom = static_cast<std::size_t>(m.ngeom);
-  auto body = [&m](std::size_t g) { return static_cast<std::size_t>(m.geom_bodyid[g]); };
-  std::vector<char> shown(static_cast<std::size_t>(m.nbody), 0);
-  for (std::size_t g = 0; g < ngeom; ++g) {
-    if (m.geom_group[g] < kShownGeomGroups) shown[body(g)] = 1;
-  }
-  std::vector<char> drawn(ngeom, 0);
-  for (std::size_t g = 0; g < ngeom; ++g) {
-    drawn[g] = m.geom_group[g] < kShownGeomGroups || (body(g) != 0 && shown[body(g)] == 0) ? 1 : 0;
-  }
-  return drawn;
-}
-
-std::array<double, 2> PitchRoll(const double* q) {
-  const double w = q[0], x = q[1], y = q[2], z = q[3];
-  const double roll = std::atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y));
-  const double pitch = std::asin(std::clamp(2.0 * (w * y - z * x), -1.0, 1.0));
-  return {pitch * 180.0 / std::numbers::pi, roll * 180.0 / std::numbers::pi};
 }
 
 void Robot::ModelDeleter::operator()(mjModel* m) const { mj_deleteModel(m); }
@@ -133,11 +113,11 @@ std::vector<SensorChannel> ListedChannels(const mjModel& m, const std::string& l
     const std::string kind = word.substr(0, colon);
     const std::string name = colon == std::string::npos ? "" : word.substr(colon + 1);
     const auto fail = [&](const std::string& why) {
-      throw InputError(fmt::format("{}: custom text {}: \"{}\": {}", path, kChannelsText, word, why));
+      throw InputError(fmt::format("{}: custom text {}: \"{}\": {}", path, sigel13::kChannelsText, word, why));
     };
     if (kind == "joint") {
       const int j = mj_name2id(&m, mjOBJ_JOINT, name.c_str());
-      if (j < 0 || !IsHingeOrSlide(m, j)) fail("no hinge or slide joint of that name");
+      if (j < 0 || !model::IsHingeOrSlide(m, j)) fail("no hinge or slide joint of that name");
       out.push_back(joint_channel(j));
     } else if (kind == "pitch" || kind == "roll" || kind == "contact") {
       const int b = mj_name2id(&m, mjOBJ_BODY, name.c_str());
@@ -171,7 +151,7 @@ Robot Robot::Load(const RobotDef& def) {
   }
   CheckInputFile(robot.path_, "robot model");
   if (!(timestep > 0.0)) throw InputError("simulation.timestep must be positive");
-  const PreparedModel prepared = PrepareModel(robot.path_, def, timestep);
+  const model::PreparedModel prepared = model::PrepareModel(robot.path_, def, timestep);
   robot.model_.reset(prepared.model);
   mjModel& m = *robot.model_;
   m.opt.timestep = timestep;
@@ -219,11 +199,11 @@ Robot Robot::Load(const RobotDef& def) {
     c.hi = limited ? m.jnt_range[2 * joint + 1] : std::numbers::pi;
     return c;
   };
-  if (const int text = mj_name2id(&m, mjOBJ_TEXT, kChannelsText); text >= 0) {
+  if (const int text = mj_name2id(&m, mjOBJ_TEXT, sigel13::kChannelsText); text >= 0) {
     robot.channels_ = ListedChannels(m, std::string(m.text_data + m.text_adr[text]), robot.path_, joint_channel);
   } else {
     for (const ActuatorInfo& a : robot.actuators_) {
-      if (a.joint >= 0 && IsHingeOrSlide(m, a.joint)) robot.channels_.push_back(joint_channel(a.joint));
+      if (a.joint >= 0 && model::IsHingeOrSlide(m, a.joint)) robot.channels_.push_back(joint_channel(a.joint));
     }
   }
   if (def.sense_orientation) {
@@ -254,7 +234,7 @@ Robot Robot::Load(const RobotDef& def) {
   // the stiff leg: zero range at the start angle, and no drive on those joints
   for (const std::string& joint : def.lock_joints) {
     const int j = mj_name2id(&m, mjOBJ_JOINT, joint.c_str());
-    if (j < 0 || !IsHingeOrSlide(m, j)) {
+    if (j < 0 || !model::IsHingeOrSlide(m, j)) {
       throw InputError(
           fmt::format("{}: robot.lock_joints: \"{}\" is no hinge or slide joint of the model", robot.path_, joint));
     }

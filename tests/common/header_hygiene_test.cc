@@ -22,8 +22,8 @@
 #include "sigel/sim/mujoco_errors.h"
 #include "sigel/sim/robot.h"
 #include "sigel/sim/trajectory.h"
-#include "sigel/sim/rrb_robot.h"
-#include "sigel/sim/vrml_mesh.h"
+#include "sigel/sigel13/rrb_robot.h"
+#include "sigel/sigel13/vrml_mesh.h"
 #include "sigel/store/store.h"
 
 #ifdef mjVERSION_HEADER

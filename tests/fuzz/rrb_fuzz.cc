@@ -4,11 +4,11 @@
 #include <string_view>
 
 #include "sigel/common/error.h"
-#include "sigel/sim/rrb_robot.h"
+#include "sigel/sigel13/rrb_robot.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {
-    sigel::sim::ParseRrb(std::string_view(reinterpret_cast<const char*>(data), size), "fuzz.rrb");
+    sigel::sigel13::ParseRrb(std::string_view(reinterpret_cast<const char*>(data), size), "fuzz.rrb");
   } catch (const sigel::InputError&) {
   }
   return 0;

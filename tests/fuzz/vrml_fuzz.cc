@@ -4,11 +4,11 @@
 #include <string_view>
 
 #include "sigel/common/error.h"
-#include "sigel/sim/vrml_mesh.h"
+#include "sigel/sigel13/vrml_mesh.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {
-    sigel::sim::ParseVrmlMesh(std::string_view(reinterpret_cast<const char*>(data), size), "fuzz.wrl");
+    sigel::sigel13::ParseVrmlMesh(std::string_view(reinterpret_cast<const char*>(data), size), "fuzz.wrl");
   } catch (const sigel::InputError&) {
   }
   return 0;

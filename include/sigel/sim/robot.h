@@ -97,17 +97,6 @@ std::string DescribeSettle(const SettleReport& r);
 // the name of a MuJoCo object (type an mjtObj), or fallback followed by its id where it has none
 std::string ObjectName(const mjModel& m, int type, int id, const char* fallback);
 
-// MuJoCo's default visual options (mjv_defaultOption) draw geom groups 0 .. kShownGeomGroups - 1
-inline constexpr int kShownGeomGroups = 3;
-
-// the geoms a picture draws (1 per geom): those in the shown groups, and every geom of a body
-// (not the world) with none there, so that a model shipped without a body's visual mesh shows
-// that body by its collision shapes instead of leaving a hole
-std::vector<char> DrawnGeoms(const mjModel& m);
-
-// pitch and roll in degrees of a body's orientation quaternion w x y z (z up)
-std::array<double, 2> PitchRoll(const double* quat);
-
 // --- the robot --------------------------------------------------------------
 
 class Robot {

@@ -7,7 +7,7 @@
 #include <string_view>
 #include <vector>
 
-namespace sigel::sim {
+namespace sigel::sigel13 {
 
 struct Token {
   enum Kind { kWord, kNumber, kString, kPunct, kEnd } kind = kEnd;
@@ -32,4 +32,4 @@ struct Lexicon {
 // the tokens of `text`, ended by one kEnd; `source` names the file in errors
 std::vector<Token> Tokenize(std::string_view text, const std::string& source, const Lexicon& lexicon);
 
-}  // namespace sigel::sim
+}  // namespace sigel::sigel13

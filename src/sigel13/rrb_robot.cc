@@ -1,4 +1,4 @@
-#include "sigel/sim/rrb_robot.h"
+#include "sigel/sigel13/rrb_robot.h"
 
 #include <algorithm>
 #include <cctype>
@@ -14,9 +14,9 @@
 
 #include "sigel/common/error.h"
 #include "sigel/common/text_file.h"
-#include "src/sim/tokenizer.h"
+#include "src/sigel13/tokenizer.h"
 
-namespace sigel::sim {
+namespace sigel::sigel13 {
 
 namespace {
 
@@ -269,7 +269,7 @@ class Parser {
     if (d.joint.empty()) Fail(line, fmt::format("drive {}: names no joint (force JOINT;)", d.name));
     if (d.kind != RrbDriveKind::kForce) {
       robot_.not_reproduced.push_back(fmt::format("{}:{}: drive {}: a {} drive, reproduced as a force drive", source_,
-                                                  line, d.name, sim::Name(d.kind)));
+                                                  line, d.name, sigel13::Name(d.kind)));
     }
     robot_.drives.push_back(d);
   }
@@ -287,7 +287,7 @@ class Parser {
       if (!kind) Fail(at, fmt::format("sensor {}: unknown kind \"{}\"", s.name, key));
       if (senses) {
         Fail(at,
-             fmt::format("sensor {}: senses {} already; one sensor senses one thing", s.name, sim::Name(s.kind)));
+             fmt::format("sensor {}: senses {} already; one sensor senses one thing", s.name, sigel13::Name(s.kind)));
       }
       senses = true;
       s.kind = *kind;
@@ -372,4 +372,4 @@ RrbRobot ParseRrb(std::string_view text, const std::string& source) {
 
 RrbRobot ReadRrb(const std::string& path) { return ParseRrb(ReadTextFile(path, "SIGEL robot"), path); }
 
-}  // namespace sigel::sim
+}  // namespace sigel::sigel13

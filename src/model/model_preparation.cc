@@ -1,4 +1,4 @@
-#include "src/sim/model_preparation.h"
+#include "src/model/model_preparation.h"
 
 #include <mujoco/mujoco.h>
 #include <tinyxml2.h>
@@ -29,10 +29,18 @@
 #include "sigel/common/error.h"
 #include "sigel/common/text_file.h"
 #include "sigel/sim/mujoco_errors.h"
-#include "sigel/sim/rrb_mjcf.h"
-#include "src/sim/model_check.h"
+#include "sigel/sigel13/rrb_mjcf.h"
+#include "src/model/model_check.h"
 
-namespace sigel::sim {
+namespace sigel::model {
+
+using sim::AddedActuators;
+using sim::GuardMujoco;
+using sim::LastMujocoError;
+using sim::MujocoError;
+using sim::RobotDef;
+using sigel13::IsRrbPath;
+using sigel13::RrbMjcf;
 
 namespace {
 
@@ -420,7 +428,7 @@ int RobotRoot(const mjModel& m, const std::string& torso, const std::string& pat
 }
 
 PreparedModel PrepareModel(const std::string& path, const RobotDef& def, double timestep) {
-  InstallMujocoHandlers();
+  sim::InstallMujocoHandlers();
   // mj_saveLastXML reads MuJoCo's global copy of the last parsed file
   static std::mutex mutex;
   std::lock_guard<std::mutex> lock(mutex);
@@ -435,7 +443,7 @@ PreparedModel PrepareModel(const std::string& path, const RobotDef& def, double 
   std::optional<UrdfEdit> urdf = !rrb && IsUrdf(path) ? EditUrdf(path) : std::nullopt;
   if (rrb) {
     // SIGEL 1.3's robot, assembled as MJCF with its meshes inline
-    RrbMjcf converted = ReadRrbAsMjcf(path);
+    RrbMjcf converted = sigel13::ReadRrbAsMjcf(path);
     out.not_reproduced = std::move(converted.not_reproduced);
     const std::string staged = StagedName(path, ".sigel.rrb.xml");  // not the name of the later stage
     files.Add(staged, converted.xml, path);
@@ -561,4 +569,4 @@ PreparedModel PrepareModel(const std::string& path, const RobotDef& def, double 
   return out;
 }
 
-}  // namespace sigel::sim
+}  // namespace sigel::model

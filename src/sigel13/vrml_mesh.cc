@@ -1,4 +1,4 @@
-#include "sigel/sim/vrml_mesh.h"
+#include "sigel/sigel13/vrml_mesh.h"
 
 #include <cctype>
 #include <cmath>
@@ -12,9 +12,9 @@
 
 #include "sigel/common/error.h"
 #include "sigel/common/text_file.h"
-#include "src/sim/tokenizer.h"
+#include "src/sigel13/tokenizer.h"
 
-namespace sigel::sim {
+namespace sigel::sigel13 {
 
 namespace {
 
@@ -322,4 +322,4 @@ TriangleMesh ParseVrmlMesh(std::string_view text, const std::string& source) {
 
 TriangleMesh ReadVrmlMesh(const std::string& path) { return ParseVrmlMesh(ReadTextFile(path, "VRML mesh"), path); }
 
-}  // namespace sigel::sim
+}  // namespace sigel::sigel13

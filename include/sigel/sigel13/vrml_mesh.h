@@ -10,7 +10,7 @@
 #include <string_view>
 #include <vector>
 
-namespace sigel::sim {
+namespace sigel::sigel13 {
 
 struct TriangleMesh {
   std::vector<std::array<double, 3>> vertices;
@@ -27,4 +27,4 @@ inline constexpr int kMaxVrmlNesting = 64;
 inline constexpr std::size_t kMaxVrmlNodes = 20'000;
 inline constexpr std::size_t kMaxVrmlVertices = 200'000;
 
-}  // namespace sigel::sim
+}  // namespace sigel::sigel13

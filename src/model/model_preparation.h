@@ -12,7 +12,7 @@
 
 #include "sigel/sim/robot.h"
 
-namespace sigel::sim {
+namespace sigel::model {
 
 struct PreparedModel {
   mjModel* model = nullptr;  // owned by the caller (mj_deleteModel)
@@ -25,7 +25,7 @@ struct PreparedModel {
 
 // uses def.torso, def.add_actuators and def.motor_torque; `timestep` bounds the added servos'
 // stiffness. Throws InputError naming the file and quoting MuJoCo's message.
-PreparedModel PrepareModel(const std::string& path, const RobotDef& def, double timestep);
+PreparedModel PrepareModel(const std::string& path, const sim::RobotDef& def, double timestep);
 
 bool IsHingeOrSlide(const mjModel& m, int joint);
 
@@ -34,4 +34,4 @@ bool IsHingeOrSlide(const mjModel& m, int joint);
 // without actuators). Throws InputError naming `path` when none or several roots qualify.
 int RobotRoot(const mjModel& m, const std::string& torso, const std::string& path);
 
-}  // namespace sigel::sim
+}  // namespace sigel::model

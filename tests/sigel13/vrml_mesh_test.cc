@@ -1,5 +1,5 @@
 // SIGEL 1.3's link meshes (issue 15): IndexedFaceSets of a VRML 2.0 file with their Transforms.
-#include "sigel/sim/vrml_mesh.h"
+#include "sigel/sigel13/vrml_mesh.h"
 
 #include <cmath>
 #include <filesystem>
@@ -10,7 +10,7 @@
 
 #include "sigel/common/error.h"
 
-namespace sigel::sim {
+namespace sigel::sigel13 {
 namespace {
 
 constexpr const char* kSquare = R"(#VRML V2.0 utf8
@@ -123,4 +123,4 @@ TEST(VrmlMesh, ReadsTheShippedWalkerMeshes) {
 }
 
 }  // namespace
-}  // namespace sigel::sim
+}  // namespace sigel::sigel13

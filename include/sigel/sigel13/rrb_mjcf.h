@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "sigel/sim/rrb_robot.h"
+#include "sigel/sigel13/rrb_robot.h"
 
-namespace sigel::sim {
+namespace sigel::sigel13 {
 
 struct RrbMjcf {
   std::string xml;
@@ -33,4 +33,4 @@ RrbMjcf ConvertRrb(const RrbRobot& robot, const std::string& rrb_path);
 // ReadRrb then ConvertRrb
 RrbMjcf ReadRrbAsMjcf(const std::string& rrb_path);
 
-}  // namespace sigel::sim
+}  // namespace sigel::sigel13

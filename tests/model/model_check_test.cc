@@ -1,4 +1,4 @@
-#include "src/sim/model_check.h"
+#include "src/model/model_check.h"
 
 #include <sys/stat.h>
 
@@ -17,6 +17,8 @@
 #include "tests/sim/sim_test_util.h"
 
 namespace sigel::sim {
+
+using model::CheckModelNumbers;
 namespace {
 
 namespace fs = std::filesystem;

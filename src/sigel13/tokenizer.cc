@@ -1,4 +1,4 @@
-#include "src/sim/tokenizer.h"
+#include "src/sigel13/tokenizer.h"
 
 #include <cctype>
 #include <cstddef>
@@ -7,7 +7,7 @@
 
 #include "sigel/common/error.h"
 
-namespace sigel::sim {
+namespace sigel::sigel13 {
 
 namespace {
 
@@ -88,4 +88,4 @@ std::vector<Token> Tokenize(std::string_view text, const std::string& source, co
   return out;
 }
 
-}  // namespace sigel::sim
+}  // namespace sigel::sigel13

@@ -9,7 +9,7 @@
 
 #include <string>
 
-namespace sigel::sim {
+namespace sigel::model {
 
 // Before MuJoCo reads the MJCF or URDF file `path`: every file it would open (includes, meshes,
 // textures, height fields, skins) that exists is a regular file, and no number in any attribute
@@ -24,4 +24,4 @@ void CheckModelSource(const std::string& path);
 // constraints, qpos0, keyframes). InputError `robot.xml: body "leg": mass is inf`.
 void CheckModelNumbers(const mjModel& m, const std::string& path);
 
-}  // namespace sigel::sim
+}  // namespace sigel::model

@@ -4,7 +4,7 @@
 // SIGEL's drive and sensor numbering, the free torso lifted onto the floor, no link-link
 // collision, the errors naming the file and line, what is listed as not reproduced, and SIGEL's
 // own robots standing.
-#include "sigel/sim/rrb_mjcf.h"
+#include "sigel/sigel13/rrb_mjcf.h"
 
 #include <mujoco/mujoco.h>
 
@@ -26,10 +26,18 @@
 
 #include "sigel/common/error.h"
 #include "sigel/sim/robot.h"
-#include "sigel/sim/rrb_robot.h"
+#include "sigel/sigel13/rrb_robot.h"
 #include "tests/sim/sim_test_util.h"
 
 namespace sigel::sim {
+
+using sigel13::ReadRrb;
+using sigel13::ReadRrbAsMjcf;
+using sigel13::RrbJoint;
+using sigel13::RrbLink;
+using sigel13::RrbMjcf;
+using sigel13::RrbRobot;
+using sigel13::RrbSide;
 namespace {
 
 using testing::DataPtr;

@@ -1,4 +1,4 @@
-#include "src/sim/model_check.h"
+#include "src/model/model_check.h"
 
 #include <mujoco/mujoco.h>
 #include <tinyxml2.h>
@@ -20,7 +20,7 @@
 #include "sigel/common/error.h"
 #include "sigel/common/text_file.h"
 
-namespace sigel::sim {
+namespace sigel::model {
 
 namespace fs = std::filesystem;
 
@@ -316,4 +316,4 @@ void CheckModelNumbers(const mjModel& m, const std::string& path) {
   c.Values(mjOBJ_KEY, m.nkey, m.key_mquat, 4 * m.nmocap, "mquat");
 }
 
-}  // namespace sigel::sim
+}  // namespace sigel::model

@@ -1,6 +1,6 @@
 // SIGEL 1.3's .rrb robots (issue 15) read as data, in declaration order, with what has no
 // equivalent listed rather than dropped.
-#include "sigel/sim/rrb_robot.h"
+#include "sigel/sigel13/rrb_robot.h"
 
 #include <algorithm>
 #include <filesystem>
@@ -10,7 +10,7 @@
 
 #include "sigel/common/error.h"
 
-namespace sigel::sim {
+namespace sigel::sigel13 {
 namespace {
 
 constexpr const char* kTwoLinks = R"(material metal {
@@ -142,4 +142,4 @@ TEST(RrbRobot, ReadsTheShippedRobots) {
 }
 
 }  // namespace
-}  // namespace sigel::sim
+}  // namespace sigel::sigel13

@@ -1,4 +1,4 @@
-#include "sigel/sim/rrb_mjcf.h"
+#include "sigel/sigel13/rrb_mjcf.h"
 
 #include <mujoco/mujoco.h>
 
@@ -17,9 +17,9 @@
 #include <tinyxml2.h>
 
 #include "sigel/common/error.h"
-#include "sigel/sim/vrml_mesh.h"
+#include "sigel/sigel13/vrml_mesh.h"
 
-namespace sigel::sim {
+namespace sigel::sigel13 {
 
 namespace {
 
@@ -399,12 +399,12 @@ class Assembler {
   void WriteChannels(tinyxml2::XMLElement* root) {
     std::string channels;
     for (const RrbSensor& s : robot_.sensors) {
-      channels += fmt::format("{}{}:{}", channels.empty() ? "" : " ", sim::Name(s.kind), s.target);
+      channels += fmt::format("{}{}:{}", channels.empty() ? "" : " ", sigel13::Name(s.kind), s.target);
       if (s.kind == RrbSensorKind::kPitch || s.kind == RrbSensorKind::kRoll) {
         notes_.push_back(
             fmt::format("{}:{}: sensor {}: {} by sigel's formula (SIGEL reads acos or asin of one "
                         "entry of the orientation matrix, its pitch only in the upper half)",
-                        path_, s.line, s.name, sim::Name(s.kind)));
+                        path_, s.line, s.name, sigel13::Name(s.kind)));
       }
     }
     if (channels.empty()) channels = "none";
@@ -441,4 +441,4 @@ RrbMjcf ConvertRrb(const RrbRobot& robot, const std::string& rrb_path) { return 
 
 RrbMjcf ReadRrbAsMjcf(const std::string& rrb_path) { return ConvertRrb(ReadRrb(rrb_path), rrb_path); }
 
-}  // namespace sigel::sim
+}  // namespace sigel::sigel13

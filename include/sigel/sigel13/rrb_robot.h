@@ -11,7 +11,7 @@
 #include <utility>
 #include <vector>
 
-namespace sigel::sim {
+namespace sigel::sigel13 {
 
 // the kinds of joint, drive and sensor, each with the names the file gives them in enumerator order
 enum class RrbJointKind { kRotational, kTranslational, kCylindrical };
@@ -83,4 +83,4 @@ struct RrbRobot {
 RrbRobot ParseRrb(std::string_view text, const std::string& source);
 RrbRobot ReadRrb(const std::string& path);
 
-}  // namespace sigel::sim
+}  // namespace sigel::sigel13

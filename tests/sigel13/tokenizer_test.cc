@@ -1,4 +1,4 @@
-#include "src/sim/tokenizer.h"
+#include "src/sigel13/tokenizer.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 
 #include "sigel/common/error.h"
 
-namespace sigel::sim {
+namespace sigel::sigel13 {
 namespace {
 
 constexpr Lexicon kCLike{.punctuation = "{}(),;=", .c_comments = true};
@@ -59,4 +59,4 @@ TEST(Tokenizer, ErrorsNameTheFileAndLine) {
 }
 
 }  // namespace
-}  // namespace sigel::sim
+}  // namespace sigel::sigel13

@@ -94,7 +94,7 @@ target_include_directories(sigel_render PUBLIC ${PROJECT_SOURCE_DIR}/include)
 # MuJoCo finds OpenGL's functions through the EGL library loaded into the process
 target_link_libraries(sigel_render PUBLIC sigel_sim PRIVATE sigel_options fmt::fmt OpenGL::EGL)
 
-# --- eval: the evaluator interface and the local threads backend ---------------
+# --- eval: the evaluator interface, its threads and MPI backends, the cache ---------------
 add_library(sigel_eval
   src/eval/evaluator.cc
   src/eval/thread_evaluator.cc
@@ -194,9 +194,6 @@ set_source_files_properties(apps/sigel/serve_command.cc PROPERTIES COMPILE_DEFIN
 # `npm ci` installs web/package-lock.json's packages into the build tree (registry only at build
 # time; nothing at run time); `sigel serve` serves SIGEL_WEB_DIR.
 option(SIGEL_BUILD_WEB "Build the dashboard's front end (needs node and npm)" ON)
-if(NOT DEFINED SIGEL_WEB_DIR)  # the server's section defines it (a cache path)
-  set(SIGEL_WEB_DIR "${CMAKE_BINARY_DIR}/web")
-endif()
 set(SIGEL_WEB_NODE_DIR "${CMAKE_BINARY_DIR}/web-npm")
 if(SIGEL_BUILD_WEB)
   find_program(SIGEL_NODE node REQUIRED)

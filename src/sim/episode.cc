@@ -65,7 +65,7 @@ EpisodeResult Episode::Run(const Robot& robot, const vm::DecodedProgram& program
       const vm::ActuatorCommand& c = commands_[i];
       d.ctrl[c.actuator] = robot.Control(c.actuator, c.value);
       if (robot.actuators()[static_cast<std::size_t>(c.actuator)].kind == ActuatorKind::kForce) {
-        // SIGEL counts a drive's time from the step that issued its command (SIGEL-FACTS §1.7)
+        // SIGEL 1.3 counts a drive's time from the step that issued its command (docs/vm.md#the-sigel-13-profile)
         const vm::Ticks from = program.compat == vm::Compat::kSigel13 ? now : c.time;
         hold_until_[static_cast<std::size_t>(c.actuator)] = from + program.move_duration;
       }

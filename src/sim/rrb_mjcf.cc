@@ -349,7 +349,7 @@ class Assembler {
   }
 
   // the hinge in the child's coordinates. Its angle runs opposite to the .rrb's degrees, as
-  // DynaMechs' does in SIGEL (SIGEL-FACTS §1.6): a positive torque lowers the .rrb angle, and a
+  // DynaMechs' does in SIGEL (docs/sigel13.md#joint-angles): a positive torque lowers the .rrb angle, and a
   // reading of 0 is the joint at its `maximal` angle
   void WriteJoint(tinyxml2::XMLElement* body, std::size_t joint) {
     const RrbJoint& j = robot_.joints[joint];

@@ -30,7 +30,7 @@ std::size_t JumpTarget(std::size_t pc, int k, std::size_t length, Compat compat)
   assert(length > 0);
   const auto n = static_cast<std::int64_t>(length);
   std::int64_t t = (static_cast<std::int64_t>(pc) + 1 + k) % n;
-  // SIGEL reflects a negative target (SIGEL-FACTS §1.4); sigel wraps it around
+  // SIGEL 1.3 reflects a negative target (docs/vm.md#the-sigel-13-profile); sigel wraps it around
   if (t < 0) t = compat == Compat::kSigel13 ? -t : t + n;
   return static_cast<std::size_t>(t);
 }

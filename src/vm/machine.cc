@@ -80,7 +80,7 @@ std::size_t Machine::RunAs(const DecodedProgram& program, Ticks budget, std::spa
   Ticks t = next_start_;
   std::uint64_t executed = 0;
 
-  // SIGEL's time account, in seconds as SIGEL sums them (SIGEL-FACTS §1.5): a budget within the
+  // SIGEL's time account, in seconds as SIGEL sums them (docs/vm.md#the-sigel-13-profile): a budget within the
   // last command's remainder runs nothing; else the remainder is paid, instructions run while
   // budget is left, and only an overdrawn budget sets the next remainder
   double left = kSigel ? TicksToSeconds(budget) : 0.0;

@@ -136,7 +136,7 @@ std::string Upper(std::string_view s) {
   return out;
 }
 
-// SIGEL's line reader (SIG_ProgramLine's readFromFile, SIGEL-FACTS §1.3): the line with its
+// SIGEL's line reader (SIG_ProgramLine's readFromFile; docs/vm.md#the-sigel-13-profile): the line with its
 // white space collapsed; each mnemonic is looked for anywhere in it, in SIGEL's order, and the
 // last one found counts; the operands are the text after the line's first space, split at the
 // comma. A line without a mnemonic is no instruction.

@@ -23,9 +23,10 @@ printf 'name = "kept"\nruns = 1\n[robot]\nmodel = "hopper"\n[simulation]\ndurati
 "$sigel" run "$tmp/kept.toml" --out "$work/store" --quiet >/dev/null
 "$sigel" status "$work/store" --json >"$tmp/store_status.json"
 "$sigel" export "$work/store" --population >"$tmp/store_population.txt"
-# damaged copies of the store (issue 26): one byte flipped in its runs row (a character of the
-# digest; the finished flag, serial type 9 -> 8 before the row's double, text and checksum) and in
-# its meta row model_hash; and a copy whose experiment.toml was edited. Checked unchanged after.
+# damaged copies of the store (docs/bad-inputs.md#damaged-and-edited-stores-long-imports): one byte
+# flipped in its runs row (a character of the digest; the finished flag, serial type 9 -> 8 before
+# the row's double, text and checksum) and in its meta row model_hash; and a copy whose
+# experiment.toml was edited. Checked unchanged after.
 flip() {  # FOLDER OFFSET: flips the lowest bit of the database's byte at OFFSET
   local b
   b=$(od -An -tu1 -j "$2" -N 1 "$work/$1/sigel.db" | tr -d ' ')

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# SIGEL 1.3's robots and programs on the command line (issue 15, docs/sigel13.md): .rrb robots
+# SIGEL 1.3's robots and programs on the command line (docs/sigel13.md): .rrb robots
 # described, converted and evaluated, the sigel-1.3 profile's drive numbering, PROGRAM BEGIN
 # blocks. Reads ../shared/sigel13; exits 77 (skipped) where it is absent.
 # Usage: sigel13_test.sh PATH/TO/sigel SOURCE_DIR

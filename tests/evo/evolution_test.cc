@@ -1,5 +1,6 @@
-// The determinism contract (DESIGN.md §4): the population after every generation, and the next
-// draw of the master stream, are the same for any number of threads and any arrival order.
+// The determinism contract (docs/evolution.md#the-determinism-contract): the population after every
+// generation, and the next draw of the master stream, are the same for any number of threads and
+// any arrival order.
 #include "sigel/evo/evolution.h"
 
 #include <chrono>

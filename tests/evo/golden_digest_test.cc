@@ -1,8 +1,9 @@
-// Pinned golden results (DESIGN.md §7): small fixed evolutions on the quadruped, one per fitness
-// function and one per tournament size, each with the digest of its final population written
-// here as a constant. A change of semantics applied the same way everywhere (ties, selection,
-// variation, fitness, the VM, the physics set-up) passes every determinism test but fails this
-// one. Updating a constant is a decision that the commit message explains.
+// Pinned golden results (docs/development.md#tests-that-guard-the-semantics): small fixed
+// evolutions on the quadruped, one per fitness function and one per tournament size, each with the
+// digest of its final population written here as a constant. A change of semantics applied the
+// same way everywhere (ties, selection, variation, fitness, the VM, the physics set-up) passes every
+// determinism test but fails this one. Updating a constant is a decision that the commit message
+// explains.
 #include <ostream>
 #include <string>
 #include <vector>

@@ -1,7 +1,8 @@
-// Tournament semantics with fixed fitnesses (DESIGN.md §4): which slot receives each child for
-// reproduction, mutation and crossover, ties to the player drawn first, and the best never lost.
-// Fitness is a fixed function of an individual's id, so a plain model of the rules predicts the
-// population after a generation exactly; results arrive in shuffled order.
+// Tournament semantics with fixed fitnesses (docs/evolution.md#tournaments-and-the-dependency-schedule):
+// which slot receives each child for reproduction, mutation and crossover, ties to the player drawn
+// first, and the best never lost. Fitness is a fixed function of an individual's id, so a plain
+// model of the rules predicts the population after a generation exactly; results arrive in
+// shuffled order.
 #include <cstdint>
 #include <map>
 #include <utility>
@@ -79,7 +80,7 @@ EvolutionState Start(const std::vector<double>& fitness, std::uint64_t seed) {
   return state;
 }
 
-// the rules of DESIGN.md §4 applied to the model, plan by plan
+// the rules of docs/evolution.md#tournaments-and-the-dependency-schedule applied to the model, plan by plan
 std::vector<Slot> Predict(std::vector<Slot> slots, const std::vector<TournamentPlan>& plans) {
   auto contest = [&slots](int a, int b) {
     const auto ua = static_cast<std::size_t>(a);

@@ -1,7 +1,7 @@
 // Physics under stress: random programs on robots with extreme settings (huge torques, tiny and
 // large timesteps, every fitness function) end without a crash, a hang or a non-finite result,
-// each with its reason. SIGEL_STRESS_PROGRAMS sets how many (default 1200; issue 13's study
-// runs 100,000: see docs/development.md); the counts per end reason are printed.
+// each with its reason. SIGEL_STRESS_PROGRAMS sets how many (default 1200; the full study runs
+// 100,000: see docs/development.md); the counts per end reason are printed.
 #include <array>
 #include <cmath>
 #include <cstdint>

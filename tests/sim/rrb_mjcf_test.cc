@@ -1,4 +1,4 @@
-// SIGEL 1.3's .rrb robots assembled as MJCF (issue 15): the y-up to z-up frame, each link a body
+// SIGEL 1.3's .rrb robots assembled as MJCF (docs/sigel13.md): the y-up to z-up frame, each link a body
 // with its mesh and the material's density, the links placed so that every joint's axes coincide
 // and its hand directions enclose the initial angle, the hinges' sign, limits and start angle,
 // SIGEL's drive and sensor numbering, the free torso lifted onto the floor, no link-link

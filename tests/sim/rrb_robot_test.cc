@@ -1,4 +1,4 @@
-// SIGEL 1.3's .rrb robots (issue 15) read as data, in declaration order, with what has no
+// SIGEL 1.3's .rrb robots (docs/sigel13.md#the-rrb-format) read as data, in declaration order, with what has no
 // equivalent listed rather than dropped.
 #include "sigel/sim/rrb_robot.h"
 
@@ -115,7 +115,8 @@ TEST(RrbRobot, BadRobotsNameTheLineAndTheName) {
   EXPECT_NE(Error("link a {\x01}").find("x.rrb:1: unexpected character \\x01"), std::string::npos);
 }
 
-// SIGEL 1.3's own robots (../shared/sigel13; skipped where absent): the counts of SIGEL-FACTS §5
+// SIGEL 1.3's own robots (../shared/sigel13; skipped where absent): the counts in
+// docs/sigel13.md#the-shipped-robots
 TEST(RrbRobot, ReadsTheShippedRobots) {
   const std::filesystem::path dir = std::filesystem::path(SIGEL_SOURCE_DIR) / ".." / "shared" / "sigel13" / "robots";
   if (!std::filesystem::exists(dir)) GTEST_SKIP() << "no " << dir << " (SIGEL 1.3's robots)";

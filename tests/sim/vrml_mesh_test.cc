@@ -1,4 +1,4 @@
-// SIGEL 1.3's link meshes (issue 15): IndexedFaceSets of a VRML 2.0 file with their Transforms.
+// SIGEL 1.3's link meshes (docs/sigel13.md): IndexedFaceSets of a VRML 2.0 file with their Transforms.
 #include "sigel/sim/vrml_mesh.h"
 
 #include <cmath>

@@ -1,5 +1,5 @@
-// The sigel-1.3 compatibility profile (issue 15, docs/vm.md): one test per rule where SIGEL 1.3
-// differs from sigel's own semantics, each citing the SIGEL-FACTS.md section it reproduces, and
+// The sigel-1.3 compatibility profile (docs/vm.md#the-sigel-13-profile): one test per rule of its
+// table where SIGEL 1.3 differs from sigel's own semantics, each stating the rule it reproduces, and
 // the same program under both profiles where the difference shows.
 #include <filesystem>
 #include <string>
@@ -40,10 +40,10 @@ std::vector<int> MoveTargets(TestVm& vm, double seconds, Ticks step, int actuato
   return out;
 }
 
-// --- §1.7 / §1.6: which drive and which sensor ---------------------------------------------
+// --- MOVE's actuator, SENSE's channel ----------------------------------------------------
 
 TEST(Sigel13Profile, MoveSelectsDriveRPlusHalfRangeModN) {
-  // §1.7: drive (R[a] + 2^(w-1)) mod n, so that the register's minimum is drive 0
+  // SIGEL 1.3: drive (R[a] + 2^(w-1)) mod n, so that the register's minimum is drive 0
   const std::string text = "LOAD 1,-128\nMOVE 1\nLOAD 1,0\nMOVE 1\nLOAD 1,14\nMOVE 1\nLOAD 1,-3\nMOVE 1\n";
   TestVm sigel(text, Sigel13(WithMoveTime(0.001)));
   EXPECT_EQ(MoveTargets(sigel, 0.008, kMs, 18), (std::vector<int>{0, 128 % 18, 142 % 18, 125 % 18}));
@@ -52,7 +52,7 @@ TEST(Sigel13Profile, MoveSelectsDriveRPlusHalfRangeModN) {
 }
 
 TEST(Sigel13Profile, SenseSelectsSensorRPlusHalfRangeModN) {
-  // §1.6: sensor (R[a] + 2^(w-1)) mod n; sensor 0 reads 0, sensor 1 reads 1 (the top-of-range wrap)
+  // SIGEL 1.3: sensor (R[a] + 2^(w-1)) mod n; sensor 0 reads 0, sensor 1 reads 1 (the top-of-range wrap)
   TestVm sigel("LOAD 1,-127\nSENSE 1\n", Sigel13());
   sigel.Execute(2, {0.0, 0.5, 0.0});
   EXPECT_EQ(sigel.R(0), 0);  // (-127 + 128) mod 3 = 1: s = 0.5 -> trunc(128 - 128) = 0
@@ -61,10 +61,10 @@ TEST(Sigel13Profile, SenseSelectsSensorRPlusHalfRangeModN) {
   EXPECT_EQ(own.R(0), -128);  // -127 mod 3 = 2: s = 0 reads the minimum
 }
 
-// --- §1.6: sensor scaling ------------------------------------------------------------
+// --- a reading's scaling ------------------------------------------------------------
 
 TEST(Sigel13Profile, SensorScalingTruncatesOverTwoToTheWSteps) {
-  // §1.6: R0 <- wrap(int(s * 2^w - 2^(w-1))), truncated toward 0
+  // SIGEL 1.3: R0 <- wrap(int(s * 2^w - 2^(w-1))), truncated toward 0
   EXPECT_EQ(SensorToRegisterSigel13(0.0, 8), -128);
   EXPECT_EQ(SensorToRegisterSigel13(0.25, 8), -64);
   EXPECT_EQ(SensorToRegisterSigel13(0.498, 8), 0);   // -0.512 truncates up to 0
@@ -77,7 +77,7 @@ TEST(Sigel13Profile, SensorScalingTruncatesOverTwoToTheWSteps) {
 }
 
 TEST(Sigel13Profile, TopOfRangeWrapsToTheMinimum) {
-  // §1.6 "top-of-range bug": s = 1 gives 2^(w-1), which wraps to -2^(w-1): a joint at its maximal
+  // SIGEL 1.3's "top-of-range bug": s = 1 gives 2^(w-1), which wraps to -2^(w-1): a joint at its maximal
   // stop reads as at its minimal one; sigel's own scaling reads it as the maximum
   for (int bits = 1; bits <= 16; ++bits) {
     EXPECT_EQ(SensorToRegisterSigel13(1.0, bits), -(1 << (bits - 1))) << bits;
@@ -86,10 +86,10 @@ TEST(Sigel13Profile, TopOfRangeWrapsToTheMinimum) {
   }
 }
 
-// --- §1.4: MOD and JMP -------------------------------------------------------------------
+// --- MOD, JMP and register designators ---------------------------------------------------
 
 TEST(Sigel13Profile, ModOfANegativeExactMultipleGivesTheModulus) {
-  // §1.4: for R[a] < 0 the result is m + (C remainder), so -8 mod 4 = 4 and -128 mod 128 = 128,
+  // SIGEL 1.3: for R[a] < 0 the result is m + (C remainder), so -8 mod 4 = 4 and -128 mod 128 = 128,
   // which wraps to -128 at 8 bits; sigel gives 0 for both
   const std::string text = "LOAD 1,-8\nLOAD 2,4\nMOD 1,2\nLOAD 3,-128\nLOAD 4,-128\nMOD 3,4\nLOAD 5,-7\nMOD 5,2\n";
   TestVm sigel(text, Sigel13());
@@ -105,7 +105,7 @@ TEST(Sigel13Profile, ModOfANegativeExactMultipleGivesTheModulus) {
 }
 
 TEST(Sigel13Profile, JumpReflectsANegativeTarget) {
-  // §1.4: PC <- (PC + 1 + k) rem len with C's signed remainder, negated when negative
+  // SIGEL 1.3: PC <- (PC + 1 + k) rem len with C's signed remainder, negated when negative
   EXPECT_EQ(JumpTarget(0, -5, 10, Compat::kSigel13), 4u);   // -4 -> 4
   EXPECT_EQ(JumpTarget(0, -5, 10, Compat::kNone), 6u);      // -4 -> 6, around the loop
   EXPECT_EQ(JumpTarget(2, -25, 10, Compat::kSigel13), 2u);  // -22 rem 10 = -2 -> 2
@@ -123,7 +123,7 @@ TEST(Sigel13Profile, JumpReflectsANegativeTarget) {
 }
 
 TEST(Sigel13Profile, RegisterDesignatorsAreTakenUnsigned) {
-  // §1.3: operand mod registers with the operand as a 32-bit unsigned number: for 8 registers the
+  // SIGEL 1.3: operand mod registers with the operand as a 32-bit unsigned number: for 8 registers the
   // mathematical residue, for 6 registers (2^32 - 1) mod 6 = 3 where sigel has -1 mod 6 = 5
   EXPECT_EQ(RegisterIndex(-11782, 8, Compat::kSigel13), 2);
   EXPECT_EQ(RegisterIndex(28805, 8, Compat::kSigel13), 5);
@@ -131,10 +131,10 @@ TEST(Sigel13Profile, RegisterDesignatorsAreTakenUnsigned) {
   EXPECT_EQ(RegisterIndex(-1, 6, Compat::kNone), 5);
 }
 
-// --- §1.4: disallowed instructions ---------------------------------------------------------
+// --- disallowed instructions ---------------------------------------------------------
 
 TEST(Sigel13Profile, DisallowedInstructionsAreSkippedAtNoTime) {
-  // §1.4: a line whose mnemonic the language does not allow advances the PC and charges no time;
+  // SIGEL 1.3: a line whose mnemonic the language does not allow advances the PC and charges no time;
   // without the profile such a program is refused
   ControllerDef def = Sigel13();
   def.language = Language::SigelWalking();  // no JMP, no NOP
@@ -149,7 +149,7 @@ TEST(Sigel13Profile, DisallowedInstructionsAreSkippedAtNoTime) {
 }
 
 TEST(Sigel13Profile, AProgramOfOnlyDisallowedLinesIdlesInsteadOfHanging) {
-  // §1.4: in SIGEL such a program never consumes time and hangs the evaluation; sigel runs it as
+  // in SIGEL 1.3 such a program never consumes time and hangs the evaluation; sigel runs it as
   // a program that does nothing
   ControllerDef def = Sigel13();
   def.language = Language::SigelWalking();
@@ -171,10 +171,10 @@ TEST(Sigel13Profile, SkippedLinesDoNotCountForTheEffectiveCode) {
   EXPECT_EQ(AnalyseEffectiveCode(p, all).effective, (std::vector<bool>{false, true, true}));
 }
 
-// --- §1.5: the remainder rule --------------------------------------------------------------
+// --- the time account: the remainder rule -----------------------------------------------
 
 TEST(Sigel13Profile, AnExactlyUsedUpBudgetReusesTheOldRemainder) {
-  // §1.5: the remainder is only rewritten when the budget ends strictly negative. With 1 ms
+  // SIGEL 1.3: the remainder is only rewritten when the budget ends strictly negative. With 1 ms
   // instructions, 2 ms steps and a DELAY of 1 ms (2 ms in all): the DELAY overdraws step 1 by
   // 1 ms; step 2 waits that 1 ms, runs one instruction and ends at exactly 0, so the 1 ms is
   // waited again in step 3, and so on: one instruction per step instead of two
@@ -192,7 +192,7 @@ TEST(Sigel13Profile, AnExactlyUsedUpBudgetReusesTheOldRemainder) {
 }
 
 TEST(Sigel13Profile, ABudgetWithinTheRemainderRunsNothing) {
-  // §1.5: if the budget is at most the pending remainder, it is reduced and nothing executes
+  // SIGEL 1.3: if the budget is at most the pending remainder, it is reduced and nothing executes
   TestVm vm("LOAD 0,100\nMOVE 1\nADD 2,0\n", Sigel13(WithMoveTime(0.01)));
   vm.Run(2 * kMs);  // LOAD, then MOVE overdraws by 10 ms - 1 ms
   const int before = vm.R(2);
@@ -239,7 +239,7 @@ TEST(Sigel13Profile, ProgramBlocksReadOneProgramEach) {
 }
 
 TEST(Sigel13Profile, LinesAreReadAsSigelReadsThem) {
-  // §1.3: SIGEL finds a mnemonic anywhere in the line, case-insensitive, in its own order with the
+  // SIGEL 1.3 finds a mnemonic anywhere in the line, case-insensitive, in its own order with the
   // last found counting (MODADD reads as MOD), takes the operands after the line's first space,
   // and skips a line without a mnemonic
   const std::string text = "PROGRAM BEGIN{\n  move    3\n  ---\n       SUB 28805,  -11782\nMODADD 1,2\n}PROGRAM END;\n";
@@ -309,8 +309,9 @@ TEST(Sigel13Profile, OperandsBeyondInt16KeepTheirMeaning) {
 // --- SIGEL's walker program ---------------------------------------------------------------------
 
 TEST(Sigel13Profile, WalkerProgramSendsItsFirstMovesToSigelsDrives) {
-  // issue 15: on a model of SIGEL 1.3's interpreter the best walker program's first five MOVEs go
-  // to drives 16, 1, 10, 16, 10 (walker: 18 drives and sensors, MOVE 1 s, other commands 1 ms)
+  // on a model of SIGEL 1.3's interpreter built from its source, the best walker program's first
+  // five MOVEs go to drives 16, 1, 10, 16, 10 (walker: 18 drives and sensors, MOVE 1 s, other
+  // commands 1 ms; docs/sigel13.md#programs-and-the-sigel-13-profile)
   const std::filesystem::path file =
       std::filesystem::path(SIGEL_SOURCE_DIR) / ".." / "shared" / "sigel13" / "programs" / "walker_1.txt";
   if (!std::filesystem::exists(file)) GTEST_SKIP() << file << " is absent (../shared)";

@@ -47,7 +47,7 @@ TEST(Machine, LoadWrapsImmediatesAtEveryWidth) {
 }
 
 TEST(Machine, SigelsLoadExample) {
-  // facts §1.3: LOAD -21060,18528 with 8 registers of 8 bits sets R4 to 96
+  // SIGEL's example (docs/vm.md#instructions): LOAD -21060,18528 with 8 registers of 8 bits sets R4 to 96
   TestVm vm("LOAD -21060,18528\n");
   vm.Execute(1);
   EXPECT_EQ(vm.R(4), 96);
@@ -131,7 +131,7 @@ TEST(Machine, CopyMinMax) {
 }
 
 TEST(Machine, OperandsAreRegistersModuloTheCount) {
-  // facts §1.3: SUB 28805,-11782 with 8 registers is SUB 5,2
+  // SIGEL's example (docs/vm.md#instructions): SUB 28805,-11782 with 8 registers is SUB 5,2
   TestVm vm("LOAD 5,10\nLOAD 2,3\nSUB 28805,-11782\n");
   vm.Execute(3);
   EXPECT_EQ(vm.R(5), 7);

@@ -43,7 +43,8 @@ export function link(href, ...children) {
   return h('a', { href }, ...children);
 }
 
-// Runs fn, showing a failure in the page's message bar instead of throwing.
+// Shows a message in the page's message bar (#messages) with a button that dismisses it; a message of
+// a kind other than 'error' also goes by itself after 4 s. Does nothing on a page without the bar.
 export function notify(message, kind = 'error') {
   const bar = document.getElementById('messages');
   if (!bar) return;

@@ -1,4 +1,4 @@
-// An experiment file (TOML, DESIGN.md §5): every parameter of a study, validated once at load.
+// An experiment file (TOML, docs/experiments.md): every parameter of a study, validated once at load.
 // Unknown keys and out-of-range values are errors naming the file, line and key.
 #pragma once
 

@@ -1,4 +1,5 @@
-// Steady-state tournaments (DESIGN.md §4) and how one generation of them is drawn.
+// Steady-state tournaments (docs/evolution.md#tournaments-and-the-dependency-schedule) and how one
+// generation of them is drawn (docs/evolution.md#the-determinism-contract).
 #pragma once
 
 #include <array>

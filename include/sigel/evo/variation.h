@@ -1,4 +1,4 @@
-// The genetic operators (paper §2, SIGEL-FACTS.md §2.6-2.7). Each takes its randomness from the
+// The genetic operators (docs/evolution.md#population-and-operators). Each takes its randomness from the
 // tournament's own stream, so a child depends only on its parents and that stream.
 #pragma once
 

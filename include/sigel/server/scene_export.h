@@ -12,8 +12,9 @@
 namespace sigel::server {
 
 // {bodies: [{name, parent}], geoms: [{body, type, size, pos, quat, rgba, mesh}], meshes: [...]}:
-// the world is left out (its geoms hang from body -1), as are geoms MuJoCo hides by default
-// (group 3 and above) and height fields
+// the world is left out of the bodies (its geoms hang from body -1); the geoms are those a picture
+// draws (sim::DrawnGeoms: groups 0 to 2, and a body's geoms in higher groups where it has none
+// there), less height fields
 nlohmann::json SceneGeometry(const sim::Robot& robot);
 
 // {t, pos, quat} of every frame, and {t, sensors, controls, sensor_names, actuator_names}

@@ -1,4 +1,5 @@
-// Fitness functions (DESIGN.md §3, SIGEL-FACTS.md §3), measured on the torso, z up. Formulas:
+// Fitness functions (docs/simulation.md#fitness-functions; SIGEL's own: docs/sigel13.md#sigels-fitness-functions),
+// measured on the torso, z up. Formulas:
 //   d = horizontal start-to-end distance of the torso, T = the nominal duration
 //   nice_walking  d / T; 0 (and stop) once the torso height leaves start ± height_band
 //   distance      d / T (SIGEL's "Simple"), no height rule

@@ -1,7 +1,7 @@
-// A SIGEL 1.3 robot (.rrb, rrb_robot.h) assembled as MJCF (issue 15, docs/sigel13.md): each link a
+// A SIGEL 1.3 robot (.rrb, rrb_robot.h) assembled as MJCF (docs/sigel13.md#robots-rrb-with-wrl-meshes): each link a
 // body with its .wrl mesh inline and the material's density (MuJoCo integrates mass and inertia
 // from the mesh), bodies placed so that every joint's axes coincide and its hand directions
-// enclose the joint's initial angle, hinge joints with their limits, a motor per drive in drive
+// enclose the joint's initial angle, hinge (or slide) joints with their limits, a motor per drive in drive
 // order and the sensors as SENSE channels in sensor order, so that SIGEL's numbering holds.
 #pragma once
 

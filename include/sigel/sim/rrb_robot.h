@@ -1,4 +1,4 @@
-// SIGEL 1.3's robot description (.rrb, issue 15; grammar in SIGEL-FACTS.md §5) as data: materials,
+// SIGEL 1.3's robot description (.rrb; its statements in docs/sigel13.md#the-rrb-format) as data: materials,
 // links with their meshes and named points, joints between point triples, drives and sensors,
 // each kind in declaration order (the numbering SENSE and MOVE select by). Statements with no
 // equivalent in sigel are listed in `not_reproduced`, never dropped silently.

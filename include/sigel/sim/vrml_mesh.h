@@ -1,4 +1,4 @@
-// The link geometry of SIGEL 1.3's robots (issue 15): the IndexedFaceSet meshes of a VRML 2.0
+// The link geometry of SIGEL 1.3's robots (docs/sigel13.md): the IndexedFaceSet meshes of a VRML 2.0
 // (.wrl) file as one triangle mesh, in the file's coordinates with every Transform applied.
 // Polygons are split into triangle fans. Nodes without geometry (Appearance, Material, ...) are
 // skipped; DEF names are kept and USE repeats the node.

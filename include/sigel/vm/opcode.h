@@ -1,4 +1,4 @@
-// The fifteen instructions of the controller machine (DESIGN.md §2), defined once in one table:
+// The fifteen instructions of the controller machine (docs/vm.md#instructions), defined once in one table:
 // mnemonic, operands, what each reads and writes, whether it acts beyond the registers, and its
 // timing class. The enum, the text parser and printer, the binary form, the decoder, the
 // effective-code analysis, the generator and the experiment file's instruction list all read it;

@@ -1,5 +1,5 @@
 <mujoco model="unsimulable">
-  <!-- an infinite control range: MOVE commands inf (issue 26) -->
+  <!-- an infinite control range: MOVE commands inf (docs/bad-inputs.md#models-and-writes) -->
   <option/>
   <worldbody>
     <geom name="floor" type="plane" size="5 5 0.1"/>

@@ -1,5 +1,5 @@
 <mujoco model="unsimulable">
-  <!-- a force range of nan (issue 26) -->
+  <!-- a force range of nan (docs/bad-inputs.md#models-and-writes) -->
   <option/>
   <worldbody>
     <geom name="floor" type="plane" size="5 5 0.1"/>

@@ -1,5 +1,5 @@
 <mujoco model="unsimulable">
-  <!-- a gear of nan: the motor drives nothing (issue 26) -->
+  <!-- a gear of nan: the motor drives nothing (docs/bad-inputs.md#models-and-writes) -->
   <option/>
   <worldbody>
     <geom name="floor" type="plane" size="5 5 0.1"/>

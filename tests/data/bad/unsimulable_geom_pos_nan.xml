@@ -1,5 +1,5 @@
 <mujoco model="unsimulable">
-  <!-- a geom position of nan (issue 26) -->
+  <!-- a geom position of nan (docs/bad-inputs.md#models-and-writes) -->
   <option/>
   <worldbody>
     <geom name="floor" type="plane" size="5 5 0.1"/>

@@ -1,5 +1,5 @@
 <mujoco model="unsimulable">
-  <!-- gravity nan: every episode ends after a step (issue 26) -->
+  <!-- gravity nan: every episode ends after a step (docs/bad-inputs.md#models-and-writes) -->
   <option gravity="0 0 nan"/>
   <worldbody>
     <geom name="floor" type="plane" size="5 5 0.1"/>

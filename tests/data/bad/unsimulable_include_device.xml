@@ -1,5 +1,5 @@
 <mujoco model="unsimulable">
-  <!-- an include that is a device: MuJoCo would read /dev/zero for ever (issue 26) -->
+  <!-- an include that is a device: MuJoCo would read /dev/zero for ever (docs/bad-inputs.md#models-and-writes) -->
   <option/>
   <worldbody>
     <geom name="floor" type="plane" size="5 5 0.1"/>

@@ -1,5 +1,5 @@
 <mujoco model="unsimulable">
-  <!-- a nan in an included file (issue 26) -->
+  <!-- a nan in an included file (docs/bad-inputs.md#models-and-writes) -->
   <option/>
   <worldbody>
     <geom name="floor" type="plane" size="5 5 0.1"/>

@@ -1,5 +1,5 @@
 <mujoco model="unsimulable">
-  <!-- an infinite mass: the state is nan after a step (issue 26) -->
+  <!-- an infinite mass: the state is nan after a step (docs/bad-inputs.md#models-and-writes) -->
   <option/>
   <worldbody>
     <geom name="floor" type="plane" size="5 5 0.1"/>

@@ -1,5 +1,5 @@
 <mujoco model="unsimulable">
-  <!-- mass nan: MuJoCo 2.2.2 silently takes the density mass (issue 26) -->
+  <!-- mass nan: MuJoCo 2.2.2 silently takes the density mass (docs/bad-inputs.md#models-and-writes) -->
   <option/>
   <worldbody>
     <geom name="floor" type="plane" size="5 5 0.1"/>

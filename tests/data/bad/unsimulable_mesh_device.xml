@@ -1,5 +1,5 @@
 <mujoco model="unsimulable">
-  <!-- a mesh that is a device (issue 26) -->
+  <!-- a mesh that is a device (docs/bad-inputs.md#models-and-writes) -->
   <option/>
   <worldbody>
     <geom name="floor" type="plane" size="5 5 0.1"/>

@@ -1,5 +1,5 @@
 <mujoco model="unsimulable">
-  <!-- a body position of nan: MuJoCo 2.2.2 silently takes it as unset (0 0 0) (issue 26) -->
+  <!-- a body position of nan: MuJoCo 2.2.2 silently takes it as unset (0 0 0) (docs/bad-inputs.md#models-and-writes) -->
   <option/>
   <worldbody>
     <geom name="floor" type="plane" size="5 5 0.1"/>

@@ -1,5 +1,5 @@
 <mujoco model="unsimulable">
-  <!-- a joint range of nan: its sensor reads nan (issue 26) -->
+  <!-- a joint range of nan: its sensor reads nan (docs/bad-inputs.md#models-and-writes) -->
   <option/>
   <worldbody>
     <geom name="floor" type="plane" size="5 5 0.1"/>

@@ -1,5 +1,5 @@
 <mujoco model="unsimulable">
-  <!-- ref nan makes qpos0 nan (issue 26) -->
+  <!-- ref nan makes qpos0 nan (docs/bad-inputs.md#models-and-writes) -->
   <option/>
   <worldbody>
     <geom name="floor" type="plane" size="5 5 0.1"/>

@@ -101,10 +101,13 @@ add_library(sigel_eval
   src/eval/cached_evaluator.cc)
 target_include_directories(sigel_eval PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(sigel_eval PUBLIC sigel_sim PRIVATE sigel_options TBB::tbb fmt::fmt)
+# the MPI session and backend; without MPI a stub session (one process alone) stands in
 if(SIGEL_WITH_MPI AND MPI_C_FOUND)
-  target_sources(sigel_eval PRIVATE src/eval/mpi_evaluator.cc)
+  target_sources(sigel_eval PRIVATE src/eval/mpi_session.cc src/eval/mpi_evaluator.cc)
   target_link_libraries(sigel_eval PUBLIC MPI::MPI_C)
   target_compile_definitions(sigel_eval PUBLIC SIGEL_HAVE_MPI=1 PRIVATE OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+else()
+  target_sources(sigel_eval PRIVATE src/eval/mpi_session_stub.cc)
 endif()
 
 # --- evo: linear GP, tournaments, the dependency schedule -------------------------
@@ -171,6 +174,10 @@ set(SIGEL_WEB_DIR "${PROJECT_BINARY_DIR}/web" CACHE PATH "Folder of the built da
 add_library(sigel_bench_workload bench/vm_workload.cc bench/eval_workload.cc)
 target_include_directories(sigel_bench_workload PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sigel_bench_workload PUBLIC sigel_vm sigel_sim PRIVATE sigel_options)
+# the scheduler simulator of `sigel bench schedule`: the real scheduler on a virtual clock
+add_library(sigel_bench_schedule bench/virtual_clock.cc bench/recording_evaluator.cc)
+target_include_directories(sigel_bench_schedule PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sigel_bench_schedule PUBLIC sigel_experiment PRIVATE sigel_options fmt::fmt)
 
 # --- apps: the sigel command line --------------------------------------------
 add_executable(sigel
@@ -186,7 +193,7 @@ add_executable(sigel
   apps/sigel/subject.cc
   apps/sigel/serve_command.cc)
 target_include_directories(sigel PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(sigel PRIVATE sigel_vm sigel_sim sigel_eval sigel_evo sigel_store sigel_config sigel_experiment sigel_export sigel_stats sigel_report sigel_render nlohmann_json::nlohmann_json sigel_bench_workload sigel_options fmt::fmt CLI11::CLI11
+target_link_libraries(sigel PRIVATE sigel_vm sigel_sim sigel_eval sigel_evo sigel_store sigel_config sigel_experiment sigel_export sigel_stats sigel_report sigel_render nlohmann_json::nlohmann_json sigel_bench_workload sigel_bench_schedule sigel_options fmt::fmt CLI11::CLI11
                             sigel_server PkgConfig::HTTPLIB)
 set_source_files_properties(apps/sigel/serve_command.cc PROPERTIES COMPILE_DEFINITIONS SIGEL_WEB_DIR="${SIGEL_WEB_DIR}")
 

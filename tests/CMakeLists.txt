@@ -39,10 +39,13 @@ add_executable(sigel_tests
   experiment/run_set_test.cc
   export/c_controller_test.cc
   stats/mann_whitney_test.cc
-  report/fitness_summary_test.cc)
+  report/fitness_summary_test.cc
+  bench/virtual_clock_test.cc
+  bench/recording_evaluator_test.cc)
 target_include_directories(sigel_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(sigel_tests PRIVATE sigel_vm sigel_sim sigel_eval sigel_evo sigel_store sigel_config sigel_experiment sigel_export sigel_stats sigel_report sigel_options fmt::fmt GTest::gtest
                                           GTest::gtest_main)
+target_link_libraries(sigel_tests PRIVATE sigel_bench_schedule)
 target_compile_definitions(sigel_tests PRIVATE SIGEL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                                SIGEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(sigel_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

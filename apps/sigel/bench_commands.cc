@@ -1,41 +1,32 @@
 // sigel bench: speed measurements printed as "key: value" lines, the headline figure last.
-#include <unistd.h>
-
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdint>
-#include <deque>
-#include <filesystem>
-#include <functional>
 #include <memory>
 #include <numeric>
 #include <optional>
 #include <string>
-#include <unordered_map>
-#include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
 #include "apps/sigel/commands.h"
 #include "bench/eval_workload.h"
+#include "bench/recording_evaluator.h"
+#include "bench/virtual_clock.h"
 #include "bench/vm_workload.h"
 #include "sigel/common/error.h"
 #include "sigel/common/hash.h"
-#include "sigel/common/rng.h"
 #include "sigel/config/experiment.h"
 #include "sigel/eval/cached_evaluator.h"
 #include "sigel/eval/thread_evaluator.h"
 #include "sigel/evo/evolution.h"
 #include "sigel/evo/tournament.h"
-#include "sigel/experiment/output_folder.h"
-#include "sigel/experiment/run_set.h"
 #include "sigel/sim/episode.h"
 #include "sigel/vm/controller_def.h"
 #include "sigel/vm/machine.h"
-#include "sigel/vm/program_binary.h"
-#include "sigel/vm/program_generator.h"
 
 namespace sigel::app {
 
@@ -202,13 +193,15 @@ void BenchEvolve(const EvolveBenchOptions& o) {
   fmt::print("workload: {}\n", w.what);
   const bool compare_cache = o.cache == "compare";
   struct Config {
-    int threads;
-    bool cache;
-    EvolveMeasurement total;
+    int threads = 1;
+    bool cache = false;
+    EvolveMeasurement total{};
   };
   std::array<Config, 2> configs =
-      compare_cache ? std::array<Config, 2>{Config{o.threads, false, {}}, Config{o.threads, true, {}}}
-                    : std::array<Config, 2>{Config{1, o.cache == "on", {}}, Config{o.threads, o.cache == "on", {}}};
+      compare_cache ? std::array<Config, 2>{Config{.threads = o.threads, .cache = false},
+                                            Config{.threads = o.threads, .cache = true}}
+                    : std::array<Config, 2>{Config{.threads = 1, .cache = o.cache == "on"},
+                                            Config{.threads = o.threads, .cache = o.cache == "on"}};
   for (int r = 0; r < o.repeats; ++r) {
     for (Config& c : configs) {
       const EvolveMeasurement m = MeasureEvolution(w, c.threads, c.cache);
@@ -256,197 +249,19 @@ struct ScheduleBenchOptions {
   bool check = false;     // also run the experiment for real on --workers threads
 };
 
-// a job of the virtual clock: (its id, its program's hash) -> its wall time and its result
-using JobModel = std::function<eval::EvalOutcome(std::uint64_t id, const Hash128& program)>;
-
-// the synthetic model: a fitness that is a fixed function of the job, and a wall time drawn
-// from `samples` by the job
-eval::EvalOutcome SyntheticJob(std::uint64_t id, const std::vector<double>& samples) {
-  eval::EvalOutcome out;
-  std::uint64_t s = id ^ 0x5eedULL;
-  out.result.fitness = static_cast<double>(SplitMix64(s) % 1000) / 1000.0;
-  out.result.steps = 1;
-  s = id * 0x9e3779b97f4a7c15ULL;
-  out.seconds = samples[SplitMix64(s) % samples.size()];
-  return out;
-}
-
-Hash128 ProgramHash(const vm::Program& program) { return Hash128Of(vm::EncodeProgram(program)); }
-
-// W workers on a virtual clock: a job starts when a worker is free, takes the time the model
-// gives its program, and results come back in the order they finish, so that the real
-// scheduler (evolution, run set, cache) plays as it would
-class VirtualClock final : public eval::Evaluator {
- public:
-  VirtualClock(int workers, JobModel model) : workers_(workers), model_(std::move(model)) {}
-  void Submit(std::uint64_t id, const vm::Program& program) override {
-    eval::EvalOutcome job = model_(id, ProgramHash(program));
-    job.id = id;
-    waiting_.push_back(job);
-    Dispatch();
-  }
-  eval::EvalOutcome Receive() override {
-    std::pop_heap(running_.begin(), running_.end(), Later);
-    eval::EvalOutcome out = running_.back().second;
-    now_ = running_.back().first;
-    running_.pop_back();
-    Dispatch();
-    return out;
-  }
-  int workers() const override { return workers_; }
-  double now() const { return now_; }
-  double busy() const { return busy_; }
-
- private:
-  using Running = std::pair<double, eval::EvalOutcome>;  // (end, job)
-  // heap order: the earliest end first, then the lowest id
-  static bool Later(const Running& x, const Running& y) {
-    return x.first != y.first ? x.first > y.first : x.second.id > y.second.id;
-  }
-  void Dispatch() {
-    while (!waiting_.empty() && static_cast<int>(running_.size()) < workers_) {
-      const double length = waiting_.front().seconds;
-      busy_ += length;
-      running_.emplace_back(now_ + length, waiting_.front());
-      std::push_heap(running_.begin(), running_.end(), Later);
-      waiting_.pop_front();
-    }
-  }
-
-  int workers_;
-  JobModel model_;
-  std::deque<eval::EvalOutcome> waiting_;
-  std::vector<Running> running_;  // a min-heap by end
-  double now_ = 0.0;
-  double busy_ = 0.0;
-};
-
-struct VirtualPlay {
-  double makespan = 0.0;
-  double busy = 0.0;
-  std::int64_t evaluations = 0;
-  std::vector<double> generation_spans;  // of lane 0, generations 1..
-};
-
-// plays `runs` runs of `def` (seeds from `seed`) on the virtual clock, side by side or one after another
-VirtualPlay PlayVirtual(const evo::EvolutionDef& def, const vm::ControllerDef& controller, std::uint64_t seed, int runs,
-                        int workers, std::size_t cache_entries, bool side_by_side, const JobModel& model) {
-  VirtualClock clock(workers, model);
-  std::vector<std::unique_ptr<evo::Evolution>> evolutions;
-  experiment::RunSet set(clock);
-  for (int r = 0; r < runs; ++r) {
-    evolutions.push_back(std::make_unique<evo::Evolution>(def, controller.language, evo::RunSeed(seed, r)));
-    set.Add(*evolutions.back(), def.generations, controller, cache_entries);
-  }
-  VirtualPlay play;
-  double last = 0.0;
-  experiment::RunSet::Callbacks callbacks;
-  callbacks.generation = [&](std::size_t lane, const evo::GenerationStats& s) {
-    play.evaluations += s.evaluations;
-    if (lane == 0) {
-      if (s.generation > 0) play.generation_spans.push_back(clock.now() - last);
-      last = clock.now();
-    }
-    return true;
-  };
-  set.Play(callbacks, side_by_side ? 0 : 1);
-  play.makespan = clock.now();
-  play.busy = clock.busy();
-  return play;
-}
-
-// wall seconds of `n` episodes of random programs of the experiment, measured one at a time
-std::vector<double> MeasureEpisodes(const config::Experiment& e, const sim::Robot& robot, int n) {
-  const eval::EvalSetup setup{&robot, e.controller, e.simulation, e.fitness};
-  sim::Episode episode(robot);
-  Rng rng(42);
-  std::vector<double> seconds;
-  for (int i = 0; i < n; ++i) {
-    const vm::Program program =
-        vm::RandomProgram(e.controller.language, static_cast<std::size_t>(e.evolution.min_length),
-                          static_cast<std::size_t>(e.evolution.max_length), rng);
-    const auto start = std::chrono::steady_clock::now();
-    eval::Evaluate(setup, episode, program);
-    seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-  }
-  return seconds;
-}
-
-// the local threads backend, keeping every evaluation's result and wall time by program
-class RecordingEvaluator final : public eval::Evaluator {
- public:
-  struct Seen {
-    sim::EpisodeResult result;
-    double seconds = 0.0;  // summed over its evaluations
-    int count = 0;
-  };
-  RecordingEvaluator(const eval::EvalSetup& setup, int threads) : inner_(setup, threads) {}
-  void Submit(std::uint64_t id, const vm::Program& program) override {
-    programs_[id] = ProgramHash(program);
-    inner_.Submit(id, program);
-  }
-  eval::EvalOutcome Receive() override {
-    eval::EvalOutcome out = inner_.Receive();
-    const auto it = programs_.find(out.id);
-    Seen& seen = seen_[it->second];
-    seen.result = out.result;
-    seen.seconds += out.seconds;
-    ++seen.count;
-    programs_.erase(it);
-    return out;
-  }
-  int workers() const override { return inner_.workers(); }
-  const std::unordered_map<Hash128, Seen, Hash128Hasher>& seen() const { return seen_; }
-
- private:
-  eval::ThreadEvaluator inner_;
-  std::unordered_map<std::uint64_t, Hash128> programs_;
-  std::unordered_map<Hash128, Seen, Hash128Hasher> seen_;
-};
-
-// runs the experiment for real, side by side on --workers threads (into a scratch folder), and
-// replays it on the virtual clock with the wall time and result each program had for real: the
-// same evolution, so the replay's makespan tests the clock's model of the scheduler itself
-void CheckAgainstRealRun(const ScheduleBenchOptions& o, const config::Experiment& e, const sim::Robot& robot,
-                         const evo::EvolutionDef& def, const vm::ControllerDef& controller, std::size_t cache_entries,
-                         double predicted) {
-  if (e.init.import_fraction > 0.0) {
-    throw InputError("bench schedule --check: the experiment imports programs; the check plays random starts only");
-  }
-  config::Experiment real = e;
+// runs the experiment for real, side by side on --workers threads, and replays it on the
+// virtual clock with the wall time and result each program had for real (bench::CheckSchedule)
+void PrintCheckAgainstRealRun(const ScheduleBenchOptions& o, config::Experiment real, const sim::Robot& robot,
+                              double predicted) {
   real.runs = o.runs;
   real.evolution.generations = o.generations;
-  const std::string dir = (std::filesystem::temp_directory_path() / fmt::format("sigel-bench-{}", ::getpid())).string();
-  std::filesystem::remove_all(dir);
-  RecordingEvaluator recording(eval::EvalSetup{&robot, e.controller, e.simulation, e.fitness}, o.workers);
-  experiment::Observer silent;
-  double measured = 0.0;
-  {
-    experiment::OutputFolder folder = experiment::OutputFolder::Create(dir, real, o.experiment, true);
-    measured = folder.Run({o.workers, &recording}, silent).wall_seconds;
-  }
-  std::filesystem::remove_all(dir);
-  int unknown = 0;
-  double work = 0.0;
-  for (const auto& [hash, seen] : recording.seen()) work += seen.seconds;
-  const JobModel replayed = [&](std::uint64_t id, const Hash128& program) {
-    eval::EvalOutcome out;
-    const auto it = recording.seen().find(program);
-    if (it == recording.seen().end()) {
-      ++unknown;  // cannot happen while the replay is the same evolution
-      return SyntheticJob(id, {0.0});
-    }
-    out.result = it->second.result;
-    out.seconds = it->second.seconds / it->second.count;
-    return out;
-  };
-  const VirtualPlay replay = PlayVirtual(def, controller, e.seed, o.runs, o.workers, cache_entries, true, replayed);
-  fmt::print("side_by_side_measured_seconds: {:.2f} ({:+.1f}% from the prediction)\n", measured,
-             100.0 * (measured - predicted) / predicted);
-  fmt::print("evaluations_measured: {} programs, {:.2f} s of work on {} workers ({} not replayed)\n",
-             recording.seen().size(), work, o.workers, unknown);
+  const bench::ScheduleCheck c = bench::CheckSchedule(real, o.experiment, robot, o.workers);
+  fmt::print("side_by_side_measured_seconds: {:.2f} ({:+.1f}% from the prediction)\n", c.measured_seconds,
+             100.0 * (c.measured_seconds - predicted) / predicted);
+  fmt::print("evaluations_measured: {} programs, {:.2f} s of work on {} workers ({} not replayed)\n", c.programs,
+             c.work_seconds, o.workers, c.unknown);
   fmt::print("replay_predicted_seconds: {:.2f} (the measured episode times on the virtual clock; measured {:+.1f}%)\n",
-             replay.makespan, 100.0 * (measured - replay.makespan) / replay.makespan);
+             c.replay_seconds, 100.0 * (c.measured_seconds - c.replay_seconds) / c.replay_seconds);
 }
 
 // The real scheduler (evolution, dependency schedule, run set, cache) on a virtual clock. Without
@@ -479,25 +294,14 @@ void BenchSchedule(const ScheduleBenchOptions& o) {
         "--runs >= 1, --workers >= 0, --sample >= 1");
   }
   if (o.workers == 0) {
-    // programs of one line and no cache: the schedule depends on fitness only, and every child
-    // must be evaluated for the critical path to count it
-    def.min_length = def.max_length = 1;
-    const VirtualPlay play = PlayVirtual(def, controller, 1, 1, 1 << 30, 0, true,
-                                         [](std::uint64_t id, const Hash128&) { return SyntheticJob(id, {1.0}); });
-    double depth = 0.0;
-    double deepest = 0.0;
-    for (double span : play.generation_spans) {
-      depth += span;
-      deepest = std::max(deepest, span);
-    }
-    depth /= static_cast<double>(play.generation_spans.size());
-    const double work =
-        static_cast<double>(play.evaluations - def.population) / static_cast<double>(play.generation_spans.size());
+    const bench::CriticalPath path = bench::PlayCriticalPath(def, controller);
+    const double depth = path.evaluations;
+    const double work = path.evaluations_per_generation;
     fmt::print("population {}, {} tournaments per generation, weights R/M/X {}/{}/{}, {} generations played\n",
                def.population, evo::TournamentsPerGeneration(def), def.reproduction, def.mutation, def.crossover,
                o.generations);
     fmt::print("evaluations_per_generation: {:.2f}\n", work);
-    fmt::print("critical_path_evaluations: {:.2f} (deepest {:.0f})\n", depth, deepest);
+    fmt::print("critical_path_evaluations: {:.2f} (deepest {:.0f})\n", depth, path.deepest);
     for (int p : {1, 2, 16, 100, 1000}) {
       fmt::print("workers_{}: generation >= {:.2f} evaluation times, speedup <= {:.1f}\n", p, std::max(depth, work / p),
                  work / std::max(depth, work / p));
@@ -509,24 +313,28 @@ void BenchSchedule(const ScheduleBenchOptions& o) {
   std::optional<sim::Robot> robot;
   if (e) {
     robot.emplace(sim::Robot::Load(e->robot));
-    samples = MeasureEpisodes(*e, *robot, o.sample);
+    samples = bench::MeasureEpisodes(*e, *robot, o.sample);
     const double mean = std::accumulate(samples.begin(), samples.end(), 0.0) / static_cast<double>(samples.size());
     fmt::print("episodes: {} of {} s measured, wall mean {:.4f} s, min {:.4f} s, max {:.4f} s\n", samples.size(),
                e->simulation.duration, mean, *std::min_element(samples.begin(), samples.end()),
                *std::max_element(samples.begin(), samples.end()));
   }
   // each job draws one measured time, as a fixed function of its id
-  const JobModel synthetic = [&samples](std::uint64_t id, const Hash128&) { return SyntheticJob(id, samples); };
+  const bench::JobModel synthetic = [&samples](std::uint64_t id, const Hash128&) {
+    return bench::SyntheticJob(id, samples);
+  };
   fmt::print("workload: {} runs x {} generations, population {}, {} tournaments per generation, {} workers\n", o.runs,
              o.generations, def.population, evo::TournamentsPerGeneration(def), o.workers);
-  const VirtualPlay alone = PlayVirtual(def, controller, 1, o.runs, o.workers, cache_entries, false, synthetic);
-  const VirtualPlay together = PlayVirtual(def, controller, 1, o.runs, o.workers, cache_entries, true, synthetic);
-  const auto utilisation = [&o](const VirtualPlay& p) { return p.busy / (o.workers * p.makespan); };
+  const bench::VirtualPlay alone =
+      bench::PlayVirtual(def, controller, 1, o.runs, o.workers, cache_entries, false, synthetic);
+  const bench::VirtualPlay together =
+      bench::PlayVirtual(def, controller, 1, o.runs, o.workers, cache_entries, true, synthetic);
+  const auto utilisation = [&o](const bench::VirtualPlay& p) { return p.busy / (o.workers * p.makespan); };
   fmt::print("one_after_another_predicted_seconds: {:.2f}\n", alone.makespan);
   fmt::print("side_by_side_predicted_seconds: {:.2f}\n", together.makespan);
   fmt::print("one_after_another_utilisation: {:.3f}\n", utilisation(alone));
   fmt::print("side_by_side_speedup: {:.3f}\n", alone.makespan / together.makespan);
-  if (o.check && e) CheckAgainstRealRun(o, *e, *robot, def, controller, cache_entries, together.makespan);
+  if (o.check && e) PrintCheckAgainstRealRun(o, *e, *robot, together.makespan);
   fmt::print("side_by_side_utilisation: {:.3f}\n", utilisation(together));
 }
 

@@ -3,6 +3,9 @@
 
 #include <CLI/CLI.hpp>
 
+namespace sigel::eval {
+class MpiSession;
+}  // namespace sigel::eval
 namespace sigel::experiment {
 struct RobotCheck;
 }  // namespace sigel::experiment
@@ -19,8 +22,8 @@ void AddSimCommands(CLI::App& app);
 // rest is also a warning on stderr
 void PrintStart(const experiment::RobotCheck& robot);
 
-// sigel run, resume, status, export
-void AddRunCommands(CLI::App& app);
+// sigel run, resume, status, export; under mpirun, `mpi`'s workers evaluate for rank 0
+void AddRunCommands(CLI::App& app, const eval::MpiSession& mpi);
 
 // sigel report
 void AddReportCommand(CLI::App& app);

@@ -2,6 +2,7 @@
 // Exit codes: 0 success, 1 failure (bad input, failed run), 2 usage error.
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
@@ -9,19 +10,17 @@
 #include "apps/sigel/commands.h"
 #include "sigel/common/error.h"
 #include "sigel/common/version.h"
-#ifdef SIGEL_HAVE_MPI
-#include "sigel/eval/mpi_evaluator.h"
-#endif
+#include "sigel/eval/mpi_session.h"
 
 namespace {
 
-int Main(int argc, char** argv) {
+int Main(int argc, char** argv, const sigel::eval::MpiSession& mpi) {
   CLI::App app{"sigel: evolves walking-robot controllers by linear genetic programming", "sigel"};
   app.set_version_flag("--version", sigel::VersionLine());
   app.require_subcommand(1);
   sigel::app::AddVmCommands(app);
   sigel::app::AddSimCommands(app);
-  sigel::app::AddRunCommands(app);
+  sigel::app::AddRunCommands(app, mpi);
   sigel::app::AddReportCommand(app);
   sigel::app::AddBenchCommands(app);
   sigel::app::AddRenderCommand(app);
@@ -35,42 +34,33 @@ int Main(int argc, char** argv) {
   return 0;
 }
 
-}  // namespace
-
 // under mpirun a failing rank ends the whole job, after saying why
-int Fail() {
-#ifdef SIGEL_HAVE_MPI
-  const sigel::eval::MpiSession* mpi = sigel::eval::MpiSession::current();
-  if (mpi != nullptr && mpi->active() && mpi->size() > 1) {
+int Fail(const sigel::eval::MpiSession& mpi) {
+  if (mpi.distributed()) {
     std::fflush(stderr);
     sigel::eval::MpiSession::Abort(1);
   }
-#endif
   return 1;
 }
 
-std::string RankPrefix() {
-#ifdef SIGEL_HAVE_MPI
-  const sigel::eval::MpiSession* mpi = sigel::eval::MpiSession::current();
-  if (mpi != nullptr && mpi->active() && mpi->size() > 1) return fmt::format("rank {}: ", mpi->rank());
-#endif
-  return "";
+std::string RankPrefix(const sigel::eval::MpiSession& mpi) {
+  return mpi.distributed() ? fmt::format("rank {}: ", mpi.rank()) : "";
 }
 
+}  // namespace
+
 int main(int argc, char** argv) {
-#ifdef SIGEL_HAVE_MPI
   const sigel::eval::MpiSession mpi(argc, argv);
-#endif
   try {
-    return Main(argc, argv);
+    return Main(argc, argv, mpi);
   } catch (const sigel::InputError& e) {
-    fmt::print(stderr, "sigel: {}error: {}\n", RankPrefix(), e.what());
-    return Fail();
+    fmt::print(stderr, "sigel: {}error: {}\n", RankPrefix(mpi), e.what());
+    return Fail(mpi);
   } catch (const std::exception& e) {
-    fmt::print(stderr, "sigel: {}failed: {}\n", RankPrefix(), e.what());
-    return Fail();
+    fmt::print(stderr, "sigel: {}failed: {}\n", RankPrefix(mpi), e.what());
+    return Fail(mpi);
   } catch (...) {
     std::fputs("sigel: failed: unknown error\n", stderr);
-    return Fail();
+    return Fail(mpi);
   }
 }

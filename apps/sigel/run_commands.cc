@@ -20,9 +20,7 @@
 #include "sigel/config/experiment.h"
 #include "sigel/config/experiment_keys.h"
 #include "sigel/eval/evaluator.h"
-#ifdef SIGEL_HAVE_MPI
-#include "sigel/eval/mpi_evaluator.h"
-#endif
+#include "sigel/eval/mpi_session.h"
 #include "sigel/evo/evolution.h"
 #include "sigel/experiment/output_folder.h"
 #include "sigel/experiment/stop_token.h"
@@ -96,61 +94,35 @@ std::string FormatIndividuals(const evo::Population& population, int run, int ge
   return out;
 }
 
-// under mpirun: ranks other than 0 only evaluate. Returns the evaluator rank 0 hands out work
-// with, or null when this process runs alone; `served` is set on the other ranks.
-std::unique_ptr<eval::Evaluator> Distribute(const config::Experiment& e, int threads, bool& served) {
-  served = false;
-#ifdef SIGEL_HAVE_MPI
-  eval::MpiSession* mpi = eval::MpiSession::current();
-  if (mpi == nullptr || !mpi->active() || mpi->size() < 2) return nullptr;
-  eval::CheckSameExperiment(*mpi, config::FormatExperiment(e));
-  if (mpi->rank() > 0) {
-    const sim::Robot robot = sim::Robot::Load(e.robot);
-    eval::ServeEvaluations(*mpi, {&robot, e.controller, e.simulation, e.fitness}, threads);
-    served = true;
-    return nullptr;
-  }
-  return std::make_unique<eval::MpiEvaluator>(*mpi);
-#else
-  (void)e;
-  (void)threads;
-  return nullptr;
-#endif
+// under mpirun, the evaluator rank 0 hands out work with; a worker serves rank 0 until it says
+// stop (null); a process alone gets null
+std::unique_ptr<eval::Evaluator> Distribute(const eval::MpiSession& mpi, const config::Experiment& e, int threads) {
+  return mpi.Distribute(config::FormatExperiment(e), e.robot,
+                        {.controller = e.controller, .simulation = e.simulation, .fitness = e.fitness}, threads);
 }
 
-bool IsRankZero() {
-#ifdef SIGEL_HAVE_MPI
-  const eval::MpiSession* mpi = eval::MpiSession::current();
-  return mpi == nullptr || !mpi->active() || mpi->rank() == 0;
-#else
-  return true;
-#endif
-}
-
-void Run(const RunOptions& o) {
+void Run(const RunOptions& o, const eval::MpiSession& mpi) {
   const config::Experiment e = o.overrides.Load(o.experiment);
-  const std::string out = o.out.empty() ? (fs::path("out") / e.name).string() : o.out;
-  if (IsRankZero()) experiment::CheckedImports(e);  // before anything is written
-  bool served = false;
-  if (!IsRankZero()) {
-    Distribute(e, o.runner.threads, served);
+  if (mpi.worker()) {
+    Distribute(mpi, e, o.runner.threads);
     return;
   }
+  const std::string out = o.out.empty() ? (fs::path("out") / e.name).string() : o.out;
+  experiment::CheckedImports(e);  // before anything is written
   experiment::OutputFolder folder = experiment::OutputFolder::Create(out, e, o.experiment, o.force);
-  const std::unique_ptr<eval::Evaluator> distributed = Distribute(e, o.runner.threads, served);
+  const std::unique_ptr<eval::Evaluator> distributed = Distribute(mpi, e, o.runner.threads);
   RunFolder(folder, o.runner, distributed.get());
 }
 
-void Resume(const std::string& out, const RunnerOptions& runner) {
-  bool served = false;
-  if (!IsRankZero()) {
+void Resume(const std::string& out, const RunnerOptions& runner, const eval::MpiSession& mpi) {
+  if (mpi.worker()) {  // the stored experiment, read only: rank 0 holds the folder
     const store::Store reader = store::Store::Open(out, false);
-    Distribute(config::ParseExperiment(reader.Experiment().resolved, reader.path() + " (stored experiment)"),
-               runner.threads, served);
+    Distribute(mpi, config::ParseExperiment(reader.Experiment().resolved, reader.path() + " (stored experiment)"),
+               runner.threads);
     return;
   }
   experiment::OutputFolder folder = experiment::OutputFolder::Open(out, true);
-  const std::unique_ptr<eval::Evaluator> distributed = Distribute(folder.experiment(), runner.threads, served);
+  const std::unique_ptr<eval::Evaluator> distributed = Distribute(mpi, folder.experiment(), runner.threads);
   if (folder.finished()) {
     fmt::print("{}: every run is finished; nothing to resume\n", out);
     return;
@@ -278,7 +250,7 @@ void Export(const ExportOptions& o) {
 
 }  // namespace
 
-void AddRunCommands(CLI::App& app) {
+void AddRunCommands(CLI::App& app, const eval::MpiSession& mpi) {
   auto run = std::make_shared<RunOptions>();
   CLI::App* run_cmd = app.add_subcommand("run", "run every run of an experiment into an output folder");
   run_cmd->add_option("experiment", run->experiment, "experiment file (TOML)")->required();
@@ -287,7 +259,7 @@ void AddRunCommands(CLI::App& app) {
   run->overrides.AddTo(*run_cmd);
   run_cmd->add_flag("--force", run->force, "replace the results already in the output folder");
   run_cmd->add_flag("--quiet", run->runner.quiet, "no progress output");
-  run_cmd->callback([run] { Run(*run); });
+  run_cmd->callback([run, &mpi] { Run(*run, mpi); });
 
   auto resume_dir = std::make_shared<std::string>();
   auto resume = std::make_shared<RunnerOptions>();
@@ -297,7 +269,7 @@ void AddRunCommands(CLI::App& app) {
   resume_cmd->add_flag("--quiet", resume->quiet, "no progress output");
   resume_cmd->add_flag("--accept-changed-model", resume->accept_changed_model,
                        "go on although the robot model or the imported programs changed since the runs started");
-  resume_cmd->callback([resume_dir, resume] { Resume(*resume_dir, *resume); });
+  resume_cmd->callback([resume_dir, resume, &mpi] { Resume(*resume_dir, *resume, mpi); });
 
   auto status_dir = std::make_shared<std::string>();
   auto status_json = std::make_shared<bool>(false);

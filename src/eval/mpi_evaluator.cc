@@ -5,16 +5,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
-#include <cstdlib>
 #include <cstring>
-#include <string>
 #include <thread>
 #include <vector>
 
-#include <fmt/format.h>
-
 #include "sigel/common/error.h"
-#include "sigel/common/hash.h"
 #include "sigel/eval/thread_evaluator.h"
 #include "sigel/vm/program_binary.h"
 
@@ -23,8 +18,6 @@ namespace sigel::eval {
 namespace {
 
 enum Tag : int { kHello = 1, kJob = 2, kResult = 3, kStop = 4 };
-
-MpiSession* the_session = nullptr;
 
 // a result as it travels: plain data, read back on an alike rank
 struct WireResult {
@@ -52,50 +45,7 @@ class Backoff {
   std::chrono::microseconds pause_ = kMin;
 };
 
-bool LaunchedByMpi() {
-  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_SIZE", "PMI_RANK"}) {
-    if (std::getenv(v) != nullptr) return true;
-  }
-  return false;
-}
-
 }  // namespace
-
-MpiSession::MpiSession(int& argc, char**& argv) {
-  if (!LaunchedByMpi()) return;
-  int provided = 0;
-  MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
-  MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
-  MPI_Comm_size(MPI_COMM_WORLD, &size_);
-  active_ = true;
-  the_session = this;
-}
-
-MpiSession::~MpiSession() {
-  if (active_) MPI_Finalize();
-  the_session = nullptr;
-}
-
-MpiSession* MpiSession::current() { return the_session; }
-
-void MpiSession::Abort(int code) {
-  MPI_Abort(MPI_COMM_WORLD, code);
-  std::exit(code);
-}
-
-void CheckSameExperiment(const MpiSession& session, const std::string& resolved_experiment) {
-  const std::uint64_t mine = Fnv1a64(resolved_experiment);
-  std::vector<std::uint64_t> all(static_cast<std::size_t>(session.size()));
-  MPI_Allgather(&mine, 1, MPI_UINT64_T, all.data(), 1, MPI_UINT64_T, MPI_COMM_WORLD);
-  for (std::size_t r = 1; r < all.size(); ++r) {
-    if (all[r] != all[0]) {
-      throw InputError(
-          fmt::format("rank {} loaded a different experiment than rank 0 (digest {:016x} vs {:016x}); "
-                      "every rank must see the same files",
-                      r, all[r], all[0]));
-    }
-  }
-}
 
 MpiEvaluator::MpiEvaluator(const MpiSession& session)
     : session_(session),

@@ -5,6 +5,7 @@
 #include "sigel/config/experiment.h"
 #include "sigel/eval/cached_evaluator.h"
 #include "sigel/eval/evaluator.h"
+#include "sigel/eval/mpi_session.h"
 #include "sigel/eval/thread_evaluator.h"
 #include "sigel/evo/evolution.h"
 #include "sigel/experiment/observer.h"

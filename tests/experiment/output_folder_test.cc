@@ -94,7 +94,7 @@ TEST_F(OutputFolderTest, ObserversSeeEveryStepInOrder) {
   // one after another: the whole sequence is fixed
   OutputFolder sequential = Create("seq");
   Recorder one;
-  sequential.Run({2, nullptr, false}, one);
+  sequential.Run({.threads = 2, .side_by_side = false}, one);
   const std::vector<std::string> expected = {
       "start engine 10", "run 0 from -1", "gen 0.0", "gen 0.1", "gen 0.2", "gen 0.3", "gen 0.4",    "finished 0",
       "run 1 from -1",   "gen 1.0",       "gen 1.1", "gen 1.2", "gen 1.3", "gen 1.4", "finished 1", "done"};
@@ -102,7 +102,7 @@ TEST_F(OutputFolderTest, ObserversSeeEveryStepInOrder) {
   // side by side: each run's calls in its own order, between the experiment's start and end
   OutputFolder folder = Create("a");
   Recorder recorder;
-  const ExperimentSummary summary = folder.Run({2, nullptr}, recorder);
+  const ExperimentSummary summary = folder.Run({.threads = 2}, recorder);
   EXPECT_EQ(recorder.events.front(), "start engine 10");
   EXPECT_EQ(recorder.events.back(), "done");
   for (const char run : {'0', '1'}) {
@@ -133,7 +133,7 @@ TEST_F(OutputFolderTest, StopsAtAGenerationBoundaryAndResumesToTheSameDigests) {
   {
     OutputFolder folder = Create("ref");
     Recorder recorder;
-    folder.Run({1, nullptr}, recorder);
+    folder.Run({.threads = 1}, recorder);
     reference = Digests(folder);
   }
   {
@@ -141,7 +141,7 @@ TEST_F(OutputFolderTest, StopsAtAGenerationBoundaryAndResumesToTheSameDigests) {
     Recorder recorder;
     recorder.stop_run = 1;
     recorder.stop_generation = 2;
-    const ExperimentSummary summary = folder.Run({2, nullptr}, recorder, recorder.stop.token());
+    const ExperimentSummary summary = folder.Run({.threads = 2}, recorder, recorder.stop.token());
     EXPECT_TRUE(summary.stopped);
     EXPECT_EQ(recorder.events.back(), "stopped");
     EXPECT_FALSE(folder.finished());
@@ -156,7 +156,7 @@ TEST_F(OutputFolderTest, StopsAtAGenerationBoundaryAndResumesToTheSameDigests) {
   }
   OutputFolder folder = OutputFolder::Open((dir_ / "stopped").string(), true);
   Recorder recorder;
-  folder.Run({2, nullptr}, recorder);
+  folder.Run({.threads = 2}, recorder);
   EXPECT_NE(std::find(recorder.events.begin(), recorder.events.end(), "run 1 from 2"), recorder.events.end());
   EXPECT_EQ(Digests(folder), reference);
 }
@@ -192,7 +192,8 @@ TEST_F(OutputFolderTest, ResumeRefusesAChangedModelOrImportUnlessAccepted) {
     Recorder recorder;
     recorder.stop_run = 0;
     recorder.stop_generation = 1;
-    folder.Run({1, nullptr, false}, recorder, recorder.stop.token());  // one run after the other: run 1 not started
+    // one run after the other: run 1 not started
+    folder.Run({.threads = 1, .side_by_side = false}, recorder, recorder.stop.token());
     ASSERT_EQ(folder.Runs()[1].generation, -1);
   }
   // a comment changes nothing that is simulated
@@ -202,7 +203,7 @@ TEST_F(OutputFolderTest, ResumeRefusesAChangedModelOrImportUnlessAccepted) {
     Recorder recorder;
     recorder.stop_run = 0;
     recorder.stop_generation = 2;
-    folder.Run({1, nullptr, false}, recorder, recorder.stop.token());
+    folder.Run({.threads = 1, .side_by_side = false}, recorder, recorder.stop.token());
     ASSERT_EQ(folder.Runs()[0].generation, 2);
   }
   std::string changed = ReadAll(model);
@@ -210,7 +211,7 @@ TEST_F(OutputFolderTest, ResumeRefusesAChangedModelOrImportUnlessAccepted) {
   std::ofstream(model) << changed;
   {
     OutputFolder folder = OutputFolder::Open(dir, true);
-    const std::string error = RunError(folder, {1, nullptr, false});
+    const std::string error = RunError(folder, {.threads = 1, .side_by_side = false});
     EXPECT_NE(error.find(model.string() + ": the robot model differs from the one " + dir +
                          " started with: the file itself changed"),
               std::string::npos)
@@ -224,8 +225,7 @@ TEST_F(OutputFolderTest, ResumeRefusesAChangedModelOrImportUnlessAccepted) {
     Recorder recorder;
     recorder.stop_run = 0;
     recorder.stop_generation = 3;
-    RunOptions accept{1, nullptr, false};
-    accept.accept_changed_model = true;
+    const RunOptions accept{.threads = 1, .side_by_side = false, .accept_changed_model = true};
     folder.Run(accept, recorder, recorder.stop.token());
     ASSERT_EQ(folder.Runs()[0].generation, 3);
   }
@@ -233,7 +233,7 @@ TEST_F(OutputFolderTest, ResumeRefusesAChangedModelOrImportUnlessAccepted) {
   std::ofstream(seed) << "LOAD 0,-90\nMOVE 1\n";
   {
     OutputFolder folder = OutputFolder::Open(dir, true);
-    const std::string error = RunError(folder, {1, nullptr, false});
+    const std::string error = RunError(folder, {.threads = 1, .side_by_side = false});
     EXPECT_NE(error.find("init.import = \"" + seed.string() +
                          "\": the imported programs differ from those the first runs of " + dir + " started with"),
               std::string::npos)
@@ -246,10 +246,10 @@ TEST_F(OutputFolderTest, TheCacheCountsItsHitsAndChangesNoDigest) {
   off.cache_entries = 0;
   OutputFolder without = OutputFolder::Create((dir_ / "off").string(), off, source_, false);
   Recorder quiet;
-  without.Run({2, nullptr}, quiet);
+  without.Run({.threads = 2}, quiet);
   OutputFolder with = Create("on");
   Recorder recorder;
-  const ExperimentSummary summary = with.Run({2, nullptr}, recorder);
+  const ExperimentSummary summary = with.Run({.threads = 2}, recorder);
   EXPECT_EQ(Digests(with), Digests(without));
   std::int64_t hits = 0;
   std::int64_t evaluations = 0;
@@ -272,7 +272,7 @@ TEST_F(OutputFolderTest, TheCacheCountsItsHitsAndChangesNoDigest) {
 TEST_F(OutputFolderTest, BestIsTheFittestOfTheAskedPopulations) {
   OutputFolder folder = Create("q");
   Recorder recorder;
-  folder.Run({2, nullptr}, recorder);
+  folder.Run({.threads = 2}, recorder);
   const std::optional<Found> best = folder.Best();
   ASSERT_TRUE(best.has_value());
   double top = -1.0;
@@ -353,7 +353,7 @@ TEST_F(OutputFolderTest, AFlippedByteInARunGenerationOrMetaRowIsAnErrorAndNothin
     Recorder recorder;
     recorder.stop_run = 0;
     recorder.stop_generation = 2;
-    folder.Run({1, nullptr}, recorder, recorder.stop.token());
+    folder.Run({.threads = 1}, recorder, recorder.stop.token());
     ASSERT_FALSE(folder.finished());
     digest = folder.Runs()[0].digest;
     wall = folder.Stats(0)[1].wall_seconds;
@@ -391,7 +391,7 @@ TEST_F(OutputFolderTest, AFlippedByteInARunGenerationOrMetaRowIsAnErrorAndNothin
       OutputFolder folder = OutputFolder::Open(dir, true);
       if (folder.finished()) return;
       Recorder recorder;
-      folder.Run({1, nullptr}, recorder);
+      folder.Run({.threads = 1}, recorder);
     });
     EXPECT_NE(resume.find(expected), std::string::npos) << d.what << ": " << resume;
     EXPECT_EQ(Bytes(db), flipped) << d.what << ": the database was written";
@@ -400,7 +400,7 @@ TEST_F(OutputFolderTest, AFlippedByteInARunGenerationOrMetaRowIsAnErrorAndNothin
   std::ofstream(db, std::ios::binary | std::ios::trunc) << intact;
   OutputFolder folder = OutputFolder::Open(dir, true);
   Recorder recorder;
-  folder.Run({1, nullptr}, recorder);
+  folder.Run({.threads = 1}, recorder);
   EXPECT_TRUE(folder.finished());
 }
 
@@ -413,7 +413,7 @@ TEST_F(OutputFolderTest, ResumeRefusesAnEditedExperimentCopy) {
     Recorder recorder;
     recorder.stop_run = 0;
     recorder.stop_generation = 1;
-    folder.Run({1, nullptr, false}, recorder, recorder.stop.token());
+    folder.Run({.threads = 1, .side_by_side = false}, recorder, recorder.stop.token());
   }
   const fs::path copy = fs::path(dir) / "experiment.toml";
   const std::string text = ReadAll(copy);
@@ -436,7 +436,7 @@ TEST_F(OutputFolderTest, ResumeRefusesAnEditedExperimentCopy) {
   {
     OutputFolder folder = OutputFolder::Open(dir, true);
     Recorder recorder;
-    folder.Run({1, nullptr}, recorder);
+    folder.Run({.threads = 1}, recorder);
     EXPECT_TRUE(folder.finished());
   }
   EXPECT_EQ(ReadAll(copy), text);
@@ -483,7 +483,7 @@ TEST_F(OutputFolderTest, AnImportLongerThanMaxLengthIsRefusedNamingFileAndLine) 
   {
     OutputFolder folder = Create("source");
     Recorder recorder;
-    folder.Run({1, nullptr}, recorder);
+    folder.Run({.threads = 1}, recorder);
   }
   const std::string error = imports(dir_ / "source", 2);
   EXPECT_NE(error.find("init.import: " + (dir_ / "source" / "sigel.db").string() + ": run "), std::string::npos)

@@ -177,7 +177,8 @@ vm::ControllerDef Controller(int registers, int bits) {
 
 // the best few programs of a short evolution on `robot`
 std::vector<vm::Program> Evolved(const sim::Robot& robot, const vm::ControllerDef& controller) {
-  eval::EvalSetup setup{&robot, controller, {.duration = kDuration}, {}};
+  eval::EvalSetup setup{
+      .robot = &robot, .controller = controller, .simulation = {.duration = kDuration}, .fitness = {}};
   evo::EvolutionDef def;
   def.population = 12;
   def.min_length = 10;

@@ -39,7 +39,9 @@ class ApiTest : public testing::ServerTest {
   // the API over served/ (and experiments/ when `creating`)
   Api& Open(bool creating = true) {
     catalog_ = std::make_unique<Catalog>(
-        CatalogOptions{{(dir_ / "served").string()}, creating ? (dir_ / "experiments").string() : ""}, hub_);
+        CatalogOptions{.dirs = {(dir_ / "served").string()},
+                       .experiments = creating ? (dir_ / "experiments").string() : ""},
+        hub_);
     api_ = std::make_unique<Api>(*catalog_);
     return *api_;
   }
@@ -742,7 +744,7 @@ TEST_F(ApiTest, EveryLimitHoldsThroughTheCheck) {
 
 // a model check cannot be interrupted: past the server's bound the request is answered anyway
 TEST_F(ApiTest, AModelCheckIsAnsweredWithinItsTimeBound) {
-  catalog_ = std::make_unique<Catalog>(CatalogOptions{{(dir_ / "served").string()}, ""}, hub_);
+  catalog_ = std::make_unique<Catalog>(CatalogOptions{.dirs = {(dir_ / "served").string()}, .experiments = ""}, hub_);
   // settings no other test checks, so that no remembered summary answers at once
   const std::string toml = "[robot]\nmodel = \"quadruped\"\nsettle_time = 0.77\n";
   api_ = std::make_unique<Api>(*catalog_, std::chrono::milliseconds(0));

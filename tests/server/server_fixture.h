@@ -76,7 +76,7 @@ class ServerTest : public ::testing::Test {
         experiment::OutputFolder::Create(out, config::LoadExperiment(source), source, false);
     if (run) {
       experiment::Observer quiet;
-      folder.Run({1, nullptr, true}, quiet);
+      folder.Run({.threads = 1, .side_by_side = true}, quiet);
     }
     return out;
   }

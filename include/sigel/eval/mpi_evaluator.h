@@ -2,44 +2,18 @@
 // out dynamically to the other ranks, each of which evaluates on its own threads. Messages
 // carry only programs and results; every rank loads the robot and the experiment itself.
 // Ranks must be alike (same byte order and double format): results travel as raw bytes.
+// Callers go through MpiSession::Distribute (mpi_session.h), which exists without MPI too.
 #pragma once
 
 #include <cstdint>
 #include <deque>
-#include <string>
 #include <utility>
 #include <vector>
 
 #include "sigel/eval/evaluator.h"
+#include "sigel/eval/mpi_session.h"
 
 namespace sigel::eval {
-
-// --- the MPI session -----------------------------------------------------------
-
-class MpiSession {
- public:
-  // initialises MPI only when the process was started by mpirun/srun (a plain start needs no MPI)
-  MpiSession(int& argc, char**& argv);
-  ~MpiSession();
-  MpiSession(const MpiSession&) = delete;
-  MpiSession& operator=(const MpiSession&) = delete;
-
-  bool active() const { return active_; }
-  int rank() const { return rank_; }
-  int size() const { return size_; }
-  // ends every rank of the job (after a rank has printed why)
-  [[noreturn]] static void Abort(int code);
-  static MpiSession* current();
-
- private:
-  bool active_ = false;
-  int rank_ = 0;
-  int size_ = 1;
-};
-
-// every rank passes the text of the experiment it loaded; throws InputError on every rank if
-// any differs from rank 0's
-void CheckSameExperiment(const MpiSession& session, const std::string& resolved_experiment);
 
 // --- rank 0 -------------------------------------------------------------------------
 

@@ -2,7 +2,7 @@
 // actuators gets a torque motor or a position servo on every hinge and slide joint of the robot,
 // a robot whose root body has no degrees of freedom gets a free joint (lifted to stand on the
 // floor), a model without a plane gets a floor, and a URDF's meshes are found wherever its paths
-// point. A SIGEL 1.3 robot (.rrb) is assembled as MJCF first (rrb_mjcf.h).
+// point. A SIGEL 1.3 robot (.rrb) is assembled as MJCF first (sigel13/rrb_mjcf.h).
 #pragma once
 
 #include <mujoco/mujoco.h>

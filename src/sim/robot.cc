@@ -101,7 +101,7 @@ std::string ResolveRobotPath(const std::string& model) {
 
 namespace {
 
-// the channels a model lists as "kind:name" words (rrb_mjcf.h); "none" lists none
+// the channels a model lists as "kind:name" words (sigel13/rrb_mjcf.h); "none" lists none
 template <typename JointChannel>
 std::vector<SensorChannel> ListedChannels(const mjModel& m, const std::string& list, const std::string& path,
                                           JointChannel joint_channel) {

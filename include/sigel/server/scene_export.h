@@ -13,7 +13,7 @@ namespace sigel::server {
 
 // {bodies: [{name, parent}], geoms: [{body, type, size, pos, quat, rgba, mesh}], meshes: [...]}:
 // the world is left out of the bodies (its geoms hang from body -1); the geoms are those a picture
-// draws (sim::DrawnGeoms: groups 0 to 2, and a body's geoms in higher groups where it has none
+// draws (render::DrawnGeoms: groups 0 to 2, and a body's geoms in higher groups where it has none
 // there), less height fields
 nlohmann::json SceneGeometry(const sim::Robot& robot);
 

@@ -94,11 +94,13 @@ target_include_directories(sigel_render PUBLIC ${PROJECT_SOURCE_DIR}/include)
 # MuJoCo finds OpenGL's functions through the EGL library loaded into the process
 target_link_libraries(sigel_render PUBLIC sigel_sim PRIVATE sigel_options fmt::fmt OpenGL::EGL)
 
-# --- eval: the evaluator interface and the local threads backend ---------------
+# --- eval: the evaluator interface, its backends, the cache and the share of one evaluator --
 add_library(sigel_eval
-  src/eval/evaluator.cc
+  src/eval/episode_evaluation.cc
+  src/eval/serial_evaluator.cc
   src/eval/thread_evaluator.cc
-  src/eval/cached_evaluator.cc)
+  src/eval/cached_evaluator.cc
+  src/eval/shared_evaluator.cc)
 target_include_directories(sigel_eval PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(sigel_eval PUBLIC sigel_sim PRIVATE sigel_options TBB::tbb fmt::fmt)
 if(SIGEL_WITH_MPI AND MPI_C_FOUND)

@@ -29,6 +29,7 @@ add_executable(sigel_tests
   config/toml_document_test.cc
   eval/thread_evaluator_test.cc
   eval/cached_evaluator_test.cc
+  eval/shared_evaluator_test.cc
   evo/variation_test.cc
   evo/tournament_test.cc
   evo/tournament_play_test.cc

@@ -423,7 +423,7 @@ void CheckAgainstRealRun(const ScheduleBenchOptions& o, const config::Experiment
   double measured = 0.0;
   {
     experiment::OutputFolder folder = experiment::OutputFolder::Create(dir, real, o.experiment, true);
-    measured = folder.Run({o.workers, &recording}, silent).wall_seconds;
+    measured = folder.Run(recording, silent).wall_seconds;
   }
   std::filesystem::remove_all(dir);
   int unknown = 0;

@@ -74,10 +74,10 @@ void RunFolder(experiment::OutputFolder& folder, const RunnerOptions& o, eval::E
   interrupt.Reset();
   const auto previous = std::signal(SIGINT, OnInterrupt);
   experiment::RunOptions options;
-  options.threads = o.threads;
-  options.evaluator = evaluator;
   options.accept_changed_model = o.accept_changed_model;
-  const experiment::ExperimentSummary summary = folder.Run(options, progress, interrupt.token());
+  const experiment::ExperimentSummary summary =
+      evaluator != nullptr ? folder.Run(*evaluator, progress, interrupt.token(), options)
+                           : experiment::RunLocally(folder, o.threads, progress, interrupt.token(), options);
   std::signal(SIGINT, previous);
   if (summary.stopped) throw Interrupted();
 }

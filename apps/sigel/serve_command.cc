@@ -238,7 +238,7 @@ void BenchServe(const BenchServeOptions& o) {
       experiment::OutputFolder folder = experiment::OutputFolder::Create(plain, e, source, false);
       experiment::Observer quiet;
       const double cpu = CpuSeconds();
-      folder.Run({o.threads, nullptr, true}, quiet);
+      experiment::RunLocally(folder, o.threads, quiet);
       cpu_without = CpuSeconds() - cpu;
     }
     without.push_back(RunSeconds(plain));

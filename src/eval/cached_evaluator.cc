@@ -40,6 +40,19 @@ void CachedEvaluator::Submit(std::uint64_t id, const vm::Program& program) {
 
 EvalOutcome CachedEvaluator::Receive() {
   if (ready_.empty()) Accept(inner_.Receive());
+  return Pop();
+}
+
+std::optional<EvalOutcome> CachedEvaluator::TryReceive() {
+  if (ready_.empty()) {
+    std::optional<EvalOutcome> outcome = inner_.TryReceive();
+    if (!outcome) return std::nullopt;
+    Accept(*outcome);
+  }
+  return Pop();
+}
+
+EvalOutcome CachedEvaluator::Pop() {
   EvalOutcome out = ready_.front();
   ready_.pop_front();
   return out;
@@ -56,13 +69,6 @@ void CachedEvaluator::Accept(const EvalOutcome& outcome) {
   assert(waiters != waiting_.end());
   for (std::uint64_t id : waiters->second) Answer(id, outcome.result);
   waiting_.erase(waiters);
-}
-
-std::optional<EvalOutcome> CachedEvaluator::Next() {
-  if (ready_.empty()) return std::nullopt;
-  EvalOutcome out = ready_.front();
-  ready_.pop_front();
-  return out;
 }
 
 void CachedEvaluator::Remember(const vm::Program& program, const sim::EpisodeResult& result) {

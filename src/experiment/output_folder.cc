@@ -146,22 +146,16 @@ bool OutputFolder::finished() const {
   return std::all_of(runs.begin(), runs.end(), [](const store::RunRecord& r) { return r.finished; });
 }
 
-ExperimentSummary OutputFolder::Run(const RunOptions& options, Observer& observer, StopToken stop) {
+ExperimentSummary OutputFolder::Run(eval::Evaluator& evaluator, Observer& observer, StopToken stop,
+                                    const RunOptions& options) {
   const config::Experiment& e = experiment_;
   const std::vector<store::RunRecord> runs = store_.Runs();
   int remaining = 0;
   for (const store::RunRecord& r : runs) {
     if (!r.finished) remaining += r.generations - r.generation;
   }
-  std::optional<sim::Robot> robot;
-  std::unique_ptr<eval::ThreadEvaluator> threads;
-  std::string robot_name = e.robot.model;
-  if (options.evaluator == nullptr) {
-    robot.emplace(sim::Robot::Load(e.robot));
-    robot_name = robot->name();
-    threads = std::make_unique<eval::ThreadEvaluator>(eval::EvalSetup{&*robot, e.controller, e.simulation, e.fitness},
-                                                      options.threads);
-  }
+  const sim::Robot* robot = options.robot;
+  const std::string robot_name = robot ? robot->name() : e.robot.model;
   {
     // the model the runs evolve on: the workers' (MPI) are the same file, loaded the same way
     std::optional<sim::Robot> loaded;
@@ -176,7 +170,6 @@ ExperimentSummary OutputFolder::Run(const RunOptions& options, Observer& observe
     });
     store_.SetMeta("model_file_hash", file);
   }
-  eval::Evaluator& evaluator = options.evaluator != nullptr ? *options.evaluator : *threads;
   observer.ExperimentStarted({e.name, dir_, robot_name, e.runs, e.evolution.generations, e.evolution.population,
                               e.simulation.duration, evaluator.workers(), remaining,
                               robot ? sim::DescribeSettle(robot->settle()) : "", robot && robot->settle().warning()});
@@ -273,6 +266,15 @@ ExperimentSummary OutputFolder::Run(const RunOptions& options, Observer& observe
   summary.runs = store_.Runs();
   observer.ExperimentFinished(summary);
   return summary;
+}
+
+ExperimentSummary RunLocally(OutputFolder& folder, int threads, Observer& observer, StopToken stop,
+                             RunOptions options) {
+  const config::Experiment& e = folder.experiment();
+  const sim::Robot robot = sim::Robot::Load(e.robot);
+  eval::ThreadEvaluator evaluator({&robot, e.controller, e.simulation, e.fitness}, threads);
+  options.robot = &robot;
+  return folder.Run(evaluator, observer, stop, options);
 }
 
 std::optional<Found> OutputFolder::Best(std::optional<int> run, std::optional<int> generation) const {

@@ -4,24 +4,9 @@
 #include <cassert>
 #include <memory>
 #include <optional>
+#include <utility>
 
 namespace sigel::experiment {
-
-// what a lane's cache submits to: the shared evaluator, under an id unique across lanes
-class RunSet::Route final : public eval::Evaluator {
- public:
-  Route(RunSet& set, std::size_t lane) : set_(set), lane_(lane) {}
-  void Submit(std::uint64_t id, const vm::Program& program) override { set_.Submit(lane_, id, program); }
-  eval::EvalOutcome Receive() override {
-    assert(false && "the run set receives for its lanes");
-    return {};
-  }
-  int workers() const override { return set_.shared_.workers(); }
-
- private:
-  RunSet& set_;
-  std::size_t lane_;
-};
 
 RunSet::RunSet(eval::Evaluator& shared) : shared_(shared) {}
 RunSet::~RunSet() = default;
@@ -32,23 +17,17 @@ std::size_t RunSet::Add(evo::Evolution& evolution, int generations, const vm::Co
   Lane l;
   l.evolution = &evolution;
   l.generations = generations;
-  l.route = std::make_unique<Route>(*this, lane);
-  l.cache = std::make_unique<eval::CachedEvaluator>(*l.route, controller, cache_entries);
+  l.cache = std::make_unique<eval::CachedEvaluator>(shared_.AddClient(), controller, cache_entries);
+  assert(shared_.clients() == lane + 1);  // client numbers are lane numbers
   lanes_.push_back(std::move(l));
   return lane;
-}
-
-void RunSet::Submit(std::size_t lane, std::uint64_t id, const vm::Program& program) {
-  const std::uint64_t job = next_job_++;
-  jobs_[job] = {lane, id};
-  shared_.Submit(job, program);
 }
 
 bool RunSet::Advance(std::size_t lane, const Callbacks& callbacks) {
   Lane& l = lanes_[lane];
   evo::Evolution& evolution = *l.evolution;
   while (true) {
-    while (std::optional<eval::EvalOutcome> outcome = l.cache->Next()) {
+    while (std::optional<eval::EvalOutcome> outcome = l.cache->TryReceive()) {
       if (callbacks.evaluation) callbacks.evaluation(lane, *outcome);
       evolution.Deliver(*outcome);
     }
@@ -92,13 +71,8 @@ void RunSet::Play(const Callbacks& callbacks, std::size_t concurrent) {
       }
     }
     if (active == 0) return;
-    eval::EvalOutcome outcome = shared_.Receive();
-    const auto it = jobs_.find(outcome.id);
-    assert(it != jobs_.end());
-    const auto [lane, id] = it->second;
-    jobs_.erase(it);
-    outcome.id = id;
-    lanes_[lane].cache->Accept(outcome);
+    // the next result of any lane: kept for its client, where the lane's cache finds it
+    const std::size_t lane = shared_.ReceiveAny();
     if (!Advance(lane, callbacks)) {
       lanes_[lane].active = false;
       --active;

@@ -327,7 +327,7 @@ void Catalog::Start(const std::string& id, int threads) {
       experiment::OutputFolder owned = std::move(writer);  // its lock goes with it at the end
       LiveObserver observer(*x, hub_);
       try {
-        owned.Run({threads, nullptr, true}, observer, x->stop_.token());
+        experiment::RunLocally(owned, threads, observer, x->stop_.token());
       } catch (const std::exception& error) {
         const std::lock_guard lock(x->seen_mutex_);
         x->last_error_ = error.what();

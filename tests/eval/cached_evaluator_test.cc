@@ -4,6 +4,7 @@
 #include "sigel/eval/cached_evaluator.h"
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -157,6 +158,22 @@ TEST(CachedEvaluator, CapacityZeroAndRejectedProgramsGoStraightThrough) {
   cache.Submit(3, vm::ParseProgram("NOP\n"));
   cache.Submit(4, vm::ParseProgram("NOP\n"));
   EXPECT_EQ(inner.submitted, 4);  // the evaluation, not the cache, reports the bad program
+}
+
+// TryReceive never waits: a hit is at hand at once, a miss only once the inner evaluator has it
+TEST(CachedEvaluator, TryReceiveGivesHitsAtOnceAndMissesWhenTheInnerHasThem) {
+  CountingEvaluator inner;
+  CachedEvaluator cache(inner, Controller(), 10);
+  cache.Submit(1, kWalk);
+  EXPECT_FALSE(cache.TryReceive().has_value());  // CountingEvaluator cannot tell: it has none at hand
+  EXPECT_EQ(cache.Receive().id, 1u);
+  cache.Submit(2, kWalk);
+  const std::optional<EvalOutcome> hit = cache.TryReceive();
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_EQ(hit->id, 2u);
+  EXPECT_EQ(hit->result.steps, 0);
+  EXPECT_FALSE(cache.TryReceive().has_value());
+  EXPECT_EQ(inner.submitted, 1);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "sigel/common/rng.h"
+#include "sigel/eval/episode_evaluation.h"
 #include "sigel/eval/evaluator.h"
 
 namespace sigel::testing {

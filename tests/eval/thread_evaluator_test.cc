@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "sigel/common/error.h"
+#include "sigel/eval/serial_evaluator.h"
 #include "sigel/sim/robot.h"
 #include "sigel/vm/program_text.h"
 

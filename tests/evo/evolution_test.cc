@@ -12,7 +12,7 @@
 
 #include "sigel/common/rng.h"
 #include "sigel/eval/cached_evaluator.h"
-#include "sigel/eval/evaluator.h"
+#include "sigel/eval/serial_evaluator.h"
 #include "sigel/eval/thread_evaluator.h"
 #include "sigel/sim/robot.h"
 #include "tests/eval/shuffled_evaluator.h"

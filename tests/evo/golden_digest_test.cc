@@ -9,7 +9,7 @@
 
 #include <gtest/gtest.h>
 
-#include "sigel/eval/evaluator.h"
+#include "sigel/eval/serial_evaluator.h"
 #include "sigel/evo/evolution.h"
 #include "sigel/sim/robot.h"
 #include "sigel/vm/program_text.h"

@@ -19,7 +19,9 @@
 #include <gtest/gtest.h>
 
 #include "sigel/common/error.h"
+#include "sigel/eval/serial_evaluator.h"
 #include "sigel/sim/episode.h"
+#include "sigel/sim/robot.h"
 
 namespace sigel::experiment {
 namespace {
@@ -94,7 +96,7 @@ TEST_F(OutputFolderTest, ObserversSeeEveryStepInOrder) {
   // one after another: the whole sequence is fixed
   OutputFolder sequential = Create("seq");
   Recorder one;
-  sequential.Run({2, nullptr, false}, one);
+  RunLocally(sequential, 2, one, {}, {.side_by_side = false});
   const std::vector<std::string> expected = {
       "start engine 10", "run 0 from -1", "gen 0.0", "gen 0.1", "gen 0.2", "gen 0.3", "gen 0.4",    "finished 0",
       "run 1 from -1",   "gen 1.0",       "gen 1.1", "gen 1.2", "gen 1.3", "gen 1.4", "finished 1", "done"};
@@ -102,7 +104,7 @@ TEST_F(OutputFolderTest, ObserversSeeEveryStepInOrder) {
   // side by side: each run's calls in its own order, between the experiment's start and end
   OutputFolder folder = Create("a");
   Recorder recorder;
-  const ExperimentSummary summary = folder.Run({2, nullptr}, recorder);
+  const ExperimentSummary summary = RunLocally(folder, 2, recorder);
   EXPECT_EQ(recorder.events.front(), "start engine 10");
   EXPECT_EQ(recorder.events.back(), "done");
   for (const char run : {'0', '1'}) {
@@ -133,7 +135,7 @@ TEST_F(OutputFolderTest, StopsAtAGenerationBoundaryAndResumesToTheSameDigests) {
   {
     OutputFolder folder = Create("ref");
     Recorder recorder;
-    folder.Run({1, nullptr}, recorder);
+    RunLocally(folder, 1, recorder);
     reference = Digests(folder);
   }
   {
@@ -141,7 +143,7 @@ TEST_F(OutputFolderTest, StopsAtAGenerationBoundaryAndResumesToTheSameDigests) {
     Recorder recorder;
     recorder.stop_run = 1;
     recorder.stop_generation = 2;
-    const ExperimentSummary summary = folder.Run({2, nullptr}, recorder, recorder.stop.token());
+    const ExperimentSummary summary = RunLocally(folder, 2, recorder, recorder.stop.token());
     EXPECT_TRUE(summary.stopped);
     EXPECT_EQ(recorder.events.back(), "stopped");
     EXPECT_FALSE(folder.finished());
@@ -156,9 +158,43 @@ TEST_F(OutputFolderTest, StopsAtAGenerationBoundaryAndResumesToTheSameDigests) {
   }
   OutputFolder folder = OutputFolder::Open((dir_ / "stopped").string(), true);
   Recorder recorder;
-  folder.Run({2, nullptr}, recorder);
+  RunLocally(folder, 2, recorder);
   EXPECT_NE(std::find(recorder.events.begin(), recorder.events.end(), "run 1 from 2"), recorder.events.end());
   EXPECT_EQ(Digests(folder), reference);
+}
+
+// counts what the engine submits to the evaluator its caller built
+class CountingEvaluator final : public eval::Evaluator {
+ public:
+  explicit CountingEvaluator(eval::Evaluator& inner) : inner_(inner) {}
+  void Submit(std::uint64_t id, const vm::Program& program) override {
+    ++submitted;
+    inner_.Submit(id, program);
+  }
+  eval::EvalOutcome Receive() override { return inner_.Receive(); }
+  int workers() const override { return inner_.workers(); }
+  int submitted = 0;
+
+ private:
+  eval::Evaluator& inner_;
+};
+
+// the engine runs on whatever evaluator it is given (here a serial one, as an MPI rank 0 passes
+// its MpiEvaluator) and ends where the local threads backend ends
+TEST_F(OutputFolderTest, RunsOnTheEvaluatorItsCallerBuilt) {
+  OutputFolder local = Create("local");
+  Recorder quiet;
+  RunLocally(local, 2, quiet);
+  OutputFolder given = Create("given");
+  const config::Experiment& e = given.experiment();
+  const sim::Robot robot = sim::Robot::Load(e.robot);
+  eval::SerialEvaluator serial({&robot, e.controller, e.simulation, e.fitness});
+  CountingEvaluator counting(serial);
+  Recorder recorder;
+  const ExperimentSummary summary = given.Run(counting, recorder);
+  EXPECT_EQ(Digests(given), Digests(local));
+  EXPECT_GT(counting.submitted, 0);
+  EXPECT_EQ(counting.submitted, summary.evaluations - summary.cache_hits);
 }
 
 std::string ReadAll(const fs::path& p) {
@@ -169,7 +205,7 @@ std::string ReadAll(const fs::path& p) {
 std::string RunError(OutputFolder& folder, const RunOptions& options) {
   Recorder recorder;
   try {
-    folder.Run(options, recorder);
+    RunLocally(folder, 1, recorder, {}, options);
   } catch (const InputError& e) {
     return e.what();
   }
@@ -192,7 +228,8 @@ TEST_F(OutputFolderTest, ResumeRefusesAChangedModelOrImportUnlessAccepted) {
     Recorder recorder;
     recorder.stop_run = 0;
     recorder.stop_generation = 1;
-    folder.Run({1, nullptr, false}, recorder, recorder.stop.token());  // one run after the other: run 1 not started
+    // one run after the other: run 1 not started
+    RunLocally(folder, 1, recorder, recorder.stop.token(), {.side_by_side = false});
     ASSERT_EQ(folder.Runs()[1].generation, -1);
   }
   // a comment changes nothing that is simulated
@@ -202,7 +239,7 @@ TEST_F(OutputFolderTest, ResumeRefusesAChangedModelOrImportUnlessAccepted) {
     Recorder recorder;
     recorder.stop_run = 0;
     recorder.stop_generation = 2;
-    folder.Run({1, nullptr, false}, recorder, recorder.stop.token());
+    RunLocally(folder, 1, recorder, recorder.stop.token(), {.side_by_side = false});
     ASSERT_EQ(folder.Runs()[0].generation, 2);
   }
   std::string changed = ReadAll(model);
@@ -210,7 +247,7 @@ TEST_F(OutputFolderTest, ResumeRefusesAChangedModelOrImportUnlessAccepted) {
   std::ofstream(model) << changed;
   {
     OutputFolder folder = OutputFolder::Open(dir, true);
-    const std::string error = RunError(folder, {1, nullptr, false});
+    const std::string error = RunError(folder, {.side_by_side = false});
     EXPECT_NE(error.find(model.string() + ": the robot model differs from the one " + dir +
                          " started with: the file itself changed"),
               std::string::npos)
@@ -224,16 +261,14 @@ TEST_F(OutputFolderTest, ResumeRefusesAChangedModelOrImportUnlessAccepted) {
     Recorder recorder;
     recorder.stop_run = 0;
     recorder.stop_generation = 3;
-    RunOptions accept{1, nullptr, false};
-    accept.accept_changed_model = true;
-    folder.Run(accept, recorder, recorder.stop.token());
+    RunLocally(folder, 1, recorder, recorder.stop.token(), {.side_by_side = false, .accept_changed_model = true});
     ASSERT_EQ(folder.Runs()[0].generation, 3);
   }
   // run 1 starts now: its imports must be those run 0 started with
   std::ofstream(seed) << "LOAD 0,-90\nMOVE 1\n";
   {
     OutputFolder folder = OutputFolder::Open(dir, true);
-    const std::string error = RunError(folder, {1, nullptr, false});
+    const std::string error = RunError(folder, {.side_by_side = false});
     EXPECT_NE(error.find("init.import = \"" + seed.string() +
                          "\": the imported programs differ from those the first runs of " + dir + " started with"),
               std::string::npos)
@@ -246,10 +281,10 @@ TEST_F(OutputFolderTest, TheCacheCountsItsHitsAndChangesNoDigest) {
   off.cache_entries = 0;
   OutputFolder without = OutputFolder::Create((dir_ / "off").string(), off, source_, false);
   Recorder quiet;
-  without.Run({2, nullptr}, quiet);
+  RunLocally(without, 2, quiet);
   OutputFolder with = Create("on");
   Recorder recorder;
-  const ExperimentSummary summary = with.Run({2, nullptr}, recorder);
+  const ExperimentSummary summary = RunLocally(with, 2, recorder);
   EXPECT_EQ(Digests(with), Digests(without));
   std::int64_t hits = 0;
   std::int64_t evaluations = 0;
@@ -272,7 +307,7 @@ TEST_F(OutputFolderTest, TheCacheCountsItsHitsAndChangesNoDigest) {
 TEST_F(OutputFolderTest, BestIsTheFittestOfTheAskedPopulations) {
   OutputFolder folder = Create("q");
   Recorder recorder;
-  folder.Run({2, nullptr}, recorder);
+  RunLocally(folder, 2, recorder);
   const std::optional<Found> best = folder.Best();
   ASSERT_TRUE(best.has_value());
   double top = -1.0;
@@ -353,7 +388,7 @@ TEST_F(OutputFolderTest, AFlippedByteInARunGenerationOrMetaRowIsAnErrorAndNothin
     Recorder recorder;
     recorder.stop_run = 0;
     recorder.stop_generation = 2;
-    folder.Run({1, nullptr}, recorder, recorder.stop.token());
+    RunLocally(folder, 1, recorder, recorder.stop.token());
     ASSERT_FALSE(folder.finished());
     digest = folder.Runs()[0].digest;
     wall = folder.Stats(0)[1].wall_seconds;
@@ -391,7 +426,7 @@ TEST_F(OutputFolderTest, AFlippedByteInARunGenerationOrMetaRowIsAnErrorAndNothin
       OutputFolder folder = OutputFolder::Open(dir, true);
       if (folder.finished()) return;
       Recorder recorder;
-      folder.Run({1, nullptr}, recorder);
+      RunLocally(folder, 1, recorder);
     });
     EXPECT_NE(resume.find(expected), std::string::npos) << d.what << ": " << resume;
     EXPECT_EQ(Bytes(db), flipped) << d.what << ": the database was written";
@@ -400,7 +435,7 @@ TEST_F(OutputFolderTest, AFlippedByteInARunGenerationOrMetaRowIsAnErrorAndNothin
   std::ofstream(db, std::ios::binary | std::ios::trunc) << intact;
   OutputFolder folder = OutputFolder::Open(dir, true);
   Recorder recorder;
-  folder.Run({1, nullptr}, recorder);
+  RunLocally(folder, 1, recorder);
   EXPECT_TRUE(folder.finished());
 }
 
@@ -413,7 +448,7 @@ TEST_F(OutputFolderTest, ResumeRefusesAnEditedExperimentCopy) {
     Recorder recorder;
     recorder.stop_run = 0;
     recorder.stop_generation = 1;
-    folder.Run({1, nullptr, false}, recorder, recorder.stop.token());
+    RunLocally(folder, 1, recorder, recorder.stop.token(), {.side_by_side = false});
   }
   const fs::path copy = fs::path(dir) / "experiment.toml";
   const std::string text = ReadAll(copy);
@@ -436,7 +471,7 @@ TEST_F(OutputFolderTest, ResumeRefusesAnEditedExperimentCopy) {
   {
     OutputFolder folder = OutputFolder::Open(dir, true);
     Recorder recorder;
-    folder.Run({1, nullptr}, recorder);
+    RunLocally(folder, 1, recorder);
     EXPECT_TRUE(folder.finished());
   }
   EXPECT_EQ(ReadAll(copy), text);
@@ -483,7 +518,7 @@ TEST_F(OutputFolderTest, AnImportLongerThanMaxLengthIsRefusedNamingFileAndLine) 
   {
     OutputFolder folder = Create("source");
     Recorder recorder;
-    folder.Run({1, nullptr}, recorder);
+    RunLocally(folder, 1, recorder);
   }
   const std::string error = imports(dir_ / "source", 2);
   EXPECT_NE(error.find("init.import: " + (dir_ / "source" / "sigel.db").string() + ": run "), std::string::npos)

@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "sigel/eval/serial_evaluator.h"
 #include "sigel/eval/thread_evaluator.h"
 #include "sigel/sim/robot.h"
 #include "tests/eval/shuffled_evaluator.h"

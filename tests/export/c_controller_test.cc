@@ -22,7 +22,7 @@
 #include "sigel/common/error.h"
 #include "sigel/common/hash.h"
 #include "sigel/common/rng.h"
-#include "sigel/eval/evaluator.h"
+#include "sigel/eval/serial_evaluator.h"
 #include "sigel/evo/evolution.h"
 #include "sigel/sim/episode.h"
 #include "sigel/sim/robot.h"

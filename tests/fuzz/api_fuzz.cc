@@ -42,7 +42,7 @@ Served& Setup() {
                                                             sigel::config::LoadExperiment(source.string()),
                                                             source.string(), true);
       Quiet quiet;
-      folder.Run({1, nullptr}, quiet);
+      sigel::experiment::RunLocally(folder, 1, quiet);
     }
     auto* s = new Served;
     sigel::server::CatalogOptions options;

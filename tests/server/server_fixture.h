@@ -76,7 +76,7 @@ class ServerTest : public ::testing::Test {
         experiment::OutputFolder::Create(out, config::LoadExperiment(source), source, false);
     if (run) {
       experiment::Observer quiet;
-      folder.Run({1, nullptr, true}, quiet);
+      experiment::RunLocally(folder, 1, quiet);
     }
     return out;
   }

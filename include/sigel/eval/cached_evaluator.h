@@ -28,13 +28,9 @@ class CachedEvaluator final : public Evaluator {
 
   void Submit(std::uint64_t id, const vm::Program& program) override;
   EvalOutcome Receive() override;
+  // an answer from the cache, or else whatever `inner` has at hand
+  std::optional<EvalOutcome> TryReceive() override;
   int workers() const override { return inner_.workers(); }
-
-  // --- step by step, for a caller that receives the inner evaluator's results itself -----
-  // a result of the inner evaluator for a job submitted through this cache
-  void Accept(const EvalOutcome& outcome);
-  // the next answer ready (an accepted result, or a job answered from the cache)
-  std::optional<EvalOutcome> Next();
 
   // remembers a result known from elsewhere (a stored individual, when a run resumes)
   void Remember(const vm::Program& program, const sim::EpisodeResult& result);
@@ -46,6 +42,9 @@ class CachedEvaluator final : public Evaluator {
  private:
   using Entry = std::pair<Hash128, sim::EpisodeResult>;
 
+  // a result of `inner`: ready, stored, and the answer of the jobs that wait for its key
+  void Accept(const EvalOutcome& outcome);
+  EvalOutcome Pop();
   void Store(const Hash128& key, const sim::EpisodeResult& result);
   void Answer(std::uint64_t id, sim::EpisodeResult result);
 

@@ -1,31 +1,20 @@
 // The one interface between evolution and the machines that evaluate: submit (job id, program),
-// receive (job id, result) in any order. Backends: threads (thread_evaluator.h), MPI ranks
-// (mpi_evaluator.h); the evaluation cache (cached_evaluator.h) sits in front of either.
+// receive (job id, result) in any order. It carries programs and plain results only, so that a
+// caller (the evolution, the engine) compiles against no physics; the episode that computes a
+// result is the backends' business (episode_evaluation.h).
+//
+// Backends: serial (serial_evaluator.h), threads (thread_evaluator.h), MPI ranks
+// (mpi_evaluator.h). Evaluators over an evaluator: the evaluation cache (cached_evaluator.h) and
+// one evaluator shared by several runs (shared_evaluator.h).
 #pragma once
 
 #include <cstdint>
+#include <optional>
 
-#include "sigel/sim/episode.h"
-#include "sigel/sim/fitness.h"
-#include "sigel/sim/robot.h"
-#include "sigel/vm/controller_def.h"
+#include "sigel/sim/episode_result.h"
 #include "sigel/vm/program.h"
 
 namespace sigel::eval {
-
-// --- what every evaluation shares (read-only) --------------------------------
-
-struct EvalSetup {
-  const sim::Robot* robot = nullptr;
-  vm::ControllerDef controller;
-  sim::SimulationDef simulation;
-  sim::FitnessDef fitness;
-};
-
-// one evaluation on a worker's episode: decode, run. A pure function of (setup, program).
-sim::EpisodeResult Evaluate(const EvalSetup& setup, sim::Episode& episode, const vm::Program& program);
-
-// --- the interface ----------------------------------------------------------
 
 struct EvalOutcome {
   std::uint64_t id = 0;
@@ -40,23 +29,11 @@ class Evaluator {
   virtual void Submit(std::uint64_t id, const vm::Program& program) = 0;
   // blocks until one submitted evaluation has finished; at least one must be outstanding
   virtual EvalOutcome Receive() = 0;
+  // a finished evaluation if one is at hand, without waiting; a backend that cannot tell says
+  // none, and its results come through Receive
+  virtual std::optional<EvalOutcome> TryReceive() { return std::nullopt; }
   // how many evaluations can run at once
   virtual int workers() const = 0;
-};
-
-// evaluates in the caller's thread, one job per Receive, in submission order
-class SerialEvaluator final : public Evaluator {
- public:
-  explicit SerialEvaluator(const EvalSetup& setup);
-  void Submit(std::uint64_t id, const vm::Program& program) override;
-  EvalOutcome Receive() override;
-  int workers() const override { return 1; }
-
- private:
-  EvalSetup setup_;
-  sim::Episode episode_;
-  std::vector<std::pair<std::uint64_t, vm::Program>> queue_;
-  std::size_t next_ = 0;
 };
 
 }  // namespace sigel::eval

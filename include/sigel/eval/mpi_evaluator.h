@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "sigel/eval/episode_evaluation.h"
 #include "sigel/eval/evaluator.h"
 
 namespace sigel::eval {

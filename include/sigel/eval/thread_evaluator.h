@@ -10,6 +10,7 @@
 #include <mutex>
 #include <optional>
 
+#include "sigel/eval/episode_evaluation.h"
 #include "sigel/eval/evaluator.h"
 
 namespace sigel::eval {
@@ -32,7 +33,7 @@ class ThreadEvaluator final : public Evaluator {
   void Submit(std::uint64_t id, const vm::Program& program) override;
   EvalOutcome Receive() override;
   // a finished result if there is one, without waiting
-  std::optional<EvalOutcome> TryReceive();
+  std::optional<EvalOutcome> TryReceive() override;
   int workers() const override { return threads_; }
 
   // the number of cores oneTBB sees

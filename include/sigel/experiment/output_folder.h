@@ -1,7 +1,8 @@
 // The experiment engine: an output folder of an experiment (its database, docs/store.md), which
-// runs or resumes every unfinished run on an evaluator, reports through an Observer, stops on
-// a StopToken at a generation boundary with everything stored, and answers queries about runs,
-// populations and the best individuals. The CLI and the dashboard both drive it; it prints nothing.
+// runs or resumes every unfinished run on the evaluator its caller built (threads, MPI ranks),
+// reports through an Observer, stops on a StopToken at a generation boundary with everything
+// stored, and answers queries about runs, populations and the best individuals. The CLI and the
+// dashboard both drive it; it prints nothing.
 #pragma once
 
 #include <optional>
@@ -17,16 +18,22 @@
 #include "sigel/store/store.h"
 #include "sigel/vm/program.h"
 
+namespace sigel::sim {
+class Robot;
+}
+
 namespace sigel::experiment {
 
 struct RunOptions {
-  int threads = 0;                       // for the local threads backend; 0 = every core
-  eval::Evaluator* evaluator = nullptr;  // another backend (MPI); null = local threads
   // every unfinished run at once on the one evaluator (the results are the same either way)
   bool side_by_side = true;
   // go on although the robot model (or the imported programs) differ from those the folder
   // started with; otherwise Run refuses, naming the file and what changed
   bool accept_changed_model = false;
+  // the robot the evaluator evaluates on, where it was loaded in this process (RunLocally's):
+  // checked against the folder and described to the observer without loading it again. Null
+  // (MPI, whose ranks load their own): loaded here for the check only.
+  const sim::Robot* robot = nullptr;
 };
 
 // an individual with where it was found
@@ -55,10 +62,11 @@ class OutputFolder {
   const store::Store& store() const { return store_; }
 
   // --- running ------------------------------------------------------------------
-  // runs or continues every unfinished run, side by side on one evaluator (run_set.h), each
+  // runs or continues every unfinished run, side by side on `evaluator` (run_set.h), each
   // generation of each run one transaction; returns the summary also given to
   // observer.ExperimentFinished
-  ExperimentSummary Run(const RunOptions& options, Observer& observer, StopToken stop = {});
+  ExperimentSummary Run(eval::Evaluator& evaluator, Observer& observer, StopToken stop = {},
+                        const RunOptions& options = {});
   bool finished() const;
 
   // --- queries --------------------------------------------------------------------
@@ -77,6 +85,13 @@ class OutputFolder {
   config::Experiment experiment_;
   store::Store store_;
 };
+
+// --- the local backend ----------------------------------------------------------------
+
+// folder.Run on `threads` worker threads of this process (0: every core), each evaluating on the
+// experiment's robot, loaded once; options.robot is that robot
+ExperimentSummary RunLocally(OutputFolder& folder, int threads, Observer& observer, StopToken stop = {},
+                             RunOptions options = {});
 
 // --- imports ------------------------------------------------------------------------
 

@@ -1,18 +1,18 @@
-// Several runs played side by side on one shared evaluator. Each run's jobs get ids unique across
-// the runs and its results are routed back to it through its own evaluation cache; while one run
-// waits on its dependency schedule, the others' evaluations fill the workers. A run's state after
-// each generation depends on the run alone, so every run ends exactly as it would played alone.
+// Several runs played side by side on one shared evaluator. Each run is a client of the shared
+// evaluator (eval/shared_evaluator.h) through its own evaluation cache, so it sees the one
+// evaluator interface with ids of its own; while one run waits on its dependency schedule, the
+// others' evaluations fill the workers. A run's state after each generation depends on the run
+// alone, so every run ends exactly as it would played alone.
 #pragma once
 
-#include <cstdint>
+#include <cstddef>
 #include <functional>
 #include <memory>
-#include <unordered_map>
-#include <utility>
 #include <vector>
 
 #include "sigel/eval/cached_evaluator.h"
 #include "sigel/eval/evaluator.h"
+#include "sigel/eval/shared_evaluator.h"
 #include "sigel/evo/evolution.h"
 #include "sigel/vm/controller_def.h"
 
@@ -29,6 +29,7 @@ class RunSet {
     std::function<bool(std::size_t lane, const evo::GenerationStats& stats)> generation;
   };
 
+  // `shared`: built by the caller (threads, MPI or any other backend)
   explicit RunSet(eval::Evaluator& shared);
   ~RunSet();
   RunSet(const RunSet&) = delete;
@@ -44,23 +45,18 @@ class RunSet {
   void Play(const Callbacks& callbacks, std::size_t concurrent = 0);
 
  private:
-  class Route;
   struct Lane {
     evo::Evolution* evolution = nullptr;
     int generations = 0;
-    std::unique_ptr<Route> route;
-    std::unique_ptr<eval::CachedEvaluator> cache;
+    std::unique_ptr<eval::CachedEvaluator> cache;  // over the lane's client of `shared_`
     bool active = false;
   };
 
-  void Submit(std::size_t lane, std::uint64_t id, const vm::Program& program);
-  // hands a lane its ready results and plays on; returns false once the lane is done
+  // hands a lane the results at hand and plays on; returns false once the lane is done
   bool Advance(std::size_t lane, const Callbacks& callbacks);
 
-  eval::Evaluator& shared_;
+  eval::SharedEvaluator shared_;
   std::vector<Lane> lanes_;
-  std::uint64_t next_job_ = 1;
-  std::unordered_map<std::uint64_t, std::pair<std::size_t, std::uint64_t>> jobs_;  // shared id -> lane, id
 };
 
 }  // namespace sigel::experiment

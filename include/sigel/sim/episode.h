@@ -7,6 +7,7 @@
 #include <memory>
 #include <vector>
 
+#include "sigel/sim/episode_result.h"
 #include "sigel/sim/fitness.h"
 #include "sigel/sim/mujoco_types.h"
 #include "sigel/sim/robot.h"
@@ -23,14 +24,6 @@ struct SimulationDef {
   // that takes longer ends with EndReason::kWallTime and scores 0. 0 = no limit. A limit makes
   // results depend on the machine's speed: off by default.
   double max_wall_seconds = 0.0;
-};
-
-struct EpisodeResult {
-  double fitness = 0.0;
-  double distance = 0.0;  // horizontal start-to-end distance of the torso, m
-  EndReason end_reason = EndReason::kDuration;
-  std::int64_t steps = 0;
-  double simulated_seconds = 0.0;
 };
 
 class Episode {

@@ -14,6 +14,7 @@
 #include <string>
 #include <string_view>
 
+#include "sigel/sim/episode_result.h"  // EndReason
 #include "sigel/sim/mujoco_types.h"
 
 namespace sigel::sim {
@@ -28,10 +29,6 @@ struct FitnessDef {
   FitnessFunction function = FitnessFunction::kNiceWalking;
   double height_band = 0.5;  // m
 };
-
-// why an episode ended
-enum class EndReason { kDuration, kHeightBand, kFell, kNonFinite, kMujocoWarning, kMujocoError, kWallTime };
-std::string_view EndReasonName(EndReason r);
 
 // observes one episode step by step; plain data, reset per episode
 class FitnessMeter {

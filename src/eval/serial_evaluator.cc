@@ -1,16 +1,9 @@
-#include "sigel/eval/evaluator.h"
+#include "sigel/eval/serial_evaluator.h"
 
 #include <cassert>
 #include <chrono>
 
-#include "sigel/vm/decoded_program.h"
-
 namespace sigel::eval {
-
-sim::EpisodeResult Evaluate(const EvalSetup& setup, sim::Episode& episode, const vm::Program& program) {
-  const vm::DecodedProgram decoded = vm::Decode(program, setup.controller);
-  return episode.Run(*setup.robot, decoded, setup.simulation, setup.fitness);
-}
 
 SerialEvaluator::SerialEvaluator(const EvalSetup& setup) : setup_(setup), episode_(*setup.robot) {}
 

@@ -61,7 +61,7 @@ ScheduleCheck CheckSchedule(const config::Experiment& e, const std::string& sour
   ScheduleCheck check;
   {
     experiment::OutputFolder folder = experiment::OutputFolder::Create(dir, e, source, true);
-    check.measured_seconds = folder.Run({.threads = workers, .evaluator = &recording}, silent).wall_seconds;
+    check.measured_seconds = folder.Run(recording, silent).wall_seconds;
   }
   std::filesystem::remove_all(dir);
   check.programs = recording.seen().size();

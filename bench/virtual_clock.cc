@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "sigel/common/rng.h"
+#include "sigel/eval/episode_evaluation.h"
 #include "sigel/evo/evolution.h"
 #include "sigel/experiment/run_set.h"
 #include "sigel/sim/episode.h"

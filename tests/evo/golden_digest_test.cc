@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include "sigel/eval/evaluator.h"
+#include "sigel/eval/serial_evaluator.h"
 #include "sigel/evo/evolution.h"
 #include "sigel/sim/robot.h"
 #include "sigel/vm/program_text.h"

@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 
+#include "sigel/eval/episode_evaluation.h"
 #include "sigel/eval/evaluator.h"
 #include "sigel/sim/robot.h"
 

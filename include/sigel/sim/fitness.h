@@ -15,6 +15,7 @@
 #include <string>
 #include <string_view>
 
+#include "sigel/sim/episode_result.h"  // EndReason
 #include "sigel/sim/mujoco_types.h"
 
 namespace sigel::sim {
@@ -29,10 +30,6 @@ struct FitnessDef {
   FitnessFunction function = FitnessFunction::kNiceWalking;
   double height_band = 0.5;  // m
 };
-
-// why an episode ended
-enum class EndReason { kDuration, kHeightBand, kFell, kNonFinite, kMujocoWarning, kMujocoError, kWallTime };
-std::string_view EndReasonName(EndReason r);
 
 // observes one episode step by step; plain data, reset per episode
 class FitnessMeter {

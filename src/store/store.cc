@@ -156,7 +156,7 @@ class Statement {
   }
   // executes a write and makes the statement ready for the next bindings
   void Run() {
-    BeforeWrite(sql_);
+    BeforeWrite(sql_.c_str());
     Step();
     Reset();
   }
@@ -186,7 +186,7 @@ class Statement {
 
   sqlite3* db_;
   const std::string& path_;
-  const char* sql_;
+  std::string sql_;  // a copy: the text may be a temporary (fmt::format), and the fault hook prints it
   struct Finalize {
     void operator()(sqlite3_stmt* stmt) const { sqlite3_finalize(stmt); }
   };

@@ -163,7 +163,13 @@ import_fraction = 0.25
     // playing advances on animation frames, which a loaded machine may deliver late: wait for one
     // rather than for a fixed time (a fixed 600 ms made this test fail now and then)
     await page.waitForFunction(() => Number(document.querySelector('#replay-stage').dataset.frame) > 0, null, { timeout: 30000 });
-    await page.locator('#replay-play').click();
+    // pause, unless a stalled browser let the 2 s replay play to its end meanwhile: the button
+    // toggles, and play from the end starts again at frame 0. Checked and clicked in one turn of
+    // the page's event loop, so that no animation frame comes in between.
+    await page.evaluate(() => {
+      const play = document.querySelector('#replay-play');
+      if (play.textContent.includes('Pause')) play.click();
+    });
     const f1 = Number(await page.locator('#replay-stage').getAttribute('data-frame'));
     assert.ok(f1 > 0, `playing moved on: frame ${f1}`);
     await page.locator('#replay-step').click();

@@ -67,6 +67,7 @@ target_link_libraries(sigel_vm PUBLIC sigel_common PRIVATE sigel_options fmt::fm
 # --- sim: robots, MuJoCo episodes, fitness ---------------------------------
 add_library(sigel_sim
   src/sim/mujoco_errors.cc
+  src/sim/mujoco_ptr.cc
   src/sim/model_check.cc
   src/sim/model_preparation.cc
   src/sim/robot.cc

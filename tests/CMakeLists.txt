@@ -3,6 +3,7 @@ include(GoogleTest)
 
 add_executable(sigel_tests
   common/rng_test.cc
+  common/enum_table_test.cc
   common/header_hygiene_test.cc
   common/text_file_test.cc
   vm/machine_test.cc

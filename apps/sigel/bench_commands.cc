@@ -97,7 +97,7 @@ void BenchEval(const EvalBenchOptions& o) {
   if (!(o.seconds > 0.0) || !(o.duration > 0.0)) throw InputError("--seconds and --duration must be positive");
   const bench::EvalWorkload w = bench::EvalWorkload::Make(o.robot, o.seed, 300, o.duration);
   sim::Episode episode(w.robot);
-  std::unique_ptr<mjData, void (*)(mjData*)> bare(mj_makeData(&w.robot.model()), mj_deleteData);
+  const sim::DataPtr bare = sim::MakeData(w.robot.model());
   fmt::print("robot: {}, episodes of {} s simulated ({} steps), 300 random lines (seed {})\n", w.robot.name(),
              o.duration, w.steps, o.seed);
   double episode_wall = 0.0;

@@ -273,7 +273,7 @@ void AddSimCommands(CLI::App& app) {
   CLI::App* eval_cmd = app.add_subcommand("eval", "evaluate one program on a robot");
   AddSubjectOptions(*eval_cmd, eval->subject, "evaluate");
   eval_cmd->add_option("--duration", eval->duration, "simulated seconds (default: the experiment's)");
-  eval_cmd->add_option("--fitness", eval->fitness, "nice_walking, distance, real_speed, force or adaptive");
+  eval_cmd->add_option("--fitness", eval->fitness, sim::kFitnessFunctions.Join(", ", " or "));
   eval_cmd->add_flag("--json", eval->json, "print one JSON object");
   eval_cmd->add_option("--trajectory", eval->trajectory, "write body poses (JSON) to this file");
   eval_cmd->add_option("--frame-rate", eval->frame_rate, "trajectory frames per simulated second, in (0, 1000]")

@@ -40,12 +40,8 @@ void AddCompatOption(CLI::App& cmd, vm::ControllerDef& def) {
          "--compat",
          [&def](const std::string& name) { def.compat = vm::ParseCompat(name).value_or(vm::Compat::kNone); },
          "semantics: none (sigel's) or sigel-1.3 (SIGEL 1.3's where they differ; docs/vm.md)")
-      ->check(CLI::IsMember([] {
-        std::vector<std::string> names;
-        for (vm::Compat c : vm::kAllCompats) names.emplace_back(vm::CompatName(c));
-        return names;
-      }()))
-      ->default_str("none");
+      ->check(CLI::IsMember(std::vector<std::string>(vm::kCompats.names.begin(), vm::kCompats.names.end())))
+      ->default_str(std::string(vm::CompatName(vm::Compat::kNone)));
 }
 
 void AddControllerOptions(CLI::App& cmd, vm::ControllerDef& def) {

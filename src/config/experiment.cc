@@ -17,6 +17,7 @@
 #include "sigel/common/error.h"
 #include "sigel/common/text_file.h"
 #include "sigel/config/toml_document.h"
+#include "sigel/sim/robot.h"
 #include "sigel/vm/opcode.h"
 #include "src/config/experiment_key_table.h"
 
@@ -146,16 +147,12 @@ class Reader {
     requires std::is_enum_v<E>
   void ReadValue(const KeyDoc&, const std::string& key, TomlValue v, E& out) const {
     if (!v.is(TomlKind::kString)) Throw(key, v, "expected a string");
-    std::string names;
-    for (const E value : keys::AllValues(out)) {
-      if (keys::NameOf(value) == v.as_string()) {
-        out = value;
-        return;
-      }
-      if (!names.empty()) names += ", ";
-      names += keys::NameOf(value);
+    const auto& table = keys::TableOf(out);
+    if (const auto value = table.Parse(v.as_string())) {
+      out = *value;
+      return;
     }
-    Throw(key, v, fmt::format("\"{}\" is unknown; one of {}", v.as_string(), names));
+    Throw(key, v, fmt::format("\"{}\" is unknown; one of {}", v.as_string(), table.Join(", ")));
   }
   // [controller.durations] and [controller.instructions]: a table of instruction mnemonics
   template <class Each>
@@ -401,7 +398,7 @@ std::string FormatExperiment(const Experiment& e) {
       }
       out += fmt::format("{} = [{}]\n", k.key, items);
     } else if constexpr (std::is_enum_v<T>) {
-      out += fmt::format("{} = {}\n", k.key, TomlString(keys::NameOf(field)));
+      out += fmt::format("{} = {}\n", k.key, TomlString(keys::TableOf(field).Name(field)));
     } else {
       out += fmt::format("{} = {}\n", k.key, field);  // numbers in their shortest exact form
     }
@@ -417,9 +414,7 @@ Experiment LoadExperiment(const std::string& path) {
   auto relative = [&](std::string& p) {
     if (!p.empty() && std::filesystem::path(p).is_relative()) p = (dir / p).lexically_normal().string();
   };
-  if (e.robot.model.find('/') != std::string::npos || e.robot.model.find('.') != std::string::npos) {
-    relative(e.robot.model);
-  }
+  if (!sim::IsBuiltinRobotName(e.robot.model)) relative(e.robot.model);
   relative(e.init.import);
   return e;
 }

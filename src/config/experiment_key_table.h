@@ -111,24 +111,16 @@ constexpr KeyType TypeOf(const E&) {
   return KeyType::kString;
 }
 
-// the names of an enumeration's values, in order
-std::span<const sim::AddedActuators> AllValues(sim::AddedActuators);
-std::span<const vm::Compat> AllValues(vm::Compat);
-std::span<const sim::FitnessFunction> AllValues(sim::FitnessFunction);
-std::string_view NameOf(sim::AddedActuators a);
-std::string_view NameOf(vm::Compat c);
-std::string_view NameOf(sim::FitnessFunction f);
+// the X-table of an enumeration a key holds: its values and their names, in order
+constexpr const auto& TableOf(sim::AddedActuators) { return sim::kAddedActuators; }
+constexpr const auto& TableOf(vm::Compat) { return vm::kCompats; }
+constexpr const auto& TableOf(sim::FitnessFunction) { return sim::kFitnessFunctions; }
 
 // space-separated choices of a field: enumeration names or instruction mnemonics
 template <class T>
 std::string ChoicesOf(const T& field) {
   if constexpr (std::is_enum_v<T>) {
-    std::string out;
-    for (const T v : AllValues(field)) {
-      if (!out.empty()) out += ' ';
-      out += NameOf(v);
-    }
-    return out;
+    return TableOf(field).Join(" ");
   } else if constexpr (std::is_same_v<T, Durations> || std::is_same_v<T, vm::Language>) {
     return vm::MnemonicList();
   } else {

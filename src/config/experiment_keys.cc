@@ -1,6 +1,5 @@
 #include "sigel/config/experiment_keys.h"
 
-#include <array>
 #include <cassert>
 #include <cmath>
 #include <map>
@@ -14,44 +13,6 @@
 #include "src/config/experiment_key_table.h"
 
 namespace sigel::config {
-
-namespace keys {
-
-namespace {
-constexpr std::array kAddedActuators = {sim::AddedActuators::kTorque, sim::AddedActuators::kPosition};
-constexpr std::array kFitnessFunctions = {sim::FitnessFunction::kNiceWalking, sim::FitnessFunction::kDistance,
-                                          sim::FitnessFunction::kRealSpeed, sim::FitnessFunction::kForce,
-                                          sim::FitnessFunction::kAdaptive};
-}  // namespace
-
-std::span<const sim::AddedActuators> AllValues(sim::AddedActuators) { return kAddedActuators; }
-std::span<const vm::Compat> AllValues(vm::Compat) { return vm::kAllCompats; }
-std::span<const sim::FitnessFunction> AllValues(sim::FitnessFunction) { return kFitnessFunctions; }
-std::string_view NameOf(sim::AddedActuators a) { return sim::AddedActuatorsName(a); }
-std::string_view NameOf(vm::Compat c) { return vm::CompatName(c); }
-std::string_view NameOf(sim::FitnessFunction f) { return sim::FitnessName(f); }
-
-}  // namespace keys
-
-std::string_view KeyTypeName(KeyType t) {
-  switch (t) {
-    case KeyType::kString:
-      return "string";
-    case KeyType::kInteger:
-      return "integer";
-    case KeyType::kNumber:
-      return "number";
-    case KeyType::kBoolean:
-      return "boolean";
-    case KeyType::kStringList:
-      return "string_list";
-    case KeyType::kWeights:
-      return "weights";
-    case KeyType::kDurations:
-      return "durations";
-  }
-  return "string";
-}
 
 bool KeyRange::Contains(double v) const {
   const bool above = lo_open ? v > lo : v >= lo;

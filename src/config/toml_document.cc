@@ -17,26 +17,6 @@
 
 namespace sigel::config {
 
-std::string_view TomlKindName(TomlKind kind) {
-  switch (kind) {
-    case TomlKind::kString:
-      return "a string";
-    case TomlKind::kInteger:
-      return "an integer";
-    case TomlKind::kFloat:
-      return "a float";
-    case TomlKind::kBoolean:
-      return "a boolean";
-    case TomlKind::kDatetime:
-      return "a date-time";
-    case TomlKind::kArray:
-      return "an array";
-    case TomlKind::kTable:
-      return "a table";
-  }
-  return "a value";
-}
-
 // --- values ---------------------------------------------------------------------
 
 TomlKind TomlValue::kind() const { return doc_->nodes_[static_cast<std::size_t>(node_)].kind; }

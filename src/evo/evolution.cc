@@ -183,22 +183,6 @@ class Evolution::Schedule {
   std::unordered_map<std::uint64_t, std::size_t> pending_;  // evaluation id -> slot
 };
 
-std::string_view OriginName(Origin origin) {
-  switch (origin) {
-    case Origin::kRandom:
-      return "random";
-    case Origin::kImport:
-      return "import";
-    case Origin::kReproduction:
-      return "reproduction";
-    case Origin::kMutation:
-      return "mutation";
-    case Origin::kCrossover:
-      return "crossover";
-  }
-  return "?";
-}
-
 std::uint64_t RunSeed(std::uint64_t seed, int run) {
   std::uint64_t state = seed;
   std::uint64_t out = 0;

@@ -71,24 +71,7 @@ CExportDef DescribeRobot(const sim::Robot& robot, const vm::ControllerDef& contr
   CExportDef def;
   def.controller = controller;
   def.timestep = robot.timestep();
-  for (const sim::SensorChannel& c : robot.channels()) {
-    std::string reading;
-    switch (c.kind) {
-      case sim::ChannelKind::kJointAngle:
-        reading = fmt::format("joint position q, s = (q - ({:.9g})) / ({:.9g} - ({:.9g}))", c.lo, c.hi, c.lo);
-        break;
-      case sim::ChannelKind::kTorsoPitch:
-        reading = "torso pitch in degrees, s = (pitch + 90) / 180";
-        break;
-      case sim::ChannelKind::kTorsoRoll:
-        reading = "torso roll in degrees, s = (roll + 90) / 180";
-        break;
-      case sim::ChannelKind::kContact:
-        reading = "ground contact, s = 1 if touching else 0";
-        break;
-    }
-    def.sensors.push_back({c.name, reading});
-  }
+  for (const sim::SensorChannel& c : robot.channels()) def.sensors.push_back({c.name, sim::DescribeReading(c)});
   for (const sim::ActuatorInfo& a : robot.actuators()) {
     def.actuators.push_back({a.name, a.kind == sim::ActuatorKind::kForce, a.lo, a.hi, a.rest});
   }

@@ -11,12 +11,9 @@
 
 namespace sigel::render {
 
-std::string_view CameraModeName(CameraMode mode) { return mode == CameraMode::kTrack ? "track" : "fixed"; }
-
 CameraMode ParseCameraMode(std::string_view name) {
-  if (name == "track") return CameraMode::kTrack;
-  if (name == "fixed") return CameraMode::kFixed;
-  throw InputError(fmt::format("--camera {}: unknown camera; use track or fixed", name));
+  if (const auto mode = kCameraModes.Parse(name)) return *mode;
+  throw InputError(fmt::format("--camera {}: unknown camera; use {}", name, kCameraModes.Join(", ", " or ")));
 }
 
 CameraPath::CameraPath(CameraMode mode, std::span<const double> torso, std::span<const double> times, double radius,

@@ -13,12 +13,13 @@
 #include "sigel/common/error.h"
 #include "sigel/render/offscreen_context.h"
 #include "sigel/sim/mujoco_errors.h"
+#include "sigel/sim/mujoco_ptr.h"
 
 namespace sigel::render {
 
 struct FrameRenderer::Impl {
-  mjModel* model = nullptr;
-  mjData* data = nullptr;
+  sim::ModelPtr model;
+  sim::DataPtr data;  // after the model: destroyed before it
   mjvScene scene;
   mjrContext context;
   mjvOption option;
@@ -37,8 +38,6 @@ struct FrameRenderer::Impl {
   ~Impl() {
     if (context_made) mjr_freeContext(&context);
     mjv_freeScene(&scene);
-    if (data != nullptr) mj_deleteData(data);
-    if (model != nullptr) mj_deleteModel(model);
   }
   Impl(const Impl&) = delete;
   Impl& operator=(const Impl&) = delete;
@@ -67,7 +66,7 @@ FrameRenderer::FrameRenderer(const sim::Robot& robot, int width, int height)
     return RenderError(fmt::format("{}: cannot set up MuJoCo's renderer: {}", robot.path(), sim::LastMujocoError()));
   };
   auto copy = [&r, &robot, width, height] {
-    r.model = mj_copyModel(nullptr, &robot.model());
+    r.model.reset(mj_copyModel(nullptr, &robot.model()));
     if (r.model == nullptr) return;
     // the offscreen framebuffer is as large as the model's visual settings say: the picture's size
     r.model->vis.global.offwidth = width;
@@ -77,7 +76,7 @@ FrameRenderer::FrameRenderer(const sim::Robot& robot, int width, int height)
     for (std::size_t g = 0; g < drawn.size(); ++g) {
       if (drawn[g] != 0 && r.model->geom_group[g] >= sim::kShownGeomGroups) r.model->geom_group[g] = 0;
     }
-    r.data = mj_makeData(r.model);
+    r.data = sim::MakeData(*r.model);
   };
   if (!sim::GuardMujoco(copy)) throw failed();
   if (r.model == nullptr) throw RenderError(robot.path() + ": MuJoCo could not copy the model for rendering");
@@ -86,9 +85,9 @@ FrameRenderer::FrameRenderer(const sim::Robot& robot, int width, int height)
   const int font = FontScale(height);
   auto context = [&r, font] {
     const mjModel& m = *r.model;
-    mjv_makeScene(r.model, &r.scene, std::max(2000, 2 * (m.ngeom + m.nsite) + 8 * m.ntendon + 200));
+    mjv_makeScene(r.model.get(), &r.scene, std::max(2000, 2 * (m.ngeom + m.nsite) + 8 * m.ntendon + 200));
     r.context_made = true;
-    mjr_makeContext(r.model, &r.context, font);
+    mjr_makeContext(r.model.get(), &r.context, font);
     mjr_setBuffer(mjFB_OFFSCREEN, &r.context);
   };
   if (!sim::GuardMujoco(context)) throw failed();
@@ -99,7 +98,7 @@ FrameRenderer::FrameRenderer(const sim::Robot& robot, int width, int height)
   const auto bytes = static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 3;
   r.bottom_up.resize(bytes);
   r.top_down.resize(bytes);
-  auto forward = [&r] { mj_forward(r.model, r.data); };
+  auto forward = [&r] { mj_forward(r.model.get(), r.data.get()); };
   if (!sim::GuardMujoco(forward)) throw failed();
 }
 
@@ -107,8 +106,8 @@ FrameRenderer::~FrameRenderer() = default;
 
 void FrameRenderer::SetPose(std::span<const double> qpos, std::span<const double> mocap) {
   Impl& r = *impl_;
-  const mjModel* m = r.model;
-  mjData* d = r.data;
+  const mjModel* m = r.model.get();
+  mjData* d = r.data.get();
   std::copy(qpos.begin(), qpos.begin() + std::min<std::ptrdiff_t>(m->nq, std::ssize(qpos)), d->qpos);
   for (int b = 0; b < m->nmocap && 7 * (b + 1) <= std::ssize(mocap); ++b) {
     const double* p = mocap.data() + 7 * b;
@@ -175,7 +174,7 @@ void FrameRenderer::Draw(const CameraPose& pose, const std::string& labels, cons
   const char* label_text = labels.empty() ? nullptr : labels.c_str();
   const char* value_text = values.c_str();
   auto draw = [&r, &viewport, label_text, value_text] {
-    mjv_updateScene(r.model, r.data, &r.option, nullptr, &r.camera, mjCAT_ALL, &r.scene);
+    mjv_updateScene(r.model.get(), r.data.get(), &r.option, nullptr, &r.camera, mjCAT_ALL, &r.scene);
     mjr_render(viewport, &r.scene, &r.context);
     if (label_text != nullptr) mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, label_text, value_text, &r.context);
     mjr_readPixels(r.bottom_up.data(), nullptr, viewport, &r.context);

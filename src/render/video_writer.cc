@@ -31,27 +31,15 @@ namespace sigel::render {
 
 namespace fs = std::filesystem;
 
-std::string_view VideoFormatName(VideoFormat f) {
-  switch (f) {
-    case VideoFormat::kMp4:
-      return "mp4";
-    case VideoFormat::kGif:
-      return "gif";
-    case VideoFormat::kPng:
-      return "png";
-  }
-  return "?";
-}
-
 VideoFormat FormatOfPath(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (ext == ".mp4") return VideoFormat::kMp4;
-  if (ext == ".gif") return VideoFormat::kGif;
-  if (ext == ".png") return VideoFormat::kPng;
-  throw InputError(
-      fmt::format("--out {}: unknown format \"{}\"; the file name must end in .mp4, .gif or .png", path, ext));
+  if (!ext.empty()) {
+    if (const auto f = kVideoFormats.Parse(std::string_view(ext).substr(1))) return *f;  // after the '.'
+  }
+  throw InputError(fmt::format("--out {}: unknown format \"{}\"; the file name must end in .{}", path, ext,
+                               kVideoFormats.Join(", .", " or .")));
 }
 
 std::string FindFfmpeg() {

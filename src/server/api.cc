@@ -563,11 +563,6 @@ ApiResponse Video(const ServedExperiment& x, int run, std::uint64_t id, const Ap
 
 // --- steering -----------------------------------------------------------------------
 
-std::vector<sim::FitnessFunction> AllFitness() {
-  return {sim::FitnessFunction::kNiceWalking, sim::FitnessFunction::kDistance, sim::FitnessFunction::kRealSpeed,
-          sim::FitnessFunction::kForce, sim::FitnessFunction::kAdaptive};
-}
-
 json Schema() {
   std::map<std::string, std::string> defaults;
   for (const auto& [k, v] : config::ExperimentDefaults()) defaults[k] = v;
@@ -618,7 +613,7 @@ json Schema() {
                                        {"choices", choices}});
   }
   json fitness = json::array();
-  for (sim::FitnessFunction f : AllFitness()) fitness.push_back(std::string(sim::FitnessName(f)));
+  for (std::string_view name : sim::kFitnessFunctions.names) fitness.push_back(std::string(name));
   json instructions = json::array();
   for (vm::Opcode op : vm::kAllOpcodes) instructions.push_back(std::string(vm::Mnemonic(op)));
   return {{"sections", sections},
@@ -781,7 +776,9 @@ json CheckProgram(const Catalog& catalog, const ApiRequest& r) {
   } else if (const std::string compat = StringField(body, "compat", false); !compat.empty()) {
     // the profile of the experiment being written, which reads SIGEL's text leniently
     const auto parsed = vm::ParseCompat(compat);
-    if (!parsed) throw ApiError(400, fmt::format("compat \"{}\": none or sigel-1.3", compat), "compat");
+    if (!parsed) {
+      throw ApiError(400, fmt::format("compat \"{}\": {}", compat, vm::kCompats.Join(", ", " or ")), "compat");
+    }
     controller.compat = *parsed;
   }
   const std::vector<vm::Program> programs = CheckedPrograms(text, controller, !id.empty(), "text");
@@ -919,7 +916,7 @@ ApiResponse Api::Route(const ApiRequest& r) const {
       const json body = ParseBody(r, true);
       const int threads = static_cast<int>(IntegerField(body, "threads", 0, eval::kMaxThreads, "0: every core"));
       catalog_.Start(x->id(), threads);
-      return Json({{"id", x->id()}, {"status", "running"}}, 202);
+      return Json({{"id", x->id()}, {"status", std::string(StatusName(Status::kRunning))}}, 202);
     }
     if (n == 4 && s[3] == "stop") {
       RequireMethod(r, "POST");

@@ -15,6 +15,7 @@
 #include "sigel/common/text_file.h"
 #include "sigel/config/experiment.h"
 #include "sigel/server/api_error.h"
+#include "sigel/sim/robot.h"
 #include "sigel/vm/program_text.h"
 
 namespace sigel::server {
@@ -229,8 +230,7 @@ bool Catalog::Serves(const std::string& path) const {
 }
 
 void Catalog::CheckReads(const config::Experiment& e) const {
-  const bool builtin = e.robot.model.find('/') == std::string::npos && e.robot.model.find('.') == std::string::npos;
-  if (!builtin && !Serves(e.robot.model)) {
+  if (!sim::IsBuiltinRobotName(e.robot.model) && !Serves(e.robot.model)) {
     throw ApiError(403,
                    fmt::format("robot.model: {} is outside the folders this server serves; use a built-in robot, or "
                                "put the model in the --experiments folder",

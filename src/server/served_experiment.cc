@@ -24,20 +24,6 @@ namespace sigel::server {
 
 namespace fs = std::filesystem;
 
-std::string_view StatusName(Status status) {
-  switch (status) {
-    case Status::kNew:
-      return "new";
-    case Status::kRunning:
-      return "running";
-    case Status::kStopped:
-      return "stopped";
-    case Status::kFinished:
-      return "finished";
-  }
-  return "new";
-}
-
 bool LockedElsewhere(const std::string& dir) {
   const std::string file = (fs::path(dir) / "sigel.lock").string();
   struct stat st {};

@@ -13,10 +13,8 @@
 
 namespace sigel::sim {
 
-void Episode::DataDeleter::operator()(mjData* d) const { mj_deleteData(d); }
-
 Episode::Episode(const Robot& robot)
-    : data_(mj_makeData(&robot.model())), sensors_(robot.channels().size()), hold_until_(robot.actuators().size(), 0) {
+    : data_(MakeData(robot.model())), sensors_(robot.channels().size()), hold_until_(robot.actuators().size(), 0) {
   if (!data_) throw InputError(robot.path() + ": MuJoCo could not allocate simulation data");
 }
 

@@ -3,7 +3,6 @@
 #include <mujoco/mujoco.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -18,10 +17,6 @@ namespace sigel::sim {
 
 namespace {
 
-constexpr std::array<std::string_view, 5> kNames = {"nice_walking", "distance", "real_speed", "force", "adaptive"};
-constexpr std::array<std::string_view, 7> kEndNames = {"duration",       "height_band",  "fell",     "non_finite",
-                                                       "mujoco_warning", "mujoco_error", "wall_time"};
-
 // magnitude of the generalized force joint j carries: actuator, passive and constraint
 double JointLoad(const mjModel& m, const mjData& d, int j) {
   const int dof = m.jnt_dofadr[j];
@@ -30,16 +25,10 @@ double JointLoad(const mjModel& m, const mjData& d, int j) {
 
 }  // namespace
 
-std::string_view FitnessName(FitnessFunction f) { return kNames[static_cast<std::size_t>(f)]; }
-
 FitnessFunction ParseFitnessName(std::string_view name) {
-  for (std::size_t i = 0; i < kNames.size(); ++i) {
-    if (kNames[i] == name) return static_cast<FitnessFunction>(i);
-  }
-  throw InputError(fmt::format("fitness.function = \"{}\": unknown; one of {}", name, fmt::join(kNames, ", ")));
+  if (const auto f = kFitnessFunctions.Parse(name)) return *f;
+  throw InputError(fmt::format("fitness.function = \"{}\": unknown; one of {}", name, kFitnessFunctions.Join(", ")));
 }
-
-std::string_view EndReasonName(EndReason r) { return kEndNames[static_cast<std::size_t>(r)]; }
 
 void FitnessMeter::Start(const FitnessDef& def, const mjModel& m, const mjData& d, int torso,
                          std::int64_t nominal_steps) {

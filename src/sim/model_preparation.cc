@@ -36,11 +36,6 @@ namespace sigel::sim {
 
 namespace {
 
-struct ModelDeleter {
-  void operator()(mjModel* m) const { mj_deleteModel(m); }
-};
-using ModelPtr = std::unique_ptr<mjModel, ModelDeleter>;
-
 // mj_loadXML with MuJoCo's errors turned into InputError naming the file
 ModelPtr LoadXml(const std::string& path, const std::string& shown_path, const mjVFS* vfs) {
   std::array<char, 1024> error{};
@@ -117,7 +112,7 @@ bool HasPlane(const mjModel& m) {
 // how far the robot (the subtree of `root`) must rise so that no geom's bounding sphere reaches
 // below z = 0
 double LiftToFloor(const mjModel& m, int root) {
-  std::unique_ptr<mjData, void (*)(mjData*)> d(mj_makeData(&m), mj_deleteData);
+  const DataPtr d = MakeData(m);
   if (!d) throw InputError("MuJoCo could not allocate simulation data");
   mjData* data = d.get();
   auto forward = [&m, data] { mj_forward(&m, data); };
@@ -482,7 +477,7 @@ PreparedModel PrepareModel(const std::string& path, const RobotDef& def, double 
   const bool free_in_mjcf = m0->body_jntnum[out.root] == 0;
   out.added_free_base = out.added_free_base || free_in_mjcf;
   if (!free_in_mjcf && !out.added_floor && !out.added_actuators) {
-    out.model = m0.release();
+    out.model = std::move(m0);
     return out;
   }
 
@@ -557,7 +552,7 @@ PreparedModel PrepareModel(const std::string& path, const RobotDef& def, double 
   ModelPtr prepared_model = LoadXml(staged, path, files.vfs());
   CheckModelNumbers(*prepared_model, path);  // and what sigel added
   out.root = RobotRoot(*prepared_model, def.torso, path);
-  out.model = prepared_model.release();
+  out.model = std::move(prepared_model);
   return out;
 }
 

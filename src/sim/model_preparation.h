@@ -10,13 +10,14 @@
 #include <string>
 #include <vector>
 
+#include "sigel/sim/mujoco_ptr.h"
 #include "sigel/sim/robot.h"
 
 namespace sigel::sim {
 
 struct PreparedModel {
-  mjModel* model = nullptr;  // owned by the caller (mj_deleteModel)
-  int root = -1;             // the robot's root body (see RobotRoot)
+  ModelPtr model;
+  int root = -1;  // the robot's root body (see RobotRoot)
   bool added_actuators = false;
   bool added_free_base = false;
   bool added_floor = false;

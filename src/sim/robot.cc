@@ -46,8 +46,6 @@ std::vector<std::string> KeyframeNames(const mjModel& m) {
 
 double Clamp01(double s) { return s > 0.0 ? (s < 1.0 ? s : 1.0) : 0.0; }
 
-constexpr std::array<std::string_view, 2> kAddedActuatorNames = {"torque", "position"};
-
 }  // namespace
 
 // robot.h keeps the start state in doubles without seeing MuJoCo
@@ -79,8 +77,6 @@ std::array<double, 2> PitchRoll(const double* q) {
   return {pitch * 180.0 / std::numbers::pi, roll * 180.0 / std::numbers::pi};
 }
 
-void Robot::ModelDeleter::operator()(mjModel* m) const { mj_deleteModel(m); }
-
 std::uint64_t Robot::ContentHash() const {
   std::vector<std::uint8_t> bytes(static_cast<std::size_t>(mj_sizeModel(model_.get())));
   mj_saveModel(model_.get(), nullptr, bytes.data(), static_cast<int>(bytes.size()));
@@ -92,14 +88,9 @@ std::uint64_t Robot::ContentHash() const {
   return h;
 }
 
-std::string_view AddedActuatorsName(AddedActuators a) { return kAddedActuatorNames[static_cast<std::size_t>(a)]; }
-
 AddedActuators ParseAddedActuators(std::string_view name) {
-  for (std::size_t i = 0; i < kAddedActuatorNames.size(); ++i) {
-    if (kAddedActuatorNames[i] == name) return static_cast<AddedActuators>(i);
-  }
-  throw InputError(
-      fmt::format("robot.add_actuators = \"{}\": unknown; one of {}", name, fmt::join(kAddedActuatorNames, ", ")));
+  if (const auto a = kAddedActuators.Parse(name)) return *a;
+  throw InputError(fmt::format("robot.add_actuators = \"{}\": unknown; one of {}", name, kAddedActuators.Join(", ")));
 }
 
 std::vector<std::string> BuiltinRobotNames() {
@@ -112,10 +103,12 @@ std::vector<std::string> BuiltinRobotNames() {
   return names;
 }
 
+bool IsBuiltinRobotName(std::string_view model) {
+  return model.find('/') == std::string_view::npos && model.find('.') == std::string_view::npos;
+}
+
 std::string ResolveRobotPath(const std::string& model) {
-  if (model.find('/') == std::string::npos && model.find('.') == std::string::npos) {
-    return (RobotsDir() / (model + ".xml")).string();
-  }
+  if (IsBuiltinRobotName(model)) return (RobotsDir() / (model + ".xml")).string();
   return model;
 }
 
@@ -164,15 +157,15 @@ Robot Robot::Load(const RobotDef& def) {
   InstallMujocoHandlers();
   Robot robot;
   robot.path_ = ResolveRobotPath(def.model);
-  const bool builtin = robot.path_ != def.model;
+  const bool builtin = IsBuiltinRobotName(def.model);
   if (builtin && !std::filesystem::is_regular_file(robot.path_)) {
     throw InputError(fmt::format("robot.model = \"{}\": no such built-in robot (built-in: {})", def.model,
                                  fmt::join(BuiltinRobotNames(), ", ")));
   }
   CheckInputFile(robot.path_, "robot model");
   if (!(timestep > 0.0)) throw InputError("simulation.timestep must be positive");
-  const PreparedModel prepared = PrepareModel(robot.path_, def, timestep);
-  robot.model_.reset(prepared.model);
+  PreparedModel prepared = PrepareModel(robot.path_, def, timestep);
+  robot.model_ = std::move(prepared.model);
   mjModel& m = *robot.model_;
   m.opt.timestep = timestep;
   // the model's own name (MuJoCo keeps it first in `names`), else the file's
@@ -278,7 +271,7 @@ Robot Robot::Load(const RobotDef& def) {
 
 void Robot::ComputeStartState(int key, double settle_time) {
   const mjModel& m = *model_;
-  std::unique_ptr<mjData, void (*)(mjData*)> owned(mj_makeData(&m), mj_deleteData);
+  const DataPtr owned = MakeData(m);
   if (!owned) throw InputError(path_ + ": MuJoCo could not allocate simulation data");
   mjData& d = *owned;
   settle_ = SettleReport{};
@@ -404,6 +397,27 @@ void Robot::Reset(mjData& data) const {
   mj_forward(&m, &data);
 }
 
+namespace {
+// a pitch or roll of -90 .. 90 degrees reads 0 .. 1; DescribeReading states the same numbers
+constexpr double kAngleOffset = 90.0;
+constexpr double kAngleSpan = 180.0;
+}  // namespace
+
+// each case states the formula of the same case of ReadSensors below: change them together
+std::string DescribeReading(const SensorChannel& c) {
+  switch (c.kind) {
+    case ChannelKind::kJointAngle:
+      return fmt::format("joint position q, s = (q - ({:.9g})) / ({:.9g} - ({:.9g}))", c.lo, c.hi, c.lo);
+    case ChannelKind::kTorsoPitch:
+      return fmt::format("torso pitch in degrees, s = (pitch + {:g}) / {:g}", kAngleOffset, kAngleSpan);
+    case ChannelKind::kTorsoRoll:
+      return fmt::format("torso roll in degrees, s = (roll + {:g}) / {:g}", kAngleOffset, kAngleSpan);
+    case ChannelKind::kContact:
+      return "ground contact, s = 1 if touching else 0";
+  }
+  return "";
+}
+
 void Robot::ReadSensors(const mjData& data, std::span<double> out) const {
   const mjModel& m = *model_;
   for (std::size_t i = 0; i < channels_.size(); ++i) {
@@ -415,7 +429,7 @@ void Robot::ReadSensors(const mjData& data, std::span<double> out) const {
       case ChannelKind::kTorsoPitch:
       case ChannelKind::kTorsoRoll: {
         const auto pr = PitchRoll(data.xquat + 4 * c.id);
-        out[i] = Clamp01(((c.kind == ChannelKind::kTorsoPitch ? pr[0] : pr[1]) + 90.0) / 180.0);
+        out[i] = Clamp01(((c.kind == ChannelKind::kTorsoPitch ? pr[0] : pr[1]) + kAngleOffset) / kAngleSpan);
         break;
       }
       case ChannelKind::kContact: {

@@ -431,10 +431,7 @@ std::vector<std::uint8_t> EncodeIds(const evo::Population& population) {
 }
 
 evo::Origin OriginFromName(const std::string& name, const std::string& path) {
-  for (evo::Origin o : {evo::Origin::kRandom, evo::Origin::kImport, evo::Origin::kReproduction, evo::Origin::kMutation,
-                        evo::Origin::kCrossover}) {
-    if (evo::OriginName(o) == name) return o;
-  }
+  if (const auto o = evo::kOrigins.Parse(name)) return *o;
   throw InputError(fmt::format("{}: corrupt individual: unknown origin '{}'", path, name));
 }
 

@@ -27,21 +27,6 @@ void RequireDuration(std::string_view key, double seconds) {
 
 }  // namespace
 
-std::string_view CompatName(Compat c) { return c == Compat::kSigel13 ? "sigel-1.3" : "none"; }
-
-std::optional<Compat> ParseCompat(std::string_view name) {
-  for (Compat c : kAllCompats) {
-    if (CompatName(c) == name) return c;
-  }
-  return std::nullopt;
-}
-
-std::string CompatNames(std::string_view separator) {
-  std::string out;
-  for (Compat c : kAllCompats) out += (out.empty() ? "" : std::string(separator)) + std::string(CompatName(c));
-  return out;
-}
-
 Ticks SecondsToTicks(double seconds) {
   return static_cast<Ticks>(std::llround(seconds * static_cast<double>(kTicksPerSecond)));
 }

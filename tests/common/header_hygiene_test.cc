@@ -20,6 +20,7 @@
 #include "sigel/sim/episode.h"
 #include "sigel/sim/fitness.h"
 #include "sigel/sim/mujoco_errors.h"
+#include "sigel/sim/mujoco_ptr.h"
 #include "sigel/sim/robot.h"
 #include "sigel/sim/trajectory.h"
 #include "sigel/sim/rrb_robot.h"

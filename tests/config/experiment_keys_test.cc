@@ -73,7 +73,7 @@ TEST(ExperimentKeys, InstructionAndCompatChoicesAreTheTablesNames) {
       EXPECT_EQ(k.choices, vm::MnemonicList()) << Full(k);
     }
     if (Full(k) == "controller.compat") {
-      EXPECT_EQ(k.choices, vm::CompatNames(" "));
+      EXPECT_EQ(k.choices, vm::kCompats.Join(" "));
     }
   }
 }

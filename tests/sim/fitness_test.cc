@@ -16,9 +16,7 @@
 namespace sigel::sim {
 namespace {
 
-using testing::DataPtr;
 using testing::LoadInline;
-using testing::ModelPtr;
 
 constexpr const char* kBody = R"(
 <mujoco>
@@ -53,7 +51,7 @@ struct Scripted {
 Scripted Script(FitnessDef def, double duration, const std::function<Pose(double)>& path,
                 const std::function<void(mjData&)>& loads = nullptr) {
   const ModelPtr m = LoadInline(kBody);
-  DataPtr d(mj_makeData(m.get()));
+  const DataPtr d = MakeData(*m);
   const int torso = mj_name2id(m.get(), mjOBJ_BODY, "torso");
   auto place = [&](double t) {
     const Pose p = path(t);
@@ -235,7 +233,7 @@ TEST(Fitness, ForceWithoutJointsIsSpeed) {
     <body name="torso" pos="0 0 0.2"><freejoint/><geom type="box" size="0.1 0.1 0.05"/></body>
   </worldbody>
 </mujoco>)");
-  DataPtr d(mj_makeData(m.get()));
+  const DataPtr d = MakeData(*m);
   mj_kinematics(m.get(), d.get());
   FitnessMeter meter;
   meter.Start(Def(FitnessFunction::kForce), *m, *d, 1, 10);
@@ -249,7 +247,7 @@ TEST(Fitness, ANonPositiveDurationScoresZero) {
   const ModelPtr m = LoadInline(kBody);
   for (FitnessFunction f : {FitnessFunction::kNiceWalking, FitnessFunction::kDistance, FitnessFunction::kRealSpeed,
                             FitnessFunction::kForce, FitnessFunction::kAdaptive}) {
-    DataPtr d(mj_makeData(m.get()));
+    const DataPtr d = MakeData(*m);
     mj_kinematics(m.get(), d.get());
     FitnessMeter meter;
     meter.Start(Def(f), *m, *d, 1, 0);
@@ -262,7 +260,7 @@ TEST(Fitness, ANonPositiveDurationScoresZero) {
 
 TEST(Fitness, InvalidStateScoresZero) {
   const ModelPtr m = LoadInline(kBody);
-  DataPtr d(mj_makeData(m.get()));
+  const DataPtr d = MakeData(*m);
   mj_kinematics(m.get(), d.get());
   FitnessMeter meter;
   meter.Start(Def(FitnessFunction::kDistance), *m, *d, 1, 10);
@@ -270,10 +268,7 @@ TEST(Fitness, InvalidStateScoresZero) {
 }
 
 TEST(Fitness, NamesRoundTripAndUnknownNamesAreErrors) {
-  for (FitnessFunction f : {FitnessFunction::kNiceWalking, FitnessFunction::kDistance, FitnessFunction::kRealSpeed,
-                            FitnessFunction::kForce, FitnessFunction::kAdaptive}) {
-    EXPECT_EQ(ParseFitnessName(FitnessName(f)), f);
-  }
+  for (FitnessFunction f : kFitnessFunctions.values) EXPECT_EQ(ParseFitnessName(FitnessName(f)), f);
   try {
     ParseFitnessName("fastest");
     FAIL();

@@ -128,7 +128,7 @@ TEST_F(SimTest, GaitNamesTheStiffLegsJointsLockedAndStill) {
 TEST_F(SimTest, GaitCountsARollThroughUpsideDownAsWhatItTurned) {
   const Robot robot = LoadBuiltin("quadruped");
   const mjModel& m = robot.model();
-  mjData* data = mj_makeData(&m);
+  const DataPtr data = MakeData(m);
   robot.Reset(*data);
   Trajectory trajectory(robot, 10.0, false);
   // the torso rolls from 170 to 190 degrees about x: the wrapped angle jumps from 170 to -170
@@ -139,7 +139,6 @@ TEST_F(SimTest, GaitCountsARollThroughUpsideDownAsWhatItTurned) {
     q[0] = std::cos(half), q[1] = std::sin(half), q[2] = 0.0, q[3] = 0.0;
     trajectory.Record(*data, {});
   }
-  mj_deleteData(data);
   const Gait g = DescribeGait(robot, trajectory);
   EXPECT_EQ(g.frames, 5);
   EXPECT_NEAR(g.roll_range, 20.0, 1e-6);
@@ -195,7 +194,7 @@ TEST_F(SimTest, GaitSeesSlidesInMetresAndActuatorsOnTendons) {
 TEST_F(SimTest, GaitStopsAtTheFirstNonFiniteFrame) {
   const Robot robot = LoadBuiltin("quadruped");
   const mjModel& m = robot.model();
-  mjData* data = mj_makeData(&m);
+  const DataPtr data = MakeData(m);
   robot.Reset(*data);
   Trajectory trajectory(robot, 10.0, false);
   for (int f = 0; f <= 5; ++f) {
@@ -204,7 +203,6 @@ TEST_F(SimTest, GaitStopsAtTheFirstNonFiniteFrame) {
     data->qpos[7] = (f % 2 == 0 ? 0.1745 : -0.1745) * (f == 5 ? std::nan("") : 1.0);
     trajectory.Record(*data, {});
   }
-  mj_deleteData(data);
   const Gait g = DescribeGait(robot, trajectory);
   EXPECT_EQ(g.frames, 5);
   EXPECT_EQ(g.recorded, 6);
@@ -241,7 +239,7 @@ TEST_F(SimTest, GaitCountsNoTouchdownForTheFirstLandingOrJitter) {
   }
   ASSERT_GE(foot, 0);
   ASSERT_GE(floor, 0);
-  mjData* data = mj_makeData(&m);
+  const DataPtr data = MakeData(m);
   robot.Reset(*data);
   Trajectory trajectory(robot, 100.0, false);
   // frames 10 ms apart: in the air from the start, down, 20 ms up (jitter), down, 100 ms up, down
@@ -257,7 +255,6 @@ TEST_F(SimTest, GaitCountsNoTouchdownForTheFirstLandingOrJitter) {
     trajectory.Record(*data, {});
   }
   data->ncon = 0;
-  mj_deleteData(data);
   const Gait g = DescribeGait(robot, trajectory);
   EXPECT_EQ(Limb(g, "leg1_hip").touchdowns, 1);
   EXPECT_NEAR(Limb(g, "leg1_hip").ground_share, 15.0 / 30.0, 1e-12);

@@ -23,7 +23,6 @@ namespace fs = std::filesystem;
 
 using testing::DataPath;
 using testing::LoadInline;
-using testing::ModelPtr;
 using testing::SimTest;
 
 // the error Robot::Load gives, or "" if it loads

@@ -75,9 +75,7 @@ TEST(PhysicsStress, RandomProgramsWithExtremeSettingsEndWithAReasonAndAFiniteRes
   vm::ControllerDef controller;
   controller.register_bits = 16;
   controller.move_time = 0.001;
-  constexpr std::array<FitnessFunction, 5> kFunctions = {FitnessFunction::kNiceWalking, FitnessFunction::kDistance,
-                                                         FitnessFunction::kRealSpeed, FitnessFunction::kForce,
-                                                         FitnessFunction::kAdaptive};
+  constexpr auto kFunctions = kFitnessFunctions.values;
   std::map<std::string, int> ends;
   Rng rng(2026);
   const int n = Programs();

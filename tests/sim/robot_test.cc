@@ -21,7 +21,6 @@ namespace sigel::sim {
 namespace {
 
 using testing::DataPath;
-using testing::DataPtr;
 using testing::DecodeText;
 using testing::kCycleActuators;
 using testing::LoadBuiltin;
@@ -34,7 +33,7 @@ class BuiltinRobot : public SimTest, public ::testing::WithParamInterface<std::s
 TEST_P(BuiltinRobot, StandsStillForFiveSecondsUnderZeroTorque) {
   const Robot robot = LoadBuiltin(GetParam());
   const mjModel& m = robot.model();
-  DataPtr d(mj_makeData(&m));
+  const DataPtr d = MakeData(m);
   robot.Reset(*d);
   const auto settle = static_cast<int>(0.5 / m.opt.timestep);
   const auto steps = static_cast<int>(5.0 / m.opt.timestep);
@@ -92,6 +91,15 @@ TEST_F(SimTest, BuiltinsHaveThePapersLinksAndJoints) {
   }
   const std::vector<std::string> names = BuiltinRobotNames();
   for (const std::string& name : kPaperRobots) EXPECT_NE(std::find(names.begin(), names.end(), name), names.end());
+}
+
+TEST(RobotModel, IsABuiltinNameWithoutSlashOrDot) {
+  for (const std::string& name : BuiltinRobotNames()) EXPECT_TRUE(IsBuiltinRobotName(name)) << name;
+  EXPECT_TRUE(IsBuiltinRobotName("no_such_robot"));  // a built-in name, which Load then refuses
+  for (const char* path : {"robots/quadruped.xml", "quadruped.xml", "arm.urdf", "./quadruped", "/tmp/q"}) {
+    EXPECT_FALSE(IsBuiltinRobotName(path)) << path;
+    EXPECT_EQ(ResolveRobotPath(path), path);
+  }
 }
 
 class LeggedRobot : public SimTest, public ::testing::WithParamInterface<std::string> {};
@@ -171,7 +179,7 @@ TEST_F(SimTest, UrdfGetsAFreeBaseAFloorAndMotors) {
   const std::vector<double> moves = JointExcursions(robot);
   EXPECT_GT(moves[0], 0.1);
   EXPECT_GT(moves[1], 0.1);
-  DataPtr d(mj_makeData(&robot.model()));
+  const DataPtr d = MakeData(robot.model());
   robot.Reset(*d);
   for (int i = 0; i < 1000; ++i) mj_step(&robot.model(), d.get());
   EXPECT_NEAR(d->xpos[3 * robot.torso() + 2], 0.05, 0.01);
@@ -282,7 +290,7 @@ struct Start {
 };
 
 Start StartOf(const Robot& robot) {
-  DataPtr d(mj_makeData(&robot.model()));
+  const DataPtr d = MakeData(robot.model());
   robot.Reset(*d);
   return {{d->qpos, d->qpos + robot.model().nq}, {d->qvel, d->qvel + robot.model().nv}, d->xpos[3 * robot.torso() + 2]};
 }
@@ -296,7 +304,7 @@ TEST_F(SimTest, StartPoseIsTheKeyframeNamedElseHomeElseQpos0) {
   EXPECT_FALSE(home.settle().ran);
   EXPECT_DOUBLE_EQ(StartOf(home).torso_z, 0.3);
   EXPECT_DOUBLE_EQ(StartOf(home).qpos[7], 0.5);
-  DataPtr d(mj_makeData(&home.model()));
+  const DataPtr d = MakeData(home.model());
   home.Reset(*d);
   std::vector<double> s(home.channels().size());
   home.ReadSensors(*d, s);
@@ -412,7 +420,7 @@ TEST_F(SimTest, APlanarRootKeepsItsOwnJointsAndIsTheTorso) {
   EXPECT_EQ(std::string(mj_id2name(&m, mjOBJ_BODY, robot.torso())), "torso");
   EXPECT_EQ(robot.name(), "planar_walker");  // no model name: the file's
   // it stands on its legs instead of falling through the floor
-  DataPtr d(mj_makeData(&m));
+  const DataPtr d = MakeData(m);
   robot.Reset(*d);
   for (int i = 0; i < 1000; ++i) mj_step(&m, d.get());
   EXPECT_GT(d->xpos[3 * robot.torso() + 2], 0.15);
@@ -450,7 +458,7 @@ TEST_F(SimTest, OptionalChannelsReadOrientationAndContacts) {
   def.sense_contacts = true;
   const Robot robot = Robot::Load(def);
   ASSERT_EQ(robot.channels().size(), 12u + 2u + 4u);
-  DataPtr d(mj_makeData(&robot.model()));
+  const DataPtr d = MakeData(robot.model());
   robot.Reset(*d);
   for (int i = 0; i < 500; ++i) mj_step(&robot.model(), d.get());
   std::vector<double> s(robot.channels().size());
@@ -533,7 +541,7 @@ TEST_F(SimTest, BadRobotSettingsNameTheirKey) {
 }
 
 TEST_F(SimTest, BodiesWithoutVisualGeomsAreDrawnByTheirCollisionGeoms) {
-  const testing::ModelPtr m = testing::LoadInline(R"(<mujoco>
+  const ModelPtr m = testing::LoadInline(R"(<mujoco>
   <worldbody>
     <geom type="plane" size="5 5 0.1"/>
     <geom type="box" size="1 1 1" pos="0 0 -3" group="3"/>

@@ -32,7 +32,6 @@
 namespace sigel::sim {
 namespace {
 
-using testing::DataPtr;
 using Vec = std::array<double, 3>;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
@@ -287,7 +286,7 @@ drive d { force j; minimalforce 0; maximalforce 1; }
 )");
   const Robot robot = Load(rrb);
   const mjModel& m = robot.model();
-  DataPtr d(mj_makeData(&m));
+  const DataPtr d = MakeData(m);
   mj_forward(&m, d.get());
   // the torso is unrotated, and its box spans x [0, 0.2], y [-0.5, 0] and z [0, 3] (lifted by 0)
   const int tall = mj_name2id(&m, mjOBJ_BODY, "tall");
@@ -328,7 +327,7 @@ drive d { force s; minimalforce 0; maximalforce 1; }
   EXPECT_EQ(m.jnt_type[s], mjJNT_SLIDE);
   EXPECT_NEAR(m.jnt_range[2 * s], -1.0, 1e-12);
   EXPECT_NEAR(m.jnt_range[2 * s + 1], 0.0, 1e-12);
-  DataPtr d(mj_makeData(&m));
+  const DataPtr d = MakeData(m);
   for (const double q : {-0.3, 0.0, -1.0}) {
     mj_resetData(&m, d.get());
     d->qpos[m.jnt_qposadr[s]] = q;
@@ -349,7 +348,7 @@ TEST_F(RrbMjcfTest, JointsAssembleAtTheirInitialAngleAndTurnAboutTheirAxes) {
   const RrbRobot r = ReadRrb(rrb);
   const Robot robot = Load(rrb);
   const mjModel& m = robot.model();
-  DataPtr d(mj_makeData(&m));
+  const DataPtr d = MakeData(m);
   mj_forward(&m, d.get());
   for (const RrbJoint& j : r.joints) {
     const WorldSide a = SideInWorld(m, *d, r, j.a), b = SideInWorld(m, *d, r, j.b);
@@ -462,7 +461,7 @@ TEST_F(RrbMjcfTest, TheTorsoIsFreeAndTheRobotIsLiftedOntoTheFloor) {
     ASSERT_GT(b, 0) << link;
     EXPECT_NE(m.body_parentid[b], 0) << link;  // hangs from the torso, not the world
   }
-  DataPtr d(mj_makeData(&m));
+  const DataPtr d = MakeData(m);
   mj_forward(&m, d.get());
   double lowest = std::numeric_limits<double>::infinity();
   const std::vector<std::pair<std::string, std::vector<Vec>>> boxes = {{"base", Corners(kBaseLo, kBaseHi)},
@@ -503,7 +502,7 @@ drive d { force l; minimalforce 0; maximalforce 1; }
   }
   EXPECT_EQ(robot_geoms, 3);
   // left and right, both children of the base, share half their volume: no contact pairs them
-  DataPtr d(mj_makeData(&m));
+  const DataPtr d = MakeData(m);
   mj_forward(&m, d.get());
   for (int k = 0; k < d->ncon; ++k) {
     EXPECT_TRUE(d->contact[k].geom1 == floor || d->contact[k].geom2 == floor)

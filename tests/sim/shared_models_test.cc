@@ -17,7 +17,6 @@
 namespace sigel::sim {
 namespace {
 
-using testing::DataPtr;
 using testing::DecodeText;
 using testing::SimTest;
 
@@ -120,7 +119,7 @@ TEST_F(SharedModelTest, TheBarkourUrdfLoadsWithItsMeshes) {
 
 TEST_F(SharedModelTest, TheOscillatorMovesTheHalfCheetahAlongX) {
   const Robot robot = Load(kHalfCheetah.file);
-  DataPtr start(mj_makeData(&robot.model()));
+  const DataPtr start = MakeData(robot.model());
   robot.Reset(*start);
   Episode episode(robot);
   SimulationDef sim;

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "sigel/sim/mujoco_errors.h"
+#include "sigel/sim/mujoco_ptr.h"
 #include "sigel/sim/robot.h"
 #include "sigel/vm/controller_def.h"
 #include "sigel/vm/decoded_program.h"
@@ -49,16 +50,6 @@ inline const char* kCycleActuators =
     "LOAD 0,-127\n"
     "MOVE 1\n"
     "ADD 1,2\n";
-
-struct MjDataDeleter {
-  void operator()(mjData* d) const { mj_deleteData(d); }
-};
-using DataPtr = std::unique_ptr<mjData, MjDataDeleter>;
-
-struct MjModelDeleter {
-  void operator()(mjModel* m) const { mj_deleteModel(m); }
-};
-using ModelPtr = std::unique_ptr<mjModel, MjModelDeleter>;
 
 // a model from an MJCF string (MuJoCo test style)
 inline ModelPtr LoadInline(const std::string& xml) {

@@ -12,13 +12,26 @@
 #include <utility>
 #include <vector>
 
+#include "sigel/common/enum_table.h"
+
 namespace sigel::config {
 
 // --- types and ranges -----------------------------------------------------------
 
-enum class KeyType { kString, kInteger, kNumber, kBoolean, kStringList, kWeights, kDurations };
-// "string", "integer", "number", "boolean", "string_list", "weights", "durations"
-std::string_view KeyTypeName(KeyType t);
+// X(enumerator, name as the key list of the API and docs/experiments.md give it), in value order
+#define SIGEL_KEY_TYPES(X)      \
+  X(kString, "string")          \
+  X(kInteger, "integer")        \
+  X(kNumber, "number")          \
+  X(kBoolean, "boolean")        \
+  X(kStringList, "string_list") \
+  X(kWeights, "weights")        \
+  X(kDurations, "durations")
+
+enum class KeyType { SIGEL_KEY_TYPES(SIGEL_ENUMERATOR) };
+inline constexpr auto kKeyTypes = SIGEL_ENUM_TABLE(KeyType, SIGEL_KEY_TYPES);
+
+constexpr std::string_view KeyTypeName(KeyType t) { return kKeyTypes.Name(t); }
 
 // the values a number may take: lo..hi for integers, [lo, hi] with either end open for numbers
 struct KeyRange {

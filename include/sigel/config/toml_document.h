@@ -14,6 +14,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include "sigel/common/enum_table.h"
+
 namespace sigel::config {
 
 // --- limits -------------------------------------------------------------------
@@ -23,9 +25,20 @@ inline constexpr int kMaxTomlNesting = 64;
 
 // --- values -----------------------------------------------------------------------
 
-enum class TomlKind : std::uint8_t { kString, kInteger, kFloat, kBoolean, kDatetime, kArray, kTable };
-// "a string", "an integer", "a float", "a boolean", "a date-time", "an array", "a table"
-std::string_view TomlKindName(TomlKind kind);
+// X(enumerator, name as error messages give it), in value order
+#define SIGEL_TOML_KINDS(X)   \
+  X(kString, "a string")      \
+  X(kInteger, "an integer")   \
+  X(kFloat, "a float")        \
+  X(kBoolean, "a boolean")    \
+  X(kDatetime, "a date-time") \
+  X(kArray, "an array")       \
+  X(kTable, "a table")
+
+enum class TomlKind : std::uint8_t { SIGEL_TOML_KINDS(SIGEL_ENUMERATOR) };
+inline constexpr auto kTomlKinds = SIGEL_ENUM_TABLE(TomlKind, SIGEL_TOML_KINDS);
+
+constexpr std::string_view TomlKindName(TomlKind kind) { return kTomlKinds.Name(kind); }
 
 // 1-based line and column (in bytes) of a key or value; 0 where there is none (the root)
 struct TomlPosition {

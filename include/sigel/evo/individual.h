@@ -5,12 +5,23 @@
 #include <string_view>
 #include <vector>
 
+#include "sigel/common/enum_table.h"
 #include "sigel/vm/program.h"
 
 namespace sigel::evo {
 
-enum class Origin : std::uint8_t { kRandom, kImport, kReproduction, kMutation, kCrossover };
-std::string_view OriginName(Origin origin);
+// where an individual came from: X(enumerator, name as the store keeps it), in value order
+#define SIGEL_ORIGINS(X)           \
+  X(kRandom, "random")             \
+  X(kImport, "import")             \
+  X(kReproduction, "reproduction") \
+  X(kMutation, "mutation")         \
+  X(kCrossover, "crossover")
+
+enum class Origin : std::uint8_t { SIGEL_ORIGINS(SIGEL_ENUMERATOR) };
+inline constexpr auto kOrigins = SIGEL_ENUM_TABLE(Origin, SIGEL_ORIGINS);
+
+constexpr std::string_view OriginName(Origin origin) { return kOrigins.Name(origin); }
 
 inline constexpr std::uint64_t kNoParent = 0;
 

@@ -10,10 +10,19 @@
 #include <string_view>
 #include <vector>
 
+#include "sigel/common/enum_table.h"
+
 namespace sigel::render {
 
-enum class CameraMode { kTrack, kFixed };
-std::string_view CameraModeName(CameraMode mode);
+// X(enumerator, name as --camera spells it), in value order
+#define SIGEL_CAMERA_MODES(X) \
+  X(kTrack, "track")          \
+  X(kFixed, "fixed")
+
+enum class CameraMode { SIGEL_CAMERA_MODES(SIGEL_ENUMERATOR) };
+inline constexpr auto kCameraModes = SIGEL_ENUM_TABLE(CameraMode, SIGEL_CAMERA_MODES);
+
+constexpr std::string_view CameraModeName(CameraMode mode) { return kCameraModes.Name(mode); }
 // throws InputError naming --camera and the valid names
 CameraMode ParseCameraMode(std::string_view name);
 

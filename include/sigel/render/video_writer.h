@@ -8,10 +8,20 @@
 #include <string>
 #include <string_view>
 
+#include "sigel/common/enum_table.h"
+
 namespace sigel::render {
 
-enum class VideoFormat { kMp4, kGif, kPng };
-std::string_view VideoFormatName(VideoFormat f);
+// X(enumerator, name, which is also the file name's extension), in value order
+#define SIGEL_VIDEO_FORMATS(X) \
+  X(kMp4, "mp4")               \
+  X(kGif, "gif")               \
+  X(kPng, "png")
+
+enum class VideoFormat { SIGEL_VIDEO_FORMATS(SIGEL_ENUMERATOR) };
+inline constexpr auto kVideoFormats = SIGEL_ENUM_TABLE(VideoFormat, SIGEL_VIDEO_FORMATS);
+
+constexpr std::string_view VideoFormatName(VideoFormat f) { return kVideoFormats.Name(f); }
 // from the file name's extension (.mp4, .gif, .png, any case); throws InputError naming the file
 VideoFormat FormatOfPath(const std::string& path);
 

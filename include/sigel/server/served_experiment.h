@@ -15,6 +15,7 @@
 #include <string_view>
 #include <thread>
 
+#include "sigel/common/enum_table.h"
 #include "sigel/experiment/output_folder.h"
 #include "sigel/experiment/stop_token.h"
 
@@ -24,8 +25,17 @@ class Robot;
 
 namespace sigel::server {
 
-enum class Status { kNew, kRunning, kStopped, kFinished };
-std::string_view StatusName(Status status);
+// of an experiment or one of its runs: X(enumerator, name as the API sends it), in value order
+#define SIGEL_STATUSES(X) \
+  X(kNew, "new")          \
+  X(kRunning, "running")  \
+  X(kStopped, "stopped")  \
+  X(kFinished, "finished")
+
+enum class Status { SIGEL_STATUSES(SIGEL_ENUMERATOR) };
+inline constexpr auto kStatuses = SIGEL_ENUM_TABLE(Status, SIGEL_STATUSES);
+
+constexpr std::string_view StatusName(Status status) { return kStatuses.Name(status); }
 
 // the file that marks an output folder as created by a dashboard (and so writable by one)
 inline constexpr const char* kCreatedMarker = "dashboard-created";

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "sigel/sim/fitness.h"
-#include "sigel/sim/mujoco_types.h"
+#include "sigel/sim/mujoco_ptr.h"
 #include "sigel/sim/robot.h"
 #include "sigel/sim/trajectory.h"
 #include "sigel/vm/decoded_program.h"
@@ -45,11 +45,7 @@ class Episode {
   const mjData& data() const { return *data_; }
 
  private:
-  struct DataDeleter {
-    void operator()(mjData* d) const;
-  };
-
-  std::unique_ptr<mjData, DataDeleter> data_;
+  DataPtr data_;
   vm::Machine machine_;
   FitnessMeter meter_;
   std::vector<double> sensors_;

@@ -14,13 +14,23 @@
 #include <string>
 #include <string_view>
 
+#include "sigel/common/enum_table.h"
 #include "sigel/sim/mujoco_types.h"
 
 namespace sigel::sim {
 
-enum class FitnessFunction { kNiceWalking, kDistance, kRealSpeed, kForce, kAdaptive };
+// X(enumerator, name as fitness.function spells it), in value order
+#define SIGEL_FITNESS_FUNCTIONS(X) \
+  X(kNiceWalking, "nice_walking")  \
+  X(kDistance, "distance")         \
+  X(kRealSpeed, "real_speed")      \
+  X(kForce, "force")               \
+  X(kAdaptive, "adaptive")
 
-std::string_view FitnessName(FitnessFunction f);
+enum class FitnessFunction { SIGEL_FITNESS_FUNCTIONS(SIGEL_ENUMERATOR) };
+inline constexpr auto kFitnessFunctions = SIGEL_ENUM_TABLE(FitnessFunction, SIGEL_FITNESS_FUNCTIONS);
+
+constexpr std::string_view FitnessName(FitnessFunction f) { return kFitnessFunctions.Name(f); }
 // throws InputError naming fitness.function and the valid names
 FitnessFunction ParseFitnessName(std::string_view name);
 
@@ -29,9 +39,20 @@ struct FitnessDef {
   double height_band = 0.5;  // m
 };
 
-// why an episode ended
-enum class EndReason { kDuration, kHeightBand, kFell, kNonFinite, kMujocoWarning, kMujocoError, kWallTime };
-std::string_view EndReasonName(EndReason r);
+// why an episode ended: X(enumerator, name as results print and store it), in value order
+#define SIGEL_END_REASONS(X)          \
+  X(kDuration, "duration")            \
+  X(kHeightBand, "height_band")       \
+  X(kFell, "fell")                    \
+  X(kNonFinite, "non_finite")         \
+  X(kMujocoWarning, "mujoco_warning") \
+  X(kMujocoError, "mujoco_error")     \
+  X(kWallTime, "wall_time")
+
+enum class EndReason { SIGEL_END_REASONS(SIGEL_ENUMERATOR) };
+inline constexpr auto kEndReasons = SIGEL_ENUM_TABLE(EndReason, SIGEL_END_REASONS);
+
+constexpr std::string_view EndReasonName(EndReason r) { return kEndReasons.Name(r); }
 
 // observes one episode step by step; plain data, reset per episode
 class FitnessMeter {

@@ -10,15 +10,23 @@
 #include <string_view>
 #include <vector>
 
-#include "sigel/sim/mujoco_types.h"
+#include "sigel/common/enum_table.h"
+#include "sigel/sim/mujoco_ptr.h"
 
 namespace sigel::sim {
 
 // --- definition (the [robot] table of an experiment) ------------------------
 
-// what sigel adds to a model without actuators, on every hinge and slide joint of the robot
-enum class AddedActuators { kTorque, kPosition };
-std::string_view AddedActuatorsName(AddedActuators a);
+// what sigel adds to a model without actuators, on every hinge and slide joint of the robot:
+// X(enumerator, name as robot.add_actuators spells it), in value order
+#define SIGEL_ADDED_ACTUATORS(X) \
+  X(kTorque, "torque")           \
+  X(kPosition, "position")
+
+enum class AddedActuators { SIGEL_ADDED_ACTUATORS(SIGEL_ENUMERATOR) };
+inline constexpr auto kAddedActuators = SIGEL_ENUM_TABLE(AddedActuators, SIGEL_ADDED_ACTUATORS);
+
+constexpr std::string_view AddedActuatorsName(AddedActuators a) { return kAddedActuators.Name(a); }
 // throws InputError naming robot.add_actuators and the valid names
 AddedActuators ParseAddedActuators(std::string_view name);
 
@@ -65,6 +73,10 @@ struct SensorChannel {
   double lo = 0.0;
   double hi = 0.0;
 };
+
+// what channel c measures and the formula of its reading s in [0, 1], as Robot::ReadSensors
+// computes it (the exported C controller's comments), e.g. "ground contact, s = 1 if touching else 0"
+std::string DescribeReading(const SensorChannel& c);
 
 // --- the start state ---------------------------------------------------------
 
@@ -143,14 +155,10 @@ class Robot {
   double Control(int i, double value) const;
 
  private:
-  struct ModelDeleter {
-    void operator()(mjModel* m) const;
-  };
-
   // idle controls at the start pose, then the settle; fills settle_ and start_*
   void ComputeStartState(int key, double settle_time);
 
-  std::unique_ptr<mjModel, ModelDeleter> model_;
+  ModelPtr model_;
   std::string name_;
   std::string path_;
   int torso_ = -1;
@@ -168,6 +176,10 @@ class Robot {
 
 // names of the robots in robots/ (the folder is SIGEL_ROBOTS_DIR, or the source tree's)
 std::vector<std::string> BuiltinRobotNames();
+
+// does robot.model name a built-in robot (no '/' and no '.'), rather than a file? Whether that
+// robot exists is not asked: Robot::Load says so
+bool IsBuiltinRobotName(std::string_view model);
 
 // the model file of a built-in name, or `model` itself if it is not one
 std::string ResolveRobotPath(const std::string& model);

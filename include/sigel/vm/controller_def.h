@@ -8,6 +8,7 @@
 #include <string>
 #include <string_view>
 
+#include "sigel/common/enum_table.h"
 #include "sigel/vm/language.h"
 #include "sigel/vm/opcode.h"
 
@@ -31,12 +32,18 @@ inline constexpr int kMaxRegisterBits = 16;
 // the longest duration of one instruction: far beyond any sensible setting, and keeps sums in range
 inline constexpr double kMaxDurationSeconds = 3600.0;
 
-// whose semantics the machine follows where SIGEL 1.3 differs from sigel's own (docs/vm.md)
-enum class Compat : std::uint8_t { kNone, kSigel13 };
-inline constexpr std::array kAllCompats = {Compat::kNone, Compat::kSigel13};
-std::string_view CompatName(Compat c);                     // "none", "sigel-1.3"
-std::optional<Compat> ParseCompat(std::string_view name);  // nullopt if unknown
-std::string CompatNames(std::string_view separator);       // every name, e.g. "none, sigel-1.3"
+// whose semantics the machine follows where SIGEL 1.3 differs from sigel's own (docs/vm.md):
+// X(enumerator, name as controller.compat spells it), in value order
+#define SIGEL_COMPATS(X) \
+  X(kNone, "none")       \
+  X(kSigel13, "sigel-1.3")
+
+enum class Compat : std::uint8_t { SIGEL_COMPATS(SIGEL_ENUMERATOR) };
+inline constexpr auto kCompats = SIGEL_ENUM_TABLE(Compat, SIGEL_COMPATS);
+
+constexpr std::string_view CompatName(Compat c) { return kCompats.Name(c); }
+// nullopt if unknown
+constexpr std::optional<Compat> ParseCompat(std::string_view name) { return kCompats.Parse(name); }
 
 struct ControllerDef {
   int registers = 8;                // 1..32

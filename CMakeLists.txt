@@ -77,6 +77,7 @@ target_link_libraries(sigel_sigel13 PUBLIC sigel_common PRIVATE sigel_options fm
 # --- sim: robots, MuJoCo episodes, fitness; model/ prepares any MJCF/URDF/.rrb model (private)
 add_library(sigel_sim
   src/sim/mujoco_errors.cc
+  src/sim/mujoco_ptr.cc
   src/model/model_check.cc
   src/model/model_preparation.cc
   src/sim/robot.cc

@@ -25,6 +25,7 @@
 #include "sigel/sim/episode_result.h"
 #include "sigel/sim/fitness.h"
 #include "sigel/sim/mujoco_errors.h"
+#include "sigel/sim/mujoco_ptr.h"
 #include "sigel/sim/robot.h"
 #include "sigel/sim/trajectory.h"
 #include "sigel/sigel13/rrb_robot.h"

@@ -12,7 +12,7 @@ namespace sigel::render {
 namespace {
 
 TEST(DrawnGeoms, BodiesWithoutVisualGeomsAreDrawnByTheirCollisionGeoms) {
-  const sim::testing::ModelPtr m = sim::testing::LoadInline(R"(<mujoco>
+  const sim::ModelPtr m = sim::testing::LoadInline(R"(<mujoco>
   <worldbody>
     <geom type="plane" size="5 5 0.1"/>
     <geom type="box" size="1 1 1" pos="0 0 -3" group="3"/>

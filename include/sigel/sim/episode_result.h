@@ -6,11 +6,24 @@
 #include <cstdint>
 #include <string_view>
 
+#include "sigel/common/enum_table.h"
+
 namespace sigel::sim {
 
-// why an episode ended
-enum class EndReason { kDuration, kHeightBand, kFell, kNonFinite, kMujocoWarning, kMujocoError, kWallTime };
-std::string_view EndReasonName(EndReason r);
+// why an episode ended: X(enumerator, name as results print and store it), in value order
+#define SIGEL_END_REASONS(X)          \
+  X(kDuration, "duration")            \
+  X(kHeightBand, "height_band")       \
+  X(kFell, "fell")                    \
+  X(kNonFinite, "non_finite")         \
+  X(kMujocoWarning, "mujoco_warning") \
+  X(kMujocoError, "mujoco_error")     \
+  X(kWallTime, "wall_time")
+
+enum class EndReason { SIGEL_END_REASONS(SIGEL_ENUMERATOR) };
+inline constexpr auto kEndReasons = SIGEL_ENUM_TABLE(EndReason, SIGEL_END_REASONS);
+
+constexpr std::string_view EndReasonName(EndReason r) { return kEndReasons.Name(r); }
 
 struct EpisodeResult {
   double fitness = 0.0;

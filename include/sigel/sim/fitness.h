@@ -15,14 +15,24 @@
 #include <string>
 #include <string_view>
 
+#include "sigel/common/enum_table.h"
 #include "sigel/sim/episode_result.h"  // EndReason
 #include "sigel/sim/mujoco_types.h"
 
 namespace sigel::sim {
 
-enum class FitnessFunction { kNiceWalking, kDistance, kRealSpeed, kForce, kAdaptive };
+// X(enumerator, name as fitness.function spells it), in value order
+#define SIGEL_FITNESS_FUNCTIONS(X) \
+  X(kNiceWalking, "nice_walking")  \
+  X(kDistance, "distance")         \
+  X(kRealSpeed, "real_speed")      \
+  X(kForce, "force")               \
+  X(kAdaptive, "adaptive")
 
-std::string_view FitnessName(FitnessFunction f);
+enum class FitnessFunction { SIGEL_FITNESS_FUNCTIONS(SIGEL_ENUMERATOR) };
+inline constexpr auto kFitnessFunctions = SIGEL_ENUM_TABLE(FitnessFunction, SIGEL_FITNESS_FUNCTIONS);
+
+constexpr std::string_view FitnessName(FitnessFunction f) { return kFitnessFunctions.Name(f); }
 // throws InputError naming fitness.function and the valid names
 FitnessFunction ParseFitnessName(std::string_view name);
 

@@ -7,7 +7,7 @@ option(SIGEL_BUILD_TESTS "Build the GoogleTest suite" ${SIGEL_TOP_LEVEL})
 option(SIGEL_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ${SIGEL_TOP_LEVEL})
 option(SIGEL_WITH_MPI "Build the MPI evaluator (when MPI is found)" ON)
 option(SIGEL_WARNINGS_AS_ERRORS "Treat compiler warnings in sigel's code as errors" ON)
-option(SIGEL_FUZZ "Build the libFuzzer targets (clang; the fuzz preset)" OFF)
+option(SIGEL_FUZZ "Build the libFuzzer targets (clang; the sanitize preset)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -154,7 +154,8 @@ target_include_directories(sigel_server PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(sigel_server PUBLIC sigel_experiment nlohmann_json::nlohmann_json
                                    PRIVATE sigel_render sigel_options fmt::fmt PkgConfig::HTTPLIB)
 # GCC 12 reports a false "may be used uninitialized" inside libstdc++'s <regex> at -O1 with the
-# sanitizers (the asan preset); the server's own code is still checked by every other warning
+# sanitizers (a GCC build with -fsanitize=address); the server's own code is still checked by
+# every other warning
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(sigel_server PRIVATE -Wno-maybe-uninitialized)
 endif()
@@ -182,7 +183,11 @@ add_executable(sigel
 target_include_directories(sigel PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(sigel PRIVATE sigel_vm sigel_sim sigel_eval sigel_evo sigel_store sigel_config sigel_experiment sigel_export sigel_stats sigel_render nlohmann_json::nlohmann_json sigel_bench_workload sigel_options fmt::fmt CLI11::CLI11
                             sigel_server PkgConfig::HTTPLIB)
-set_source_files_properties(apps/sigel/serve_command.cc PROPERTIES COMPILE_DEFINITIONS SIGEL_WEB_DIR="${SIGEL_WEB_DIR}")
+target_compile_definitions(sigel PRIVATE SIGEL_WEB_DIR="${SIGEL_WEB_DIR}")
+# the command line's files as one translation unit: CLI11 (header only) is compiled once, not once
+# per file (a unity build). So names in the files' anonymous namespaces must differ from file to
+# file, and a source property such as COMPILE_DEFINITIONS would leave its file out
+set_target_properties(sigel PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
 
 # --- web: the dashboard's front end (web/), bundled by esbuild into the build tree ----------
 # `npm ci` installs web/package-lock.json's packages into the build tree (registry only at build

@@ -1,7 +1,35 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# ctest LABELS say what each test exercises, so that a pass can choose (docs/development.md):
+#   unit        the GoogleTest suites: sigel's code in process, what the sanitizers watch
+#   cli         the real `sigel` binary driven by a script (so sanitized in the sanitize pass)
+#   exported-c  exported C controllers compiled by gcc and run as processes of their own
+#   render      MuJoCo's renderer through EGL (Mesa's llvmpipe) and ffmpeg
+#   browser     the dashboard in headless chromium
+#   slow        the longest (kill and resume, faults, MPI, the dashboard under load): -LE slow
+#               leaves them out of a quick pass
+# The sanitize pass leaves out exported-c, render and browser: their time goes to code outside
+# the instrumented build (gcc's C, llvmpipe, chromium); the release pass runs them.
+
+# the suites ThreadSanitizer runs (scripts/tsan: the threads backend, the evaluation cache, runs
+# side by side, the engine, the pinned digests, episodes), also built alone as sigel_tsan_tests
+set(SIGEL_TSAN_TEST_SOURCES
+  sim/episode_test.cc
+  eval/thread_evaluator_test.cc
+  eval/cached_evaluator_test.cc
+  evo/tournament_play_test.cc
+  evo/golden_digest_test.cc
+  evo/evolution_test.cc
+  experiment/output_folder_test.cc
+  experiment/run_set_test.cc
+)
+set(SIGEL_TEST_LIBRARIES sigel_vm sigel_sim sigel_eval sigel_evo sigel_store sigel_config sigel_experiment sigel_export
+                         sigel_stats sigel_options fmt::fmt GTest::gtest GTest::gtest_main)
+set(SIGEL_TEST_DEFINITIONS SIGEL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data" SIGEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 add_executable(sigel_tests
+  ${SIGEL_TSAN_TEST_SOURCES}
   common/rng_test.cc
   common/header_hygiene_test.cc
   common/text_file_test.cc
@@ -15,7 +43,6 @@ add_executable(sigel_tests
   vm/compat_test.cc
   sim/robot_test.cc
   sim/model_check_test.cc
-  sim/episode_test.cc
   sim/fitness_test.cc
   sim/shared_models_test.cc
   sim/mujoco_errors_test.cc
@@ -27,24 +54,27 @@ add_executable(sigel_tests
   config/experiment_test.cc
   config/experiment_keys_test.cc
   config/toml_document_test.cc
-  eval/thread_evaluator_test.cc
-  eval/cached_evaluator_test.cc
   evo/variation_test.cc
   evo/tournament_test.cc
-  evo/tournament_play_test.cc
-  evo/golden_digest_test.cc
-  evo/evolution_test.cc
   store/store_test.cc
-  experiment/output_folder_test.cc
-  experiment/run_set_test.cc
   export/c_controller_test.cc
   stats/mann_whitney_test.cc)
 target_include_directories(sigel_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(sigel_tests PRIVATE sigel_vm sigel_sim sigel_eval sigel_evo sigel_store sigel_config sigel_experiment sigel_export sigel_stats sigel_options fmt::fmt GTest::gtest
-                                          GTest::gtest_main)
-target_compile_definitions(sigel_tests PRIVATE SIGEL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
-                                               SIGEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(sigel_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+target_link_libraries(sigel_tests PRIVATE ${SIGEL_TEST_LIBRARIES})
+target_compile_definitions(sigel_tests PRIVATE ${SIGEL_TEST_DEFINITIONS})
+# the exported controllers compiled and run by gcc are exported-c, the rest unit (with
+# ExportedControllerFile: the ARM build and the names run the exporter in process)
+gtest_discover_tests(sigel_tests TEST_FILTER "-*/ExportedController.*" DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 600 LABELS unit)
+gtest_discover_tests(sigel_tests TEST_FILTER "*/ExportedController.*" DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 600 LABELS exported-c COST 30)
+
+# only the suites TSan runs, so that the tsan build compiles 8 test files, not all; not in ctest
+# (the same tests run from sigel_tests); scripts/tsan builds and runs it
+add_executable(sigel_tsan_tests EXCLUDE_FROM_ALL ${SIGEL_TSAN_TEST_SOURCES})
+target_include_directories(sigel_tsan_tests PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(sigel_tsan_tests PRIVATE ${SIGEL_TEST_LIBRARIES})
+target_compile_definitions(sigel_tsan_tests PRIVATE ${SIGEL_TEST_DEFINITIONS})
 
 # the dashboard server: its own binary, linked with httplib, and it runs the sigel CLI for digests
 add_executable(sigel_server_tests
@@ -59,14 +89,14 @@ target_link_libraries(sigel_server_tests PRIVATE sigel_server sigel_options fmt:
                                                  GTest::gtest_main)
 target_compile_definitions(sigel_server_tests PRIVATE SIGEL_CLI="$<TARGET_FILE:sigel>" SIGEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(sigel_server_tests sigel)
-gtest_discover_tests(sigel_server_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+gtest_discover_tests(sigel_server_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS unit)
 
 # its own binary: it replaces the global operator new to count allocations
 add_executable(sigel_alloc_tests sim/episode_alloc_test.cc)
 target_include_directories(sigel_alloc_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(sigel_alloc_tests PRIVATE sigel_sim sigel_options GTest::gtest GTest::gtest_main)
 target_compile_definitions(sigel_alloc_tests PRIVATE SIGEL_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
-gtest_discover_tests(sigel_alloc_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(sigel_alloc_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
 # the renderer: MuJoCo off screen through EGL (llvmpipe), video through ffmpeg
 add_executable(sigel_render_tests
@@ -77,45 +107,54 @@ add_executable(sigel_render_tests
 target_include_directories(sigel_render_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(sigel_render_tests PRIVATE sigel_render sigel_sim sigel_options fmt::fmt GTest::gtest GTest::gtest_main)
 target_compile_definitions(sigel_render_tests PRIVATE SIGEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(sigel_render_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+# the camera's path and the video writer (frames piped to ffmpeg) are sigel's code in process: unit;
+# the frames drawn by llvmpipe: render
+gtest_discover_tests(sigel_render_tests TEST_FILTER "CameraPath.*:VideoWriter.*" DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 300 LABELS unit)
+gtest_discover_tests(sigel_render_tests TEST_FILTER "-CameraPath.*:VideoWriter.*" DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 300 LABELS render)
 
 add_test(NAME sigel_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/sigel_cli_test.sh $<TARGET_FILE:sigel>
                                      ${PROJECT_SOURCE_DIR})
 # the command line's overrides at the key table's limits
 add_test(NAME sigel_key_limits COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/key_limits_test.sh $<TARGET_FILE:sigel>)
+set_tests_properties(sigel_cli sigel_key_limits PROPERTIES LABELS cli)
 
 # real models from ../shared/models; skipped (77) where that folder is absent
 add_test(NAME sigel_shared_models COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/shared_models_test.sh
                                          $<TARGET_FILE:sigel> ${PROJECT_SOURCE_DIR})
-set_tests_properties(sigel_shared_models PROPERTIES SKIP_RETURN_CODE 77)
+set_tests_properties(sigel_shared_models PROPERTIES SKIP_RETURN_CODE 77 LABELS cli)
 
 add_test(NAME sigel_sigel13 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/sigel13_test.sh $<TARGET_FILE:sigel>
                                     ${PROJECT_SOURCE_DIR})
-set_tests_properties(sigel_sigel13 PROPERTIES SKIP_RETURN_CODE 77)
+set_tests_properties(sigel_sigel13 PROPERTIES SKIP_RETURN_CODE 77 LABELS cli)
 
 add_test(NAME sigel_bad_inputs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/bad_input_test.sh $<TARGET_FILE:sigel>
                                          ${PROJECT_SOURCE_DIR})
+set_tests_properties(sigel_bad_inputs PROPERTIES LABELS cli)
 # sigel render end to end (its mesh-model part needs ../shared/models and says so where absent)
 add_test(NAME sigel_render COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/render_test.sh $<TARGET_FILE:sigel>
                                    ${PROJECT_SOURCE_DIR})
-set_tests_properties(sigel_render PROPERTIES TIMEOUT 600)
+set_tests_properties(sigel_render PROPERTIES TIMEOUT 600 LABELS "cli;render")
 add_test(NAME sigel_serve COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/serve_test.sh $<TARGET_FILE:sigel>)
 # the dashboard under load (loopback): 64 event streams and 1,000 mixed valid and hostile requests
 # during a run, every one answered as its kind expects, the run's digest that of an unloaded run
 add_test(NAME sigel_dashboard_load COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/load-dashboard
                                            --sigel $<TARGET_FILE:sigel> --requests 1000)
-set_tests_properties(sigel_dashboard_load PROPERTIES TIMEOUT 600)
-set_tests_properties(sigel_serve PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+set_tests_properties(sigel_dashboard_load PROPERTIES TIMEOUT 600 LABELS "cli;slow")
+set_tests_properties(sigel_serve PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS cli)
 
 add_test(NAME sigel_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/resume_test.sh $<TARGET_FILE:sigel>)
-set_tests_properties(sigel_resume PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+# kills at chosen write statements (SIGEL_FAULT_AT_STATEMENT), not after a sleep: the same on a
+# loaded machine, so it need not run alone
+set_tests_properties(sigel_resume PROPERTIES TIMEOUT 600 LABELS "cli;slow")
 
 add_test(NAME sigel_faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/fault_test.sh $<TARGET_FILE:sigel>)
-set_tests_properties(sigel_faults PROPERTIES TIMEOUT 900)
+set_tests_properties(sigel_faults PROPERTIES TIMEOUT 900 LABELS "cli;slow")
 
 if(SIGEL_WITH_MPI AND MPI_C_FOUND)
   add_test(NAME sigel_mpi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/mpi_test.sh $<TARGET_FILE:sigel>)
-  set_tests_properties(sigel_mpi PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+  set_tests_properties(sigel_mpi PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE LABELS "cli;slow")
 endif()
 
 # the dashboard in a real headless browser (Debian's chromium, playwright-core from npm), against
@@ -125,13 +164,24 @@ if(SIGEL_BUILD_WEB)
            COMMAND ${CMAKE_COMMAND} -E env SIGEL_BIN=$<TARGET_FILE:sigel> SIGEL_WEB_NODE_MODULES=${SIGEL_WEB_NODE_DIR}/node_modules
                    SIGEL_WEB_ARTIFACTS=${CMAKE_BINARY_DIR}/test-artifacts/web
                    ${SIGEL_NODE} --test --test-reporter=spec ${CMAKE_CURRENT_SOURCE_DIR}/web/dashboard.test.mjs)
-  set_tests_properties(sigel_web PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+  set_tests_properties(sigel_web PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS browser)
 endif()
 
 # a store on read-only media read by every reader, a writer refused there, a full disk at creation
 add_test(NAME sigel_readonly_store COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/readonly_store_test.sh
                                            $<TARGET_FILE:sigel>)
+set_tests_properties(sigel_readonly_store PROPERTIES LABELS cli)
 
 # 20 SIGKILLs resumed on threads and MPI, a full disk, a read-only folder (the disk parts need root)
 add_test(NAME sigel_soak COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/apps/soak_test.sh $<TARGET_FILE:sigel>)
-set_tests_properties(sigel_soak PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+# like sigel_resume, killed at chosen write statements: it need not run alone
+set_tests_properties(sigel_soak PROPERTIES TIMEOUT 900 LABELS "cli;slow")
+
+# longest first, so that the cores do not end on one long test alone: ctest starts the tests in
+# order of the times it measured before (Testing/Temporary), or of COST in a new build folder
+set_tests_properties(sigel_dashboard_load PROPERTIES COST 400)
+set_tests_properties(sigel_soak PROPERTIES COST 300)
+set_tests_properties(sigel_faults PROPERTIES COST 100)
+set_tests_properties(sigel_render PROPERTIES COST 90)
+set_tests_properties(sigel_resume PROPERTIES COST 60)
+set_tests_properties(sigel_bad_inputs sigel_cli PROPERTIES COST 30)

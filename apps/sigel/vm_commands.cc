@@ -56,7 +56,7 @@ void AddControllerOptions(CLI::App& cmd, vm::ControllerDef& def) {
   AddCompatOption(cmd, def);
 }
 
-struct RunOptions {
+struct VmRunOptions {
   std::string program;
   vm::ControllerDef def;
   double duration = 2.0;
@@ -74,7 +74,7 @@ void SyntheticSensors(double t, std::vector<double>& out) {
   }
 }
 
-void RunProgram(const RunOptions& o) {
+void RunProgram(const VmRunOptions& o) {
   try {
     vm::Validate(o.def);
   } catch (const InputError& e) {
@@ -160,7 +160,7 @@ void AddVmCommands(CLI::App& app) {
   CLI::App* vm_cmd = app.add_subcommand("vm", "run, analyse and generate controller programs (no physics)");
   vm_cmd->require_subcommand(1);
 
-  auto run = std::make_shared<RunOptions>();
+  auto run = std::make_shared<VmRunOptions>();
   CLI::App* run_cmd = vm_cmd->add_subcommand("run", "run a program on the VM and print its actuator commands");
   run_cmd->add_option("program", run->program, "program text file")->required();
   run_cmd->add_option("--duration", run->duration, "simulated seconds (at most 5e7 steps)")->capture_default_str();

@@ -11,7 +11,7 @@ trap 'rm -rf "$tmp"' EXIT
 # CI runs as root; one machine, more ranks than cores
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 mpi=(mpirun --oversubscribe)
-# under the asan preset: Open MPI's own allocations are not ours to report
+# under the sanitize preset: Open MPI's own allocations are not ours to report
 export ASAN_OPTIONS="${ASAN_OPTIONS:-}:detect_leaks=0"
 
 cat >"$tmp/exp.toml" <<'TOML'

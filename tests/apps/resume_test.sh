@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Crash safety: a run killed with SIGKILL at 10 moments, each resumed, ends with exactly the
 # digests of the same run never interrupted; Ctrl-C stops at a generation boundary; a second
-# writer is refused. Usage: resume_test.sh PATH/TO/sigel
+# writer is refused. The moments are write statements of the store (SIGEL_FAULT_AT_STATEMENT, the
+# hook of fault_test.sh), not times: the test does the same on a loaded machine as on an idle one.
+# Usage: resume_test.sh PATH/TO/sigel
 set -uo pipefail
 # shellcheck source=tests/apps/lib.sh
 source "$(dirname "$0")/lib.sh"
@@ -24,12 +26,34 @@ min_length = 5
 max_length = 40
 TOML
 
-start=$(date +%s.%N)
+# the store's write statements in a whole run: with SIGEL_FAULT_AT_STATEMENT=N a run dies by
+# SIGKILL (137) just before its N-th, or finishes when it has fewer. Doubling N until a run
+# finishes, then halving to within 1/64, bounds the count from below; on a twin of the experiment
+# with 5-step episodes, since what the store writes (generations, the individuals each creates,
+# checkpoints) does not depend on the episodes' length (a kill past the end would fail below)
+sed 's/^duration = .*/duration = 0.01/' "$tmp/exp.toml" >"$tmp/count.toml"
+reach() {  # reach N: 0 when a run has an N-th write statement (it was killed there)
+  local code
+  code=$(SIGEL_FAULT_AT_STATEMENT=$1 "$sigel" run "$tmp/count.toml" --out "$tmp/count" --threads 2 --quiet \
+    >/dev/null 2>&1; echo $?)
+  rm -rf "$tmp/count"
+  [ "$code" -eq 137 ] && return 0
+  [ "$code" -eq 0 ] && return 1
+  echo "FAIL: a run with SIGEL_FAULT_AT_STATEMENT=$1 exited $code" >&2
+  exit 1
+}
+reached=0 beyond=64
+while reach "$beyond"; do reached=$beyond beyond=$((beyond * 2)); done
+while [ $((64 * (beyond - reached))) -gt "$beyond" ]; do
+  mid=$(((reached + beyond) / 2))
+  if reach "$mid"; then reached=$mid; else beyond=$mid; fi
+done
+statements=$reached  # at least this many
+check "the run has write statements to kill at ($statements)" test "$statements" -ge 100
+
 "$sigel" run "$tmp/exp.toml" --out "$tmp/ref" --threads 2 --quiet >/dev/null
-end=$(date +%s.%N)
 "$sigel" status "$tmp/ref" --json >"$tmp/ref.json"
 check "reference run finished" grep -q '"finished":true' "$tmp/ref.json"
-span=$(awk -v a="$start" -v b="$end" 'BEGIN { printf "%.3f", (b - a) }')
 
 wait_for_db() {  # the database exists once the run has started
   for _ in $(seq 1 200); do
@@ -39,33 +63,39 @@ wait_for_db() {  # the database exists once the run has started
   return 1
 }
 
-interrupted=0
+kills=""
 for i in $(seq 1 10); do
-  # moments spread over the whole run, from an LCG so that every CI run kills at the same ones
-  delay=$(awk -v i="$i" -v s="$span" 'BEGIN { x = (i * 7919) % 1000; printf "%.3f", s * 0.7 * x / 1000 }')
-  "$sigel" run "$tmp/exp.toml" --out "$tmp/k$i" --threads 2 --quiet >/dev/null 2>&1 &
-  pid=$!
-  wait_for_db "$tmp/k$i"
-  sleep "$delay"
-  kill -9 "$pid" 2>/dev/null
-  wait "$pid" 2>/dev/null
-  if "$sigel" status "$tmp/k$i" --json 2>/dev/null | grep -q '"finished":false'; then interrupted=$((interrupted + 1)); fi
-  threads=$(( (i % 2) + 1 ))
-  "$sigel" resume "$tmp/k$i" --threads "$threads" --quiet >/dev/null 2>"$tmp/err$i.txt"
-  check "resume $i exits 0" test $? -eq 0
+  # statements spread over the whole run, from an LCG so that every CI run kills at the same ones
+  at=$(((statements - 1) * ((i * 7919) % 1000) / 1000 + 1))
+  kills="$kills $at"
+  code=$(SIGEL_FAULT_AT_STATEMENT=$at "$sigel" run "$tmp/exp.toml" --out "$tmp/k$i" --threads 2 --quiet \
+    >/dev/null 2>&1; echo $?)
+  check "kill $i: killed at write statement $at of $statements ($code)" test "$code" -eq 137
+  if [ -f "$tmp/k$i/sigel.db" ]; then
+    check "kill $i: the run is stored unfinished" grep -q '"finished":false' <("$sigel" status "$tmp/k$i" --json 2>&1)
+    threads=$(((i % 2) + 1))
+    "$sigel" resume "$tmp/k$i" --threads "$threads" --quiet >/dev/null 2>"$tmp/err$i.txt"
+    check "resume $i exits 0 ($(head -c 200 "$tmp/err$i.txt"))" test $? -eq 0
+  else  # killed while its database was being built: nothing to resume, it starts again
+    threads=2
+    "$sigel" run "$tmp/exp.toml" --out "$tmp/k$i" --threads 2 --quiet >/dev/null 2>"$tmp/err$i.txt"
+    check "run $i started again exits 0 ($(head -c 200 "$tmp/err$i.txt"))" test $? -eq 0
+  fi
   "$sigel" status "$tmp/k$i" --json >"$tmp/k$i.json"
-  check "killed after ${delay}s and resumed on $threads thread(s): same digests" cmp -s "$tmp/ref.json" "$tmp/k$i.json"
+  check "killed at statement $at and resumed on $threads thread(s): same digests" cmp -s "$tmp/ref.json" "$tmp/k$i.json"
 done
-
-# the test is not vacuous: most kills hit a run in the middle
-check "at least 5 of the 10 kills interrupted a run ($interrupted)" test "$interrupted" -ge 5
+echo "resume: killed at write statements$kills of $statements"
 
 # Ctrl-C: stops at the next generation boundary and says how to resume
 sed 's/generations = 30/generations = 100000/' "$tmp/exp.toml" >"$tmp/long.toml"
 "$sigel" run "$tmp/long.toml" --out "$tmp/int" --quiet >"$tmp/int.txt" 2>&1 &
 pid=$!
 wait_for_db "$tmp/int"
-sleep 1
+# under way: a generation stored (the handler of Ctrl-C is installed long before)
+for _ in $(seq 1 600); do
+  "$sigel" status "$tmp/int" 2>/dev/null | grep -q "^run 0: generation [1-9]" && break
+  sleep 0.05
+done
 # a second writer is refused while the first holds the folder
 "$sigel" resume "$tmp/int" --quiet 2>"$tmp/lock.txt"
 check "a second writer exits 1" test $? -eq 1

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Soak: one experiment killed with SIGKILL at 20 moments, resumed after each kill alternately on
 # threads and under MPI (2 ranks), ends with exactly the digests of the run never interrupted.
+# The moments are write statements of the store (SIGEL_FAULT_AT_STATEMENT, the hook of
+# fault_test.sh), not times: the test does the same on a loaded machine as on an idle one.
 # Then a full disk (a 300 KB tmpfs) and a read-only output folder give clear errors and leave the
 # store readable, and the folder, copied to room, resumes to its uninterrupted digests. The disk
 # parts need root and tmpfs mounts (CI has both); elsewhere they are skipped with a message.
@@ -36,37 +38,67 @@ generations = 300
 min_length = 5
 max_length = 40
 TOML
-start=$(date +%s.%N)
+# the store's write statements in a whole run: with SIGEL_FAULT_AT_STATEMENT=N a run dies by
+# SIGKILL (137) just before its N-th, or finishes when it has fewer. Doubling N until a run
+# finishes, then halving to within 1/16, bounds the count from below; on a twin of the experiment
+# with 5-step episodes, since what the store writes (generations, the individuals each creates,
+# checkpoints) does not depend on the episodes' length
+sed 's/^duration = .*/duration = 0.01/' "$tmp/exp.toml" >"$tmp/count.toml"
+reach() {  # reach N: 0 when a run has an N-th write statement (it was killed there)
+  local code
+  code=$(SIGEL_FAULT_AT_STATEMENT=$1 "$sigel" run "$tmp/count.toml" --out "$tmp/count" --threads 2 --quiet \
+    >/dev/null 2>&1; echo $?)
+  rm -rf "$tmp/count"
+  [ "$code" -eq 137 ] && return 0
+  [ "$code" -eq 0 ] && return 1
+  echo "FAIL: a run with SIGEL_FAULT_AT_STATEMENT=$1 exited $code" >&2
+  exit 1
+}
+reached=0 beyond=1024
+while reach "$beyond"; do reached=$beyond beyond=$((beyond * 2)); done
+while [ $((16 * (beyond - reached))) -gt "$beyond" ]; do
+  mid=$(((reached + beyond) / 2))
+  if reach "$mid"; then reached=$mid; else beyond=$mid; fi
+done
+statements=$reached  # at least this many
+check "the run has write statements to kill at ($statements)" test "$statements" -ge 1000
+
 "$sigel" run "$tmp/exp.toml" --out "$tmp/ref" --threads 2 --quiet >/dev/null
-span=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.3f", b - a }')
 "$sigel" status "$tmp/ref" --json >"$tmp/ref.json"
 check "reference run finished" grep -q '"finished":true' "$tmp/ref.json"
 
 dir="$tmp/soak"
-"$sigel" run "$tmp/exp.toml" --out "$dir" --threads 2 --quiet >/dev/null 2>&1 &
 interrupted=0
+done_statements=0
 for i in $(seq 1 20); do
-  # moments from an LCG, so that every run of the test kills at the same ones: on average the
-  # 20 kills span 80 % of the uninterrupted run, however fast this build is
-  delay=$(awk -v i="$i" -v s="$span" 'BEGIN { printf "%.2f", s * 0.04 * (0.5 + ((i * 7919) % 1000) / 1000) }')
-  sleep "$delay"
-  pkill -9 -f -- "$dir" 2>/dev/null
-  wait 2>/dev/null  # (bash may say "Killed")
+  # each process is killed at its own k-th write statement, k from an LCG (the same kills in
+  # every run of the test); the 20 k add up to 80 % of the count found above, and each resume
+  # first writes again what its kill cut short, so every kill interrupts the run
+  k=$((statements * 4 * (500 + (i * 7919) % 1000) / 100000))
+  done_statements=$((done_statements + k))
+  if [ "$i" -eq 1 ]; then
+    code=$(SIGEL_FAULT_AT_STATEMENT=$k "$sigel" run "$tmp/exp.toml" --out "$dir" --threads 2 --quiet >/dev/null 2>&1; echo $?)
+    how="run"
+  elif [ $((i % 2)) -eq 0 ] && [ "$have_mpi" -eq 1 ]; then
+    # every rank gets the variable; rank 0 alone writes the store, and mpirun ends the other and
+    # exits as rank 0 did (137)
+    code=$(mpirun --oversubscribe -n 2 -x SIGEL_FAULT_AT_STATEMENT="$k" "$sigel" resume "$dir" --threads 1 --quiet \
+      >/dev/null 2>&1; echo $?)
+    how="resume, MPI"
+  else
+    code=$(SIGEL_FAULT_AT_STATEMENT=$k "$sigel" resume "$dir" --threads 2 --quiet >/dev/null 2>&1; echo $?)
+    how="resume, threads"
+  fi
+  check "kill $i ($how): killed at its write statement $k ($code)" test "$code" -eq 137
   "$sigel" status "$dir" --json >"$tmp/now.json" 2>/dev/null
   if grep -q '"finished":false' "$tmp/now.json"; then interrupted=$((interrupted + 1)); fi
-  if [ $((i % 2)) -eq 0 ] && [ "$have_mpi" -eq 1 ]; then
-    mpirun --oversubscribe -n 2 "$sigel" resume "$dir" --threads 1 --quiet >/dev/null 2>&1 &
-  else
-    "$sigel" resume "$dir" --threads 2 --quiet >/dev/null 2>&1 &
-  fi
 done
-wait
 "$sigel" resume "$dir" --quiet >/dev/null 2>"$tmp/err.txt"
 check "the last resume exits 0 ($(head -c 200 "$tmp/err.txt"))" test $? -eq 0
 "$sigel" status "$dir" --json >"$tmp/soak.json"
 check "20 kills, each resumed (threads and MPI alternately): the uninterrupted digests" cmp -s "$tmp/ref.json" "$tmp/soak.json"
-check "at least 15 of the 20 kills interrupted the run ($interrupted)" test "$interrupted" -ge 15
-echo "soak: $interrupted of 20 kills interrupted the run (which takes ${span} s uninterrupted)"
+check "each of the 20 kills interrupted the run ($interrupted)" test "$interrupted" -eq 20
+echo "soak: 20 kills after $done_statements write statements in all; the run has at least $statements"
 
 # a full disk, then a read-only folder
 if [ "$(id -u)" -ne 0 ] || ! mkdir -p "$tmp/small" || ! mount -t tmpfs -o size=300k tmpfs "$tmp/small" 2>/dev/null; then

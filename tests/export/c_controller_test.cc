@@ -6,6 +6,7 @@
 #include "sigel/export/c_controller.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -101,12 +102,41 @@ Case Record(const sim::Robot& robot, const vm::ControllerDef& controller, const 
   return c;
 }
 
-// exports every case as its own controller, compiles them with a driver that feeds each its
-// sensor trace, and returns the commands each issued
+// the identifiers an exported .c file keeps to itself (its static helpers, its macros): renamed
+// per file (helpers) or undefined after it (macros), so that many files share one translation unit
+struct FileLocalNames {
+  std::vector<std::string> statics, macros;
+};
+FileLocalNames FileLocal(const std::string& source) {
+  FileLocalNames names;
+  std::istringstream lines(source);
+  const auto identifier = [](const std::string& line, std::size_t from) {
+    std::size_t end = from;
+    while (end < line.size() && (std::isalnum(static_cast<unsigned char>(line[end])) != 0 || line[end] == '_')) ++end;
+    return line.substr(from, end - from);
+  };
+  for (std::string line; std::getline(lines, line);) {
+    if (line.starts_with("static ")) {
+      const std::size_t paren = line.find('(');
+      std::size_t start = paren;
+      while (start > 0 && (std::isalnum(static_cast<unsigned char>(line[start - 1])) != 0 || line[start - 1] == '_'))
+        --start;
+      if (paren != std::string::npos) names.statics.push_back(line.substr(start, paren - start));
+    } else if (line.starts_with("#define ")) {
+      names.macros.push_back(identifier(line, 8));
+    }
+  }
+  return names;
+}
+
+// exports every case as its own controller and compiles them all, with a driver that feeds each
+// its sensor trace, as ONE translation unit (one gcc process instead of one per controller, most
+// of this test's time before); the first file is also compiled on its own, as a user would, so
+// that it still has to include what it needs. Returns the commands each controller issued.
 std::vector<std::vector<Command>> RunExported(const std::vector<Case>& cases, const CExportDef& def,
                                               const std::string& extra_flags = "") {
   TempDir dir;
-  std::string includes, runs, sources;
+  std::string includes, sources, runs;
   for (std::size_t i = 0; i < cases.size(); ++i) {
     CExportDef d = def;
     d.name = fmt::format("c{}", i);
@@ -114,12 +144,16 @@ std::vector<std::vector<Command>> RunExported(const std::vector<Case>& cases, co
     WriteFile(dir.path / c.header_name, c.header);
     WriteFile(dir.path / (d.name + ".c"), c.source);
     includes += fmt::format("#include \"c{}.h\"\n", i);
+    const FileLocalNames local = FileLocal(c.source);
+    for (const std::string& f : local.statics) sources += fmt::format("#define {0} {1}_{0}\n", f, d.name);
+    sources += fmt::format("#include \"{}.c\"\n", d.name);
+    for (const std::string& f : local.statics) sources += fmt::format("#undef {}\n", f);
+    for (const std::string& m : local.macros) sources += fmt::format("#undef {}\n", m);
     runs += fmt::format("  RUN({0}, c{0}, C{0});\n", i);
-    sources += fmt::format(" {}", (dir.path / (d.name + ".c")).string());
   }
   WriteFile(
       dir.path / "driver.c",
-      "#include <stdio.h>\n#include <stdlib.h>\n" + includes +
+      "#include <stdio.h>\n#include <stdlib.h>\n" + includes + sources +
           "static FILE *in;\nstatic int32_t sensors[64];\n"
           "static long read_long(void) { long v; if (fscanf(in, \"%ld\", &v) != 1) exit(3); return v; }\n"
           "#define RUN(i, name, NAME) { \\\n"
@@ -143,9 +177,17 @@ std::vector<std::vector<Command>> RunExported(const std::vector<Case>& cases, co
   }
   WriteFile(dir.path / "input.txt", input.str());
   const fs::path exe = dir.path / "driver";
-  const std::string compile = fmt::format("gcc -std=c99 -Wall -Wextra -Werror -pedantic -pipe {} -I{} -o {} {} {} 2>{}",
-                                          extra_flags, dir.path.string(), exe.string(),
-                                          (dir.path / "driver.c").string(), sources, (dir.path / "gcc.txt").string());
+  const std::string gcc = fmt::format("gcc -std=c99 -Wall -Wextra -Werror -pedantic -pipe {} -I{}", extra_flags,
+                                      dir.path.string());
+  const std::string alone = fmt::format("{} -c -o {} {} 2>{}", gcc, (dir.path / "c0.o").string(),
+                                        (dir.path / "c0.c").string(), (dir.path / "gcc.txt").string());
+  const std::string compile = fmt::format("{} -o {} {} 2>{}", gcc, exe.string(), (dir.path / "driver.c").string(),
+                                          (dir.path / "gcc.txt").string());
+  if (!cases.empty() && Shell(alone) != 0) {
+    std::ifstream log(dir.path / "gcc.txt");
+    ADD_FAILURE() << "an exported C file does not compile on its own: " << alone << "\n" << log.rdbuf();
+    return {};
+  }
   if (Shell(compile) != 0) {
     std::ifstream log(dir.path / "gcc.txt");
     ADD_FAILURE() << "the exported C does not compile: " << compile << "\n" << log.rdbuf();

@@ -1,4 +1,4 @@
-# libFuzzer targets (the fuzz preset: clang, ASan + UBSan); scripts/fuzz runs each for a bounded
+# libFuzzer targets (the sanitize preset: clang, ASan + UBSan); scripts/fuzz runs each for a bounded
 # time from its seed corpus in tests/fuzz/corpus/NAME.
 foreach(target program_text program_binary experiment model vrml rrb store api)
   add_executable(fuzz_${target} ${target}_fuzz.cc)

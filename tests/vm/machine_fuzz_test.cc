@@ -1,5 +1,5 @@
 // Fuzz-style run: random programs on random machine settings and hostile sensor readings, run long
-// enough to reach every corner; the asan preset turns any undefined behaviour into a failure.
+// enough to reach every corner; the sanitize preset turns any undefined behaviour into a failure.
 #include <cmath>
 #include <cstdint>
 #include <limits>

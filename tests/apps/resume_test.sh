@@ -26,29 +26,8 @@ min_length = 5
 max_length = 40
 TOML
 
-# the store's write statements in a whole run: with SIGEL_FAULT_AT_STATEMENT=N a run dies by
-# SIGKILL (137) just before its N-th, or finishes when it has fewer. Doubling N until a run
-# finishes, then halving to within 1/64, bounds the count from below; on a twin of the experiment
-# with 5-step episodes, since what the store writes (generations, the individuals each creates,
-# checkpoints) does not depend on the episodes' length (a kill past the end would fail below)
-sed 's/^duration = .*/duration = 0.01/' "$tmp/exp.toml" >"$tmp/count.toml"
-reach() {  # reach N: 0 when a run has an N-th write statement (it was killed there)
-  local code
-  code=$(SIGEL_FAULT_AT_STATEMENT=$1 "$sigel" run "$tmp/count.toml" --out "$tmp/count" --threads 2 --quiet \
-    >/dev/null 2>&1; echo $?)
-  rm -rf "$tmp/count"
-  [ "$code" -eq 137 ] && return 0
-  [ "$code" -eq 0 ] && return 1
-  echo "FAIL: a run with SIGEL_FAULT_AT_STATEMENT=$1 exited $code" >&2
-  exit 1
-}
-reached=0 beyond=64
-while reach "$beyond"; do reached=$beyond beyond=$((beyond * 2)); done
-while [ $((64 * (beyond - reached))) -gt "$beyond" ]; do
-  mid=$(((reached + beyond) / 2))
-  if reach "$mid"; then reached=$mid; else beyond=$mid; fi
-done
-statements=$reached  # at least this many
+# at least this many write statements to kill at (lib.sh)
+statements=$(write_statements "$sigel" "$tmp/exp.toml" "$tmp" 64 64)
 check "the run has write statements to kill at ($statements)" test "$statements" -ge 100
 
 "$sigel" run "$tmp/exp.toml" --out "$tmp/ref" --threads 2 --quiet >/dev/null

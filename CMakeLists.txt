@@ -170,8 +170,9 @@ add_library(sigel_server
   src/server/static_files.cc
   src/server/experiment_values.cc
   src/server/api.cc
+  src/server/robot_checks.cc
   src/server/dashboard_server.cc)
-target_include_directories(sigel_server PUBLIC ${PROJECT_SOURCE_DIR}/include)
+target_include_directories(sigel_server PUBLIC ${PROJECT_SOURCE_DIR}/include PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(sigel_server PUBLIC sigel_experiment nlohmann_json::nlohmann_json
                                    PRIVATE sigel_report sigel_render sigel_options fmt::fmt PkgConfig::HTTPLIB)
 # GCC 12 reports a false "may be used uninitialized" inside libstdc++'s <regex> at -O1 with the

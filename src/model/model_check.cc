@@ -94,9 +94,14 @@ class SourceCheck {
     const tinyxml2::XMLElement* root = doc->RootElement();
     mjcf_ = root != nullptr && std::string_view(root->Name()) == "mujoco";
     files_.push_back({"", std::move(doc)});
-    // includes are read as they are found: the list grows while it is walked
-    for (std::size_t f = 0; f < files_.size(); ++f) Walk(*files_[f].doc->RootElement(), f, Pass::kIncludes);
-    for (std::size_t f = 0; f < files_.size(); ++f) Walk(*files_[f].doc->RootElement(), f, Pass::kCheck);
+    // includes are read as they are found: the list grows while it is walked. A document without
+    // a root element (only a declaration or comments: found by the fuzzer) has nothing to check;
+    // MuJoCo's parser gives the error.
+    for (const Pass pass : {Pass::kIncludes, Pass::kCheck}) {
+      for (std::size_t f = 0; f < files_.size(); ++f) {
+        if (const tinyxml2::XMLElement* top = files_[f].doc->RootElement()) Walk(*top, f, pass);
+      }
+    }
   }
 
  private:

@@ -162,6 +162,20 @@ TEST_F(SimTest, AnIncludeThatIsAFifoIsRefusedBeforeMujocoBlocksOnIt) {
   EXPECT_NE(LoadError(model).find("leg.stl: is not a regular file"), std::string::npos) << LoadError(model);
 }
 
+// found by the fuzzer: a file, or an included file, that is XML without a root element
+TEST_F(SimTest, AModelFileWithoutARootElementIsAnErrorNamingIt) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "sigel_model_check_no_root";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string empty = (dir / "empty.xml").string();
+  std::ofstream(empty) << "<?xml version=\"1.0\"?>\n<!-- nothing here -->\n";
+  EXPECT_NE(LoadError(empty).find(empty), std::string::npos) << LoadError(empty);
+  std::ofstream((dir / "part.xml").string()) << "<?xml version=\"1.0\"?>\n";
+  const std::string model = (dir / "robot.xml").string();
+  std::ofstream(model) << Leg("", "", "", "<include file=\"part.xml\"/>");
+  EXPECT_FALSE(LoadError(model).empty());
+}
+
 TEST_F(SimTest, NamesAndTextsMayReadAsNumbers) {
   // a body named "inf" and a text "nan" are names, not numbers
   const fs::path dir = fs::path(::testing::TempDir()) / "sigel_model_check_names";

@@ -1,0 +1,1 @@
+¼x se="iz0.2 0.2 0ÒÍ5"/></geometry>iase="iz0.2 0.2 00.

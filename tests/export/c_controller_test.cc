@@ -358,6 +358,26 @@ TEST(ExportedControllerFile, RefusesBadNamesAndDisallowedInstructions) {
   EXPECT_THROW(ExportC(vm::ParseProgram("MUL 1,2\n"), def), InputError);
 }
 
+// the C is sigel's own semantics: a program evolved under the sigel-1.3 profile (other drive and
+// sensor numbers, scaling, jumps and timing) is refused rather than exported to behave otherwise
+TEST(ExportedControllerFile, RefusesAControllerOfTheSigel13Profile) {
+  CExportDef def;
+  def.timestep = kTimestep;
+  def.name = "walker";
+  def.controller.compat = vm::Compat::kSigel13;
+  try {
+    ExportC(vm::ParseProgram("SENSE 1\nMOVE 1\n"), def);
+    ADD_FAILURE() << "exported";
+  } catch (const InputError& e) {
+    EXPECT_NE(
+        std::string(e.what()).find("controller.compat = \"sigel-1.3\": the C export writes sigel's own semantics"),
+        std::string::npos)
+        << e.what();
+  }
+  def.controller.compat = vm::Compat::kNone;
+  EXPECT_NO_THROW(ExportC(vm::ParseProgram("SENSE 1\nMOVE 1\n"), def));
+}
+
 TEST(ExportedControllerFile, RefusesNamesWhoseHeaderShadowsAStandardOne) {
   // `--out stdint.c` wrote a stdint.h that the controller's own #include <stdint.h> then found
   for (const char* name : {"stdint", "math", "String", "stdbool", "time", "assert", "stdatomic"}) {

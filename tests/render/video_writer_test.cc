@@ -77,6 +77,14 @@ TEST(VideoWriter, RefusesWhatTheFormatOrTheFolderCannotTake) {
   const std::string missing = Temp("no/such/folder/w.mp4");
   EXPECT_NE(ErrorOf([&] { VideoWriter(missing, 32, 24, 10.0); }).find("does not exist"), std::string::npos);
   EXPECT_THROW(VideoWriter(Temp("odd.mp4"), 33, 24, 10.0), InputError);
+  // either side: yuv420p halves both
+  EXPECT_NE(ErrorOf([] { VideoWriter(Temp("odd.mp4"), 32, 25, 10.0); })
+                .find("--width 32 --height 25: an MP4 (H.264, yuv420p) needs even sides"),
+            std::string::npos);
+  // a GIF or PNG takes odd sides
+  for (const char* name : {"odd.gif", "odd.png"}) {
+    EXPECT_EQ(ErrorOf([&] { VideoWriter(Temp(name), 33, 25, 10.0); }), "") << name;
+  }
 }
 
 TEST(VideoWriter, AFrameOfTheWrongSizeIsAnError) {

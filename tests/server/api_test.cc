@@ -666,6 +666,31 @@ TEST_F(ApiTest, StartTakesOnlyTheEvaluatorsThreadRange) {
   EXPECT_THROW(eval::ThreadEvaluator(eval::EvalSetup{}, 100000), InputError);
 }
 
+// "threads": 0 is the documented "every core", the lower end of the range: taken, as 1 is
+TEST_F(ApiTest, StartTakesThreadsZeroForEveryCore) {
+  Open();
+  ASSERT_EQ(Post("/api/experiments", json{{"name", "every-core"}, {"toml", kTinyExperiment}}.dump()).status, 201);
+  const ApiResponse r = Post("/api/experiments/every-core/start", json{{"threads", 0}}.dump());
+  ASSERT_EQ(r.status, 202) << r.body;
+  WaitIdle("every-core");
+  EXPECT_EQ(Body(Get("/api/experiments/every-core"))["status"], "finished");
+}
+
+// a body may nest kMaxBodyNesting arrays and objects; one level more is refused before it is built
+TEST_F(ApiTest, ABodyMayNestAsDeepAsTheLimitAndNoDeeper) {
+  Open();
+  // {"toml": "...", "x": [[...[0]...]]}: the object is level 1, each array one more
+  const auto nested = [](std::size_t levels) {
+    return fmt::format(R"({{"toml": {}, "x": {}0{}}})", json(kTinyExperiment).dump(), std::string(levels - 1, '['),
+                       std::string(levels - 1, ']'));
+  };
+  const ApiResponse deepest = Post("/api/check", nested(std::size_t{kMaxBodyNesting}));
+  EXPECT_EQ(deepest.status, 200) << deepest.body;
+  const ApiResponse deeper = Post("/api/check", nested(std::size_t{kMaxBodyNesting} + 1));
+  EXPECT_EQ(deeper.status, 400) << deeper.body;
+  EXPECT_NE(Body(deeper).value("error", "").find("deeper than 64 levels"), std::string::npos) << deeper.body;
+}
+
 // found by the hostile pass: both were 500 (an exception the handlers did not expect); a 500
 // only ever means a bug
 TEST_F(ApiTest, AnOverflowingNumberOrATooLongNameIsABadRequest) {

@@ -387,11 +387,16 @@ TEST_F(DashboardServerTest, EventStreamsDoNotHoldTheRequestWorkers) {
     ASSERT_TRUE(list) << "request " << i << " was not answered with " << kStreams << " streams open";
     EXPECT_EQ(list->status, 200);
   }
-  // one more stream is refused, saying the limit
-  auto refused = c.Get("/api/events");
-  ASSERT_TRUE(refused);
+  // one more stream is refused, saying the limit (read so that a stream let in is left at once,
+  // not read until the test times out)
+  std::string answer;
+  auto refused = c.Get("/api/events", [&answer](const char* data, std::size_t size) {
+    answer.append(data, size);
+    return answer.find(": connected") == std::string::npos;
+  });
+  ASSERT_TRUE(refused) << "stream " << kStreams + 1 << " was opened: " << answer;
   EXPECT_EQ(refused->status, 503);
-  EXPECT_NE(Body(refused).value("error", "").find("40 event streams are open"), std::string::npos) << refused->body;
+  EXPECT_NE(json::parse(answer).value("error", "").find("40 event streams are open"), std::string::npos) << answer;
   // a closed stream gives its place back
   streams.resize(kStreams - 5);
   bool reopened = false;
@@ -421,6 +426,72 @@ TEST_F(DashboardServerTest, AnotherHostRequiresTheToken) {
   // the page opened with ?token= loads its assets with the cookie it got
   EXPECT_NE(query->get_header_value("Set-Cookie").find("sigel_token=" + s.token()), std::string::npos);
   EXPECT_EQ(c.Get("/", {{"Cookie", "sigel_token=" + s.token()}})->status, 200);
+}
+
+// the token is taken from the Authorization header, the query or the sigel_token cookie only;
+// the cookie that carries it is given to the right token alone
+TEST_F(DashboardServerTest, TheTokenIsReadWhereItStandsAndItsCookieGoesOnlyToTheRightToken) {
+  MakeFolder("tiny");
+  DashboardServer& s = Serve("0.0.0.0");
+  httplib::Client c = Client();
+  // a wrong guess is refused and learns nothing: no cookie with the real token
+  auto guess = c.Get("/api/experiments?token=" + std::string(32, '0'));
+  ASSERT_TRUE(guess);
+  EXPECT_EQ(guess->status, 401);
+  EXPECT_FALSE(guess->has_header("Set-Cookie")) << guess->get_header_value("Set-Cookie");
+  EXPECT_EQ(guess->body.find(s.token()), std::string::npos);
+  // a prefix of the token is not the token
+  EXPECT_EQ(c.Get("/api/experiments", {{"Authorization", "Bearer " + s.token().substr(0, 31)}})->status, 401);
+  EXPECT_EQ(c.Get("/api/experiments", {{"Authorization", "Bearer " + s.token() + "0"}})->status, 401);
+  // the cookie among others, as a browser sends them ("; " between), but not inside another name
+  EXPECT_EQ(c.Get("/", {{"Cookie", "theme=dark; sigel_token=" + s.token()}})->status, 200);
+  EXPECT_EQ(c.Get("/", {{"Cookie", "theme=dark;sigel_token=" + s.token() + "; lang=en"}})->status, 200);
+  EXPECT_EQ(c.Get("/", {{"Cookie", "other_sigel_token=x; sigel_token=" + s.token()}})->status, 200);
+  EXPECT_EQ(c.Get("/", {{"Cookie", "other_sigel_token=" + s.token()}})->status, 401);
+}
+
+// the Origin of a request that may change something must be the page's own: same host and
+// port, whatever the method; the refusal comes before the route (the route's own answer differs)
+TEST_F(DashboardServerTest, AnotherOriginIsRefusedForEveryMethodButGetAndHead) {
+  MakeFolder("tiny");
+  Serve();
+  httplib::Client c = Client();
+  const std::string port = std::to_string(server_->port());
+  const std::string check = json{{"toml", kTinyExperiment}}.dump();
+  const httplib::Headers own = {{"Host", "127.0.0.1:" + port}, {"Origin", "http://127.0.0.1:" + port}};
+  ASSERT_EQ(c.Post("/api/check", own, check, "application/json")->status, 200);
+  // another port of this machine: another local server's page
+  const httplib::Headers other_port = {{"Host", "127.0.0.1:" + port}, {"Origin", "http://127.0.0.1:1"}};
+  auto refused = c.Post("/api/check", other_port, check, "application/json");
+  ASSERT_TRUE(refused);
+  EXPECT_EQ(refused->status, 403);
+  EXPECT_NE(Body(refused).value("error", "").find("requests from http://127.0.0.1:1 are not allowed"),
+            std::string::npos)
+      << refused->body;
+  // DELETE, PUT and PATCH are routes' 405s from the page itself, 403s from another site
+  const httplib::Headers evil = {{"Host", "127.0.0.1:" + port}, {"Origin", "http://evil.example"}};
+  EXPECT_EQ(c.Delete("/api/experiments/tiny", own)->status, 405);
+  EXPECT_EQ(c.Delete("/api/experiments/tiny", evil)->status, 403);
+  EXPECT_EQ(c.Put("/api/experiments/tiny", evil, "{}", "application/json")->status, 403);
+  EXPECT_EQ(c.Patch("/api/experiments/tiny", evil, "{}", "application/json")->status, 403);
+  // reading is not guarded by the Origin
+  EXPECT_EQ(c.Get("/api/experiments", evil)->status, 200);
+}
+
+// the limit is the most a body may hold: a body of exactly max_body bytes is read, one more is a 413
+TEST_F(DashboardServerTest, ABodyOfExactlyTheLimitIsTakenAndOneByteMoreIsNot) {
+  constexpr std::size_t kLimit = 4096;
+  Serve("127.0.0.1", "", [](ServerOptions& o) { o.max_body = kLimit; });
+  httplib::Client c = Client();
+  const std::string check = json{{"toml", kTinyExperiment}}.dump();
+  ASSERT_LT(check.size(), kLimit);
+  const std::string full = check + std::string(kLimit - check.size(), ' ');  // JSON allows trailing blanks
+  auto taken = c.Post("/api/check", full, "application/json");
+  ASSERT_TRUE(taken);
+  EXPECT_EQ(taken->status, 200) << taken->body;
+  auto over = c.Post("/api/check", full + " ", "application/json");
+  ASSERT_TRUE(over);
+  EXPECT_EQ(over->status, 413) << over->body;
 }
 
 TEST_F(DashboardServerTest, RunsOfOtherProcessesArePolled) {

@@ -257,6 +257,17 @@ TEST_F(SimTest, MjcfWithoutActuatorsGetsAMotorPerHinge) {
   EXPECT_GT(moves[1], 0.1);
 }
 
+TEST_F(SimTest, AddedMotorsDriveTheRobotsHingesOnlyNotThoseOfOtherBodies) {
+  RobotDef def;
+  def.model = DataPath("robot_and_lidded_box.xml");
+  def.torso = "robot";
+  const Robot robot = Robot::Load(def);
+  ASSERT_EQ(robot.actuators().size(), 2u);
+  EXPECT_EQ(robot.actuators()[0].name, "sigel_motor_flap1");
+  EXPECT_EQ(robot.actuators()[1].name, "sigel_motor_flap2");
+  EXPECT_EQ(std::string(mj_id2name(&robot.model(), mjOBJ_BODY, robot.torso())), "robot");
+}
+
 TEST_F(SimTest, PositionAndMotorActuatorsBothFollowMove) {
   RobotDef def;
   def.model = DataPath("position_servo.xml");
@@ -435,6 +446,36 @@ TEST_F(SimTest, ARootWithoutJointsIsFreedAndSettlesOnTheFloor) {
   EXPECT_EQ(m.jnt_type[m.body_jntadr[robot.torso()]], mjJNT_FREE);
   EXPECT_TRUE(robot.settle().at_rest);
   EXPECT_NEAR(robot.settle().torso_height, 0.1, 0.005);  // on its legs: 0.1 m long, hinged at the chassis
+}
+
+// the free joint sigel adds to a welded root starts the robot 1 cm above the floor: the lowest
+// geom's bounding sphere, in the model's own pose, clears z = 0 by that much
+TEST_F(SimTest, AFreedRootStartsItsLowestGeomACentimetreAboveTheFloor) {
+  RobotDef def;
+  def.model = DataPath("fixed_base.xml");
+  const Robot robot = Robot::Load(def);
+  const mjModel& m = robot.model();
+  const DataPtr d = MakeData(m);
+  mj_forward(&m, d.get());  // qpos0: the prepared model's pose, before any settling
+  double lowest = 1e9;
+  for (int g = 0; g < m.ngeom; ++g) {
+    if (m.geom_type[g] == mjGEOM_PLANE) continue;
+    lowest = std::min(lowest, d->geom_xpos[3 * g + 2] - m.geom_rbound[g]);
+  }
+  EXPECT_NEAR(lowest, 0.01, 1e-9);
+}
+
+// robot.torso names a body of the robot: the world is none, though MuJoCo names it "world"
+TEST_F(SimTest, TheWorldIsNotATorso) {
+  RobotDef def;
+  def.model = DataPath("robot_and_ball.xml");
+  def.torso = "world";
+  try {
+    Robot::Load(def);
+    ADD_FAILURE() << "loaded with the world as its torso";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("robot.torso = \"world\": no such body"), std::string::npos) << e.what();
+  }
 }
 
 TEST_F(SimTest, OfTwoFreeBodiesTheTorsoIsTheOneWithTheActuatedJoints) {

@@ -1,6 +1,8 @@
 #include "sigel/store/store.h"
 
+#include <fcntl.h>
 #include <sqlite3.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <csignal>
@@ -158,6 +160,26 @@ TEST_F(StoreTest, DeletingTheLockFileDoesNotLetASecondWriterIn) {
         << e.what();
   }
   EXPECT_THROW(Store::Create(dir_, Experiment(), Runs(), true), InputError);
+}
+
+// the lock file counts on its own too (where a file system cannot lock a folder, it is all there
+// is): a process holding only DIR/sigel.lock keeps writers out, readers not
+TEST_F(StoreTest, HoldingOnlyTheLockFileKeepsASecondWriterOut) {
+  { Store::Create(dir_, Experiment(), Runs(), false); }
+  const std::string file = dir_ + "/sigel.lock";
+  const int held = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  ASSERT_GE(held, 0);
+  ASSERT_EQ(::flock(held, LOCK_EX | LOCK_NB), 0);
+  try {
+    Store::Open(dir_, true);
+    ADD_FAILURE() << "a writer was let in while another held " << file;
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("in use by another sigel process (it holds " + file + ")"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(Store::Open(dir_, false).Runs().size(), 2u);
+  ::close(held);
+  EXPECT_NO_THROW(Store::Open(dir_, true));  // released: a writer gets in
 }
 
 void ExecSql(const std::string& db, const std::string& sql) {

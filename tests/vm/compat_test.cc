@@ -191,6 +191,22 @@ TEST(Sigel13Profile, AnExactlyUsedUpBudgetReusesTheOldRemainder) {
   EXPECT_EQ(sigel.machine.next_start() - sigel.machine.now(), 1 * kMs);
 }
 
+TEST(Sigel13Profile, DelayIsCappedAtMaxDelayMsAsInSigelsOwnProfile) {
+  // DELAY waits |R[a]| ms but at most controller.max_delay_ms, under both profiles: with 1 ms
+  // instructions and a 3 ms cap, DELAY of 100 takes 4 ms in all, so a first step of 1 ms (LOAD)
+  // and a second of 9 ms run DELAY, ADD, LOAD and DELAY again (SIGEL's account ends 1 ms overdrawn)
+  for (const Compat compat : {Compat::kNone, Compat::kSigel13}) {
+    ControllerDef def;
+    def.compat = compat;
+    def.max_delay_ms = 3;
+    TestVm vm("LOAD 1,100\nDELAY 1\nADD 2,1\n", def);
+    vm.Run(1 * kMs);
+    vm.Run(9 * kMs);
+    EXPECT_EQ(vm.R(2), 100) << CompatName(compat);  // uncapped, the DELAY would still be waiting
+    EXPECT_EQ(vm.machine.next_start() - vm.machine.now(), 1 * kMs) << CompatName(compat);
+  }
+}
+
 TEST(Sigel13Profile, ABudgetWithinTheRemainderRunsNothing) {
   // SIGEL 1.3: if the budget is at most the pending remainder, it is reduced and nothing executes
   TestVm vm("LOAD 0,100\nMOVE 1\nADD 2,0\n", Sigel13(WithMoveTime(0.01)));

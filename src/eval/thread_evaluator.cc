@@ -6,6 +6,7 @@
 #include <oneapi/tbb/task_arena.h>
 
 #include <algorithm>
+#include <cassert>
 #include <chrono>
 #include <condition_variable>
 #include <deque>
@@ -15,6 +16,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 
 #include <fmt/format.h>
 
@@ -56,6 +58,10 @@ struct ThreadEvaluator::Impl {
   std::deque<EvalOutcome> done;
   std::exception_ptr failure;
   std::size_t running = 0;  // submitted and not yet finished
+  // the programs of the jobs not yet taken, by id: a job's task captures no heap memory, so that
+  // nothing of it is left once `running` says it is done (oneTBB frees the task itself a moment
+  // later, which LeakSanitizer saw as a leak when the process ended in between)
+  std::unordered_map<std::uint64_t, vm::Program> programs;
 };
 
 void CheckThreads(int threads) {
@@ -85,18 +91,26 @@ void ThreadEvaluator::Submit(std::uint64_t id, const vm::Program& program) {
   {
     const std::lock_guard<std::mutex> lock(impl_->mutex);
     ++impl_->running;
+    impl_->programs.insert_or_assign(id, program);
   }
   // enqueue never blocks the caller: it keeps scheduling while the workers evaluate
   [[maybe_unused]] const Handover enqueued;
-  impl_->arena.enqueue([this, id, program] {
+  impl_->arena.enqueue([this, id] {
     { [[maybe_unused]] const Handover taken; }
     std::optional<EvalOutcome> outcome;
     std::exception_ptr failure;
     try {
+      vm::Program taken;
+      {
+        const std::lock_guard<std::mutex> lock(impl_->mutex);
+        auto job = impl_->programs.extract(id);
+        assert(!job.empty());  // ids of jobs in flight are unique (the evaluator's contract)
+        taken = std::move(job.mapped());
+      }
       std::unique_ptr<sim::Episode>& episode = impl_->episodes.local();
       if (!episode) episode = std::make_unique<sim::Episode>(*setup_.robot);
       const auto start = std::chrono::steady_clock::now();
-      outcome = EvalOutcome{id, Evaluate(setup_, *episode, program)};
+      outcome = EvalOutcome{id, Evaluate(setup_, *episode, taken)};
       outcome->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     } catch (...) {
       failure = std::current_exception();
